@@ -1,0 +1,49 @@
+//! # antipenumbra
+//!
+//! Exact visibility through a sequence of convex portals, after Seth Teller,
+//! *Computing the Antipenumbra of an Area Light Source* (SIGGRAPH 1992).
+//!
+//! A convex area light `P1` shines through convex holes `P2..Pm`. Every directed
+//! polygon edge becomes a hyperplane in the five-dimensional oriented projective
+//! space of Plücker coordinates; the lines that stab the whole sequence are the
+//! points of the polyhedral cone bounded by those hyperplanes that lie on the
+//! Plücker quadric. This crate builds that cone exactly ([`polytope`]), finds its
+//! extremal stabbing lines ([`stabbing`]) and answers the stabbing query
+//! ([`stab`]).
+//!
+//! Every combinatorial decision (the sign of a side product, which constraints are
+//! tight at a vertex, how many times an edge of the polytope meets the quadric) is
+//! taken exactly for the `f64` input as given: floating-point filters decide the
+//! easy cases and an exact integer fallback ([`kernel`]) decides the rest.
+//!
+//! ```
+//! use antipenumbra::{Scene, compute};
+//! let scene = Scene::from_polygons(vec![
+//!     vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+//!     vec![[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]],
+//!     vec![[0.0, 0.0, 2.0], [1.0, 0.0, 2.0], [1.0, 1.0, 2.0], [0.0, 1.0, 2.0]],
+//! ])
+//! .unwrap();
+//! let result = compute(&scene);
+//! assert!(!result.extremal_lines.is_empty());
+//! assert!(antipenumbra::stab(&scene).is_some());
+//! ```
+#![deny(missing_docs)]
+
+pub mod brute;
+pub mod error;
+pub mod generate;
+pub mod kernel;
+pub mod plucker;
+pub mod polytope;
+pub mod scene;
+pub mod stabbing;
+
+pub use error::{Error, ErrorKind};
+pub use plucker::Plucker;
+pub use polytope::Polytope;
+pub use scene::{Edge, Scene};
+pub use stabbing::{
+    compute, extremal_lines, stab, stab_query, Computation, ExtremalLine, LineKind, NoStab,
+    StabAnswer, Witness,
+};

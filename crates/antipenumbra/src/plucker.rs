@@ -1,0 +1,332 @@
+//! Plücker coordinates of directed lines (paper, section 2).
+//!
+//! A directed line through `p` then `q` maps to the six-tuple of 2×2 minors of
+//! `[[px, py, pz, 1], [qx, qy, qz, 1]]` in the paper's order:
+//!
+//! ```text
+//! π0 = px qy − qx py    π1 = px qz − qx pz    π2 = px − qx
+//! π3 = py qz − qy pz    π4 = pz − qz          π5 = qy − py
+//! ```
+//!
+//! and the side relation is the permuted inner product
+//! `a ⊙ b = a0 b4 + a1 b5 + a2 b3 + a4 b0 + a5 b1 + a3 b2`.
+//! Positive means `b` passes `a` with the fingers of a right hand whose thumb
+//! points along `a`; zero means the lines are coplanar (meet or are parallel).
+//! A six-tuple `x` is a real line exactly when `x ⊙ x = 0` (the Plücker quadric).
+//!
+//! Types here are `f64` *constructions*. Exact signs of side products of lines
+//! given by `f64` points are [`crate::kernel::predicates::side_sign`].
+
+/// A point of oriented projective five-space: the Plücker coordinates of a
+/// directed line (if on the quadric) or of an imaginary line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plucker(pub [f64; 6]);
+
+impl Plucker {
+    /// The directed line through `p` then `q`.
+    pub fn from_points(p: [f64; 3], q: [f64; 3]) -> Plucker {
+        Plucker([
+            p[0] * q[1] - q[0] * p[1],
+            p[0] * q[2] - q[0] * p[2],
+            p[0] - q[0],
+            p[1] * q[2] - q[1] * p[2],
+            p[2] - q[2],
+            q[1] - p[1],
+        ])
+    }
+
+    /// The permuted inner product `self ⊙ other` (paper, equation 2).
+    pub fn side(&self, other: &Plucker) -> f64 {
+        side(&self.0, &other.0)
+    }
+
+    /// `self ⊙ self`: zero exactly for real lines.
+    pub fn quadric(&self) -> f64 {
+        2.0 * (self.0[0] * self.0[4] + self.0[1] * self.0[5] + self.0[2] * self.0[3])
+    }
+
+    /// Direction `q − p` of the line (for a point built by [`Plucker::from_points`]).
+    pub fn direction(&self) -> [f64; 3] {
+        [-self.0[2], self.0[5], -self.0[4]]
+    }
+
+    /// Moment `p × q` of the line.
+    pub fn moment(&self) -> [f64; 3] {
+        [self.0[3], -self.0[1], self.0[0]]
+    }
+
+    /// The hyperplane coefficients `a` with `x · a = x ⊙ self` for every `x`.
+    pub fn hyperplane(&self) -> [f64; 6] {
+        permute(&self.0)
+    }
+
+    /// Reconstructs the 3D line of a point on (or near) the quadric: the point of
+    /// the line closest to the origin and its direction. `None` when the
+    /// direction vanishes (a line at infinity).
+    pub fn to_line(&self) -> Option<([f64; 3], [f64; 3])> {
+        let d = self.direction();
+        let m = self.moment();
+        let dd = dot3(&d, &d);
+        if !(dd > 0.0) || !dd.is_finite() {
+            return None;
+        }
+        // m = p × d for any point p of the line; d × m / |d|² is the foot of the
+        // perpendicular from the origin.
+        let c = cross3(&d, &m);
+        Some(([c[0] / dd, c[1] / dd, c[2] / dd], d))
+    }
+
+    /// Where the line crosses the plane `n · x = n · o`; `None` when parallel.
+    pub fn cross_plane(&self, o: [f64; 3], n: [f64; 3]) -> Option<[f64; 3]> {
+        let (p, d) = self.to_line()?;
+        let nd = dot3(&n, &d);
+        if nd == 0.0 || !nd.is_finite() {
+            return None;
+        }
+        let s = (dot3(&n, &o) - dot3(&n, &p)) / nd;
+        Some([p[0] + s * d[0], p[1] + s * d[1], p[2] + s * d[2]])
+    }
+
+    /// Scales to unit Euclidean norm (the same oriented projective point).
+    pub fn normalized(&self) -> Plucker {
+        let n = self.0.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if n > 0.0 {
+            Plucker(self.0.map(|v| v / n))
+        } else {
+            *self
+        }
+    }
+}
+
+/// `a ⊙ b` on raw six-tuples.
+pub fn side(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a[0] * b[4] + a[1] * b[5] + a[2] * b[3] + a[4] * b[0] + a[5] * b[1] + a[3] * b[2]
+}
+
+/// The permutation `J` with `x ⊙ y = x · J y`.
+pub fn permute(p: &[f64; 6]) -> [f64; 6] {
+    [p[4], p[5], p[3], p[2], p[0], p[1]]
+}
+
+/// Index `j` such that the permutation `J` maps coordinate `i` to `PERM[i]`:
+/// `(J y)[i] = y[PERM[i]]`.
+pub const PERM: [usize; 6] = [4, 5, 3, 2, 0, 1];
+
+pub(crate) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+pub(crate) fn cross3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// What [`lines_through_four`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FourLines {
+    /// No real transversal.
+    None,
+    /// One (tangent) or two transversals, each as Plücker coordinates.
+    Lines(Vec<Plucker>),
+    /// The four lines have infinitely many transversals (they are linearly
+    /// dependent in Plücker space, or the quadric vanishes on their common
+    /// transversal pencil). The vectors span the null space of the constraints.
+    Family(Vec<Plucker>),
+}
+
+/// The real lines meeting four given lines, in `f64` (a construction; the
+/// brute-force reference uses it). Each transversal is returned in one
+/// orientation; its negation is the same undirected line.
+pub fn lines_through_four(lines: [&Plucker; 4]) -> FourLines {
+    // Rows a_k = J Π_k; the transversals x satisfy a_k · x = 0 and x ⊙ x = 0.
+    let mut m = [[0.0f64; 6]; 4];
+    for (k, l) in lines.iter().enumerate() {
+        m[k] = l.hyperplane();
+    }
+    let null = null_space(&m);
+    match null.len() {
+        0 | 1 => {
+            // rank > 4 is impossible for 4 rows; an empty null space cannot occur.
+            if let Some(x) = null.first() {
+                let p = Plucker(*x);
+                if p.quadric().abs() <= 1e-12 * norm2(x) {
+                    return FourLines::Lines(vec![p.normalized()]);
+                }
+            }
+            FourLines::None
+        }
+        2 => {
+            let (u, v) = (Plucker(null[0]), Plucker(null[1]));
+            // (s u + t v) ⊙ (s u + t v) = s² A + 2 s t B + t² C
+            let a = u.quadric() / 2.0;
+            let b = u.side(&v) / 2.0;
+            let c = v.quadric() / 2.0;
+            let scale = (a.abs() + b.abs() + c.abs()).max(f64::MIN_POSITIVE);
+            if a.abs() <= 1e-14 * scale && b.abs() <= 1e-14 * scale && c.abs() <= 1e-14 * scale
+            {
+                return FourLines::Family(vec![u, v]);
+            }
+            let disc = b * b - a * c;
+            if disc < -1e-14 * scale * scale {
+                return FourLines::None;
+            }
+            let disc = disc.max(0.0).sqrt();
+            let mut out = Vec::new();
+            // roots of A s² + 2 B s t + C t² = 0, numerically stable
+            let roots: Vec<(f64, f64)> = if a.abs() >= c.abs() {
+                // s/t = (−B ± √disc)/A
+                let q = -b - b.signum() * disc;
+                if q != 0.0 {
+                    vec![(q, a), (c, q)]
+                } else {
+                    vec![(0.0, 1.0), (1.0, 0.0)]
+                }
+            } else {
+                let q = -b - b.signum() * disc;
+                if q != 0.0 {
+                    vec![(c, q), (q, a)]
+                } else {
+                    vec![(1.0, 0.0), (0.0, 1.0)]
+                }
+            };
+            for (s, t) in roots {
+                let x = Plucker(std::array::from_fn(|i| s * u.0[i] + t * v.0[i])).normalized();
+                if !out.iter().any(|y: &Plucker| same_point(y, &x)) {
+                    out.push(x);
+                }
+            }
+            if disc == 0.0 {
+                out.truncate(1);
+            }
+            FourLines::Lines(out)
+        }
+        _ => FourLines::Family(null.into_iter().map(Plucker).collect()),
+    }
+}
+
+fn norm2(x: &[f64; 6]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>()
+}
+
+fn same_point(a: &Plucker, b: &Plucker) -> bool {
+    let d1: f64 = (0..6).map(|i| (a.0[i] - b.0[i]).abs()).sum();
+    let d2: f64 = (0..6).map(|i| (a.0[i] + b.0[i]).abs()).sum();
+    d1.min(d2) < 1e-9
+}
+
+/// Orthonormal basis of the null space of a 4×6 matrix (SVD-free: Gram–Schmidt
+/// on the complement of the row space, with a relative rank threshold).
+fn null_space(m: &[[f64; 6]; 4]) -> Vec<[f64; 6]> {
+    // Orthonormalise the rows.
+    let mut basis: Vec<[f64; 6]> = Vec::new();
+    let scale = m.iter().map(|r| norm2(r).sqrt()).fold(0.0, f64::max);
+    for r in m {
+        let mut v = *r;
+        for _ in 0..2 {
+            for b in &basis {
+                let d: f64 = (0..6).map(|i| v[i] * b[i]).sum();
+                for i in 0..6 {
+                    v[i] -= d * b[i];
+                }
+            }
+        }
+        let n = norm2(&v).sqrt();
+        if n > 1e-10 * scale {
+            basis.push(v.map(|x| x / n));
+        }
+    }
+    let row_rank = basis.len();
+    let mut null = Vec::new();
+    for j in 0..6 {
+        let mut v = [0.0; 6];
+        v[j] = 1.0;
+        for _ in 0..2 {
+            for b in basis.iter().chain(null.iter()) {
+                let d: f64 = (0..6).map(|i| v[i] * b[i]).sum();
+                for i in 0..6 {
+                    v[i] -= d * b[i];
+                }
+            }
+        }
+        let n = norm2(&v).sqrt();
+        if n > 1e-6 {
+            null.push(v.map(|x| x / n));
+        }
+        if null.len() + row_rank == 6 {
+            break;
+        }
+    }
+    null
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn real_lines_lie_on_the_quadric() {
+        let l = Plucker::from_points([1.0, 2.0, 3.0], [-4.0, 0.5, 7.0]);
+        assert_eq!(l.quadric(), 0.0);
+    }
+
+    #[test]
+    fn side_is_zero_for_meeting_lines_and_antisymmetric_in_direction() {
+        let a = Plucker::from_points([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+        let b = Plucker::from_points([0.0, 0.0, 0.0], [0.0, 1.0, 3.0]);
+        assert_eq!(a.side(&b), 0.0);
+        let c = Plucker::from_points([0.0, 1.0, 1.0], [0.0, 2.0, 1.0]);
+        let c_rev = Plucker::from_points([0.0, 2.0, 1.0], [0.0, 1.0, 1.0]);
+        assert!(a.side(&c) != 0.0);
+        assert_eq!(a.side(&c), -a.side(&c_rev));
+        assert_eq!(a.side(&c), c.side(&a));
+    }
+
+    #[test]
+    fn reconstruction_returns_the_line() {
+        let p = [1.0, 2.0, 3.0];
+        let q = [-4.0, 0.5, 7.0];
+        let l = Plucker::from_points(p, q);
+        let (o, d) = l.to_line().unwrap();
+        // o is on the line: (o − p) × d = 0
+        let op = [o[0] - p[0], o[1] - p[1], o[2] - p[2]];
+        let c = cross3(&op, &d);
+        assert!(c.iter().all(|v| v.abs() < 1e-9));
+        let dir = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+        assert!(dot3(&d, &dir) > 0.0);
+        let x = l.cross_plane([0.0, 0.0, 7.0], [0.0, 0.0, 1.0]).unwrap();
+        assert!((x[0] + 4.0).abs() < 1e-12 && (x[1] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn four_skew_lines_have_up_to_two_transversals() {
+        // Four lines of one ruling of the hyperboloid x² + y² − z² = 1 have the
+        // whole other ruling as transversals; perturb the fourth to get two.
+        let gen = |t: f64, z0: f64| {
+            let p = [t.cos(), t.sin(), 0.0];
+            let d = [-t.sin(), t.cos(), 1.0];
+            let _ = z0;
+            Plucker::from_points(p, [p[0] + d[0], p[1] + d[1], p[2] + d[2]])
+        };
+        let l: Vec<Plucker> = [0.0, 1.0, 2.0, 3.5].iter().map(|&t| gen(t, 0.0)).collect();
+        match lines_through_four([&l[0], &l[1], &l[2], &l[3]]) {
+            FourLines::Family(_) => {}
+            other => panic!("expected a family, got {other:?}"),
+        }
+        let l4 = Plucker::from_points([0.0, 0.0, -5.0], [1.0, 0.3, 5.0]);
+        match lines_through_four([&l[0], &l[1], &l[2], &l4]) {
+            FourLines::Lines(v) => {
+                assert!(!v.is_empty());
+                for x in &v {
+                    assert!(x.quadric().abs() < 1e-9);
+                    for y in [&l[0], &l[1], &l[2], &l4] {
+                        assert!(x.side(&y.normalized()).abs() < 1e-9);
+                    }
+                }
+            }
+            other => panic!("expected lines, got {other:?}"),
+        }
+    }
+}
