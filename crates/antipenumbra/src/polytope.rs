@@ -1,7 +1,46 @@
 //! The polytope `∩ h_k⁺` of stabbing lines in oriented projective 5-space.
 //!
-//! (Skeleton: implemented by the core work package.)
+//! Each directed edge `e_k` gives the halfspace `{x : x ⊙ Π(e_k) ≥ 0}` of R⁶; their
+//! intersection is a polyhedral cone `C` whose rays are the oriented projective
+//! points of the paper's polytope. We build `C` exactly with the double
+//! description method:
+//!
+//! 1. **Lineality.** The constraint rows have rank 6, or rank 5 exactly when all
+//!    polygon planes contain one common line `L` (doorways in parallel walls: the
+//!    line at infinity of the walls; two polygons: the line where their planes
+//!    meet). Then `±Π(L)` satisfy every constraint with equality, `C = C' ⊕ ℝ·Π(L)`
+//!    and we work with the pointed cone `C'` in the coordinate hyperplane that
+//!    drops one coordinate where `Π(L)` is non-zero. `±Π(L)` lie on the quadric
+//!    but do not stab the polygons (the separation assumption keeps the polygons
+//!    off each other's planes), so they are never reported.
+//! 2. **Double description.** Start from the simplicial cone of `d` independent
+//!    constraints and insert the others one at a time, keeping the extreme rays
+//!    with their exact tight sets and the edge graph. A ray is stored by a basis of
+//!    `d − 1` tight constraints; its coordinates are the generalised cross product
+//!    of their rows, approximated in `f64` with a derived error bound and computed
+//!    with big integers only when a filter declines
+//!    ([`crate::kernel::filter`], [`crate::kernel::exact`]). New edges on the
+//!    inserted hyperplane are found with the combinatorial adjacency test (two rays
+//!    are adjacent iff no third ray is tight on everything both are tight on), so
+//!    degenerate vertices (tight on more than five constraints) are handled
+//!    exactly.
+//! 3. **Face lattice** ([`Polytope::face_lattice`]), from the vertex–constraint
+//!    incidences, top down: the facets of a face `H` are the maximal sets
+//!    `H ∩ V(c)`; a candidate `G` is maximal exactly when every constraint tight
+//!    on `G` but not on `H` produces `G` itself.
+//!
+//! Dimensions are projective: vertices are 0-faces, the edges meeting the
+//! quadric give the extremal stabbing lines, 2-faces give the swaths.
 
+use std::collections::{HashMap, HashSet};
+use std::sync::{Arc, OnceLock};
+
+use num_bigint::BigInt;
+use num_traits::Zero;
+
+use crate::kernel::exact;
+use crate::kernel::filter::{self, Ball};
+use crate::kernel::Sign;
 use crate::scene::Scene;
 
 /// One vertex (extreme ray) of the polytope.
@@ -9,7 +48,8 @@ use crate::scene::Scene;
 pub struct Vertex {
     /// Global ids of the constraints (edges) tight at this vertex, ascending.
     pub tight: Vec<usize>,
-    /// Approximate coordinates in R⁶ (unit norm).
+    /// Approximate Plücker coordinates in scene units (unit norm). With a
+    /// lineality line, the representative with one coordinate fixed at 0.
     pub approx: [f64; 6],
 }
 
@@ -27,45 +67,925 @@ pub struct Face {
 /// The face lattice: `faces[j]` are the faces of projective dimension `j`.
 #[derive(Debug, Clone, Default)]
 pub struct FaceLattice {
-    /// Faces by dimension, from vertices (`faces[0]`) to the polytope itself.
+    /// Faces by dimension, from vertices (`faces[0]`, in the order of
+    /// [`Polytope::vertices`]) to the polytope itself (the last level).
     pub faces: Vec<Vec<Face>>,
 }
 
 impl FaceLattice {
     /// Number of faces of each dimension, from vertices up to facets (the
-    /// polytope itself is not counted).
+    /// polytope itself is not counted; empty for an empty or 0-dimensional
+    /// polytope).
     pub fn f_vector(&self) -> Vec<usize> {
         let n = self.faces.len();
-        self.faces[..n.saturating_sub(1)].iter().map(|l| l.len()).collect()
+        self.faces[..n.saturating_sub(1)]
+            .iter()
+            .map(|l| l.len())
+            .collect()
     }
+
+    /// Projective dimension of the polytope (−1 when empty).
+    pub fn dimension(&self) -> isize {
+        self.faces.len() as isize - 1
+    }
+
+    /// `Σ (−1)^j f_j`, which Euler's relation says is `1 − (−1)^D` for a
+    /// polytope of dimension `D`.
+    pub fn euler_characteristic(&self) -> i64 {
+        self.f_vector()
+            .iter()
+            .enumerate()
+            .map(|(j, &f)| if j % 2 == 0 { f as i64 } else { -(f as i64) })
+            .sum()
+    }
+}
+
+/// The constraint hyperplanes of a scene in the working coordinates.
+#[derive(Debug)]
+pub(crate) struct Space {
+    /// Working dimension: 6, or 5 with a lineality line.
+    pub d: usize,
+    /// The coordinate dropped when `d = 5`.
+    pub drop: Option<usize>,
+    rows: Vec<[f64; 6]>,
+    mags: Vec<[f64; 6]>,
+    filter_ok: bool,
+    /// The power of two the scene was scaled by for the filters.
+    scale: f64,
+    ends: Vec<([f64; 3], [f64; 3])>,
+    exact_rows: OnceLock<Vec<[BigInt; 6]>>,
+}
+
+impl Space {
+    fn new(scene: &Scene) -> Space {
+        let edges = scene.edges();
+        let mut max = 0.0f64;
+        for e in edges {
+            for v in e.from.iter().chain(e.to.iter()) {
+                max = max.max(v.abs());
+            }
+        }
+        // Scale by a power of two so the largest coordinate is in [1, 2); exact
+        // because validated coordinates lie in [2^-400, 2^400].
+        let scale = if max > 0.0 {
+            2f64.powi(-(max.log2().floor() as i32))
+        } else {
+            1.0
+        };
+        let mut filter_ok = true;
+        let mut rows = Vec::with_capacity(edges.len());
+        let mut mags = Vec::with_capacity(edges.len());
+        let mut ends = Vec::with_capacity(edges.len());
+        for e in edges {
+            let a = e.from.map(|v| v * scale);
+            let b = e.to.map(|v| v * scale);
+            for v in a.iter().chain(b.iter()) {
+                if *v != 0.0 && v.abs() < 1e-60 {
+                    filter_ok = false;
+                }
+            }
+            let (r, m) = filter::row(a, b);
+            rows.push(r);
+            mags.push(m);
+            ends.push((e.from, e.to));
+        }
+        Space {
+            d: 6,
+            drop: None,
+            rows,
+            mags,
+            filter_ok,
+            scale,
+            ends,
+            exact_rows: OnceLock::new(),
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn exact_rows(&self) -> &[[BigInt; 6]] {
+        self.exact_rows.get_or_init(|| {
+            self.ends
+                .iter()
+                .map(|(a, b)| {
+                    let r = exact::plucker_row(*a, *b);
+                    self.reduce_exact(r)
+                })
+                .collect()
+        })
+    }
+
+    fn reduce_exact(&self, r: [BigInt; 6]) -> [BigInt; 6] {
+        match self.drop {
+            None => r,
+            Some(j) => {
+                let mut out: [BigInt; 6] = Default::default();
+                let mut t = 0;
+                for (i, v) in r.into_iter().enumerate() {
+                    if i != j {
+                        out[t] = v;
+                        t += 1;
+                    }
+                }
+                out
+            }
+        }
+    }
+
+    fn reduce(&mut self, j: usize) {
+        self.drop = Some(j);
+        self.d = 5;
+        for r in self.rows.iter_mut().chain(self.mags.iter_mut()) {
+            let mut out = [0.0; 6];
+            let mut t = 0;
+            for (i, v) in r.iter().enumerate() {
+                if i != j {
+                    out[t] = *v;
+                    t += 1;
+                }
+            }
+            *r = out;
+        }
+    }
+
+    /// Plücker coordinates in scene units of a full-space vector computed from
+    /// the scaled rows (moments are divided by the scale).
+    pub fn to_scene(&self, x: [f64; 6]) -> [f64; 6] {
+        let s = self.scale;
+        [x[0] / s, x[1] / s, x[2], x[3] / s, x[4], x[5]]
+    }
+
+    /// Coordinates in R⁶ of a working-space vector.
+    pub fn full<T: Clone + Default>(&self, x: &[T; 6]) -> [T; 6] {
+        match self.drop {
+            None => x.clone(),
+            Some(j) => {
+                let mut out: [T; 6] = Default::default();
+                let mut t = 0;
+                for (i, o) in out.iter_mut().enumerate() {
+                    if i != j {
+                        *o = x[t].clone();
+                        t += 1;
+                    }
+                }
+                out
+            }
+        }
+    }
+
+    /// A ray from `d − 1` basis constraints, oriented so that constraint `kref`
+    /// is positive on it.
+    fn make_ray(&self, basis: &[u32], kref: u32, tight: Vec<u32>) -> Ray {
+        let d = self.d;
+        let rows: Vec<&[f64; 6]> = basis.iter().map(|&b| &self.rows[b as usize]).collect();
+        let mags: Vec<&[f64; 6]> = basis.iter().map(|&b| &self.mags[b as usize]).collect();
+        let (c, p) = filter::cross(&rows, &mags, d);
+        let mut b = [u32::MAX; 5];
+        b[..basis.len()].copy_from_slice(basis);
+        let k = kref as usize;
+        let mut raw_exact = None;
+        let s = if self.filter_ok {
+            filter::sign_dot(&self.rows[k], &self.mags[k], &c, &p, d)
+        } else {
+            None
+        };
+        let s = s.unwrap_or_else(|| {
+            let e = self.raw_exact(basis);
+            let s = exact::sign(&exact::dot(&self.exact_rows()[k], &e, d));
+            raw_exact = Some(e);
+            s
+        });
+        debug_assert!(s != Sign::Zero, "reference constraint vanishes on a new ray");
+        let negative = s == Sign::Negative;
+        let ray = Ray {
+            basis: b,
+            negative,
+            approx: if negative { c.map(|v| -v) } else { c },
+            perm: p,
+            tight,
+            exact: OnceLock::new(),
+        };
+        if let Some(mut e) = raw_exact {
+            if negative {
+                e = e.map(|v| -v);
+            }
+            let _ = ray.exact.set(e);
+        }
+        ray
+    }
+
+    /// The exact cross product of a basis (unoriented).
+    fn raw_exact(&self, basis: &[u32]) -> [BigInt; 6] {
+        let rows = self.exact_rows();
+        let b: Vec<&[BigInt; 6]> = basis.iter().map(|&i| &rows[i as usize]).collect();
+        exact::cross(&b, self.d)
+    }
+
+    /// The exact coordinates of a ray (a positive multiple of the true ones).
+    fn exact_cross<'a>(&self, ray: &'a Ray) -> &'a [BigInt; 6] {
+        ray.exact.get_or_init(|| {
+            let c = self.raw_exact(&ray.basis[..self.d - 1]);
+            if ray.negative {
+                c.map(|v| -v)
+            } else {
+                c
+            }
+        })
+    }
+
+    fn filter_sign(&self, k: usize, ray: &Ray) -> Option<Sign> {
+        if !self.filter_ok {
+            return None;
+        }
+        filter::sign_dot(&self.rows[k], &self.mags[k], &ray.approx, &ray.perm, self.d)
+    }
+
+    /// Exact sign of constraint `k` at `ray`.
+    fn sign(&self, k: usize, ray: &Ray) -> Sign {
+        if let Some(s) = self.filter_sign(k, ray) {
+            return s;
+        }
+        let e = self.exact_cross(ray);
+        exact::sign(&exact::dot(&self.exact_rows()[k], e, self.d))
+    }
+
+    /// Whether `rows` (fewer than `d`) are linearly independent, exactly.
+    fn independent(&self, rows: &[u32]) -> bool {
+        let ex = self.exact_rows();
+        let r: Vec<&[BigInt; 6]> = rows.iter().map(|&i| &ex[i as usize]).collect();
+        exact::rank(&r, self.d) == rows.len()
+    }
+}
+
+/// A ray of the working cone.
+#[derive(Debug, Clone)]
+pub(crate) struct Ray {
+    basis: [u32; 5],
+    /// Whether the ray is the negated cross product of its basis.
+    negative: bool,
+    /// Approximate coordinates (working space), correctly oriented.
+    pub approx: [f64; 6],
+    /// Permanents of magnitudes: `|approx − exact| ≤ K · perm` coordinatewise.
+    pub perm: [f64; 6],
+    /// Tight constraints, ascending.
+    pub tight: Vec<u32>,
+    exact: OnceLock<[BigInt; 6]>,
 }
 
 /// The polyhedral cone of Plücker points on or above every edge hyperplane.
 #[derive(Debug, Clone)]
 pub struct Polytope {
+    space: Arc<Space>,
+    rays: Vec<Ray>,
     vertices: Vec<Vertex>,
     edges: Vec<(usize, usize)>,
+    lineality: Option<Ray>,
+    emptied_by: Option<Vec<usize>>,
+}
+
+fn intersect(a: &[u32], b: &[u32]) -> Vec<u32> {
+    let mut out = Vec::with_capacity(a.len().min(b.len()));
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                out.push(a[i]);
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out
+}
+
+fn is_subset(small: &[u32], big: &[u32]) -> bool {
+    let mut j = 0;
+    for &x in small {
+        while j < big.len() && big[j] < x {
+            j += 1;
+        }
+        if j == big.len() || big[j] != x {
+            return false;
+        }
+        j += 1;
+    }
+    true
+}
+
+fn insert_sorted(v: &mut Vec<u32>, x: u32) {
+    if let Err(p) = v.binary_search(&x) {
+        v.insert(p, x);
+    }
+}
+
+/// Calls `f` on every `t`-subset of `items` (ascending).
+fn for_subsets(items: &[u32], t: usize, f: &mut impl FnMut(&[u32])) {
+    let mut idx: Vec<usize> = (0..t).collect();
+    let n = items.len();
+    if t > n {
+        return;
+    }
+    let mut buf = vec![0u32; t];
+    loop {
+        for (b, &i) in buf.iter_mut().zip(&idx) {
+            *b = items[i];
+        }
+        f(&buf);
+        // next combination
+        let mut i = t;
+        loop {
+            if i == 0 {
+                return;
+            }
+            i -= 1;
+            if idx[i] != i + n - t {
+                break;
+            }
+            if i == 0 {
+                return;
+            }
+        }
+        if idx[i] == i + n - t {
+            return;
+        }
+        idx[i] += 1;
+        for j in i + 1..t {
+            idx[j] = idx[j - 1] + 1;
+        }
+    }
 }
 
 impl Polytope {
     /// Builds the polytope of a scene.
     pub fn new(scene: &Scene) -> Polytope {
-        let _ = scene;
-        todo!()
+        let mut space = Space::new(scene);
+        let n = space.n();
+        // --- choose an initial basis and detect lineality -----------------
+        let order = greedy_order(&space.rows);
+        let first5: Vec<u32> = order[..5.min(order.len())].iter().map(|&i| i as u32).collect();
+        let first5 = if first5.len() == 5 && cross_nonzero(&space, &first5) {
+            first5
+        } else {
+            exact_greedy(&space, 5)
+        };
+        assert!(
+            first5.len() == 5,
+            "constraint rank below 5: impossible for a validated scene"
+        );
+        // L = cross(first5) as a "ray" in R⁶; any constraint non-zero on it
+        // completes a basis.
+        let l_ray = {
+            let rows: Vec<&[f64; 6]> = first5.iter().map(|&b| &space.rows[b as usize]).collect();
+            let mags: Vec<&[f64; 6]> = first5.iter().map(|&b| &space.mags[b as usize]).collect();
+            let (c, p) = filter::cross(&rows, &mags, 6);
+            let mut b = [u32::MAX; 5];
+            b.copy_from_slice(&first5);
+            Ray {
+                basis: b,
+                negative: false,
+                approx: c,
+                perm: p,
+                tight: Vec::new(),
+                exact: OnceLock::new(),
+            }
+        };
+        let sixth = order[5..]
+            .iter()
+            .copied()
+            .chain(0..n)
+            .find(|&k| !first5.contains(&(k as u32)) && space.sign(k, &l_ray) != Sign::Zero);
+        let mut lineality = None;
+        let basis: Vec<u32> = match sixth {
+            Some(k) => {
+                let mut b = first5.clone();
+                b.push(k as u32);
+                b
+            }
+            None => {
+                // Rank 5: every constraint vanishes on L.
+                let ex = space.exact_cross(&l_ray).clone();
+                let j = (0..6)
+                    .filter(|&j| !ex[j].is_zero())
+                    .max_by(|&a, &b| l_ray.approx[a].abs().total_cmp(&l_ray.approx[b].abs()))
+                    .expect("lineality vector is non-zero");
+                let mut lr = l_ray.clone();
+                let norm = lr.approx.iter().map(|v| v * v).sum::<f64>().sqrt();
+                lr.approx = lr.approx.map(|v| v / norm);
+                lr.perm = lr.perm.map(|v| v / norm);
+                lineality = Some(lr);
+                // The exact rows must be reduced too: reset the cache.
+                space.reduce(j);
+                space.exact_rows = OnceLock::new();
+                first5.clone()
+            }
+        };
+        let d = space.d;
+        let space = Arc::new(space);
+        let mut inserted = vec![false; n];
+        for &b in &basis {
+            inserted[b as usize] = true;
+        }
+        // Initial simplicial cone: ray i tight on basis \ {i}, positive on i.
+        let mut rays: Vec<Ray> = (0..d)
+            .map(|i| {
+                let others: Vec<u32> = basis
+                    .iter()
+                    .enumerate()
+                    .filter(|&(t, _)| t != i)
+                    .map(|(_, &b)| b)
+                    .collect();
+                let mut tight = others.clone();
+                tight.sort_unstable();
+                space.make_ray(&others, basis[i], tight)
+            })
+            .collect();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        for i in 0..d as u32 {
+            for j in i + 1..d as u32 {
+                edges.push((i, j));
+            }
+        }
+        if d == 1 {
+            edges.clear();
+        }
+        let mut emptied_by = None;
+        let mut done: Vec<usize> = basis.iter().map(|&b| b as usize).collect();
+        for h in 0..n {
+            if inserted[h] {
+                continue;
+            }
+            inserted[h] = true;
+            done.push(h);
+            let signs: Vec<Sign> = rays.iter().map(|r| space.sign(h, r)).collect();
+            let any_neg = signs.contains(&Sign::Negative);
+            if !any_neg {
+                for (r, s) in rays.iter_mut().zip(&signs) {
+                    if *s == Sign::Zero {
+                        insert_sorted(&mut r.tight, h as u32);
+                    }
+                }
+                continue;
+            }
+            if !signs.iter().any(|&s| s != Sign::Negative) {
+                rays.clear();
+                edges.clear();
+                let mut e = done.clone();
+                e.sort_unstable();
+                emptied_by = Some(e);
+                break;
+            }
+            let (r2, e2) = insert(&space, h as u32, rays, &edges, &signs);
+            rays = r2;
+            edges = e2;
+        }
+        let vertices = rays
+            .iter()
+            .map(|r| {
+                let full = space.to_scene(space.full(&r.approx));
+                let norm = full.iter().map(|v| v * v).sum::<f64>().sqrt();
+                Vertex {
+                    tight: r.tight.iter().map(|&t| t as usize).collect(),
+                    approx: full.map(|v| v / norm),
+                }
+            })
+            .collect();
+        let mut edges: Vec<(usize, usize)> = edges
+            .into_iter()
+            .map(|(a, b)| (a.min(b) as usize, a.max(b) as usize))
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        Polytope {
+            space,
+            rays,
+            vertices,
+            edges,
+            lineality,
+            emptied_by,
+        }
     }
 
-    /// Its vertices.
+    /// Its vertices (extreme rays).
     pub fn vertices(&self) -> &[Vertex] {
         &self.vertices
     }
 
-    /// Its edges (1-faces) as pairs of vertex indices.
+    /// Its edges (1-faces) as pairs of vertex indices, ascending.
     pub fn edges(&self) -> &[(usize, usize)] {
         &self.edges
     }
 
-    /// Its face lattice.
+    /// Whether the cone has no point besides its lineality: no line satisfies
+    /// every constraint.
+    pub fn is_empty(&self) -> bool {
+        self.rays.is_empty()
+    }
+
+    /// When empty: the constraints (global edge ids) whose halfspaces already
+    /// had no common point when the cone became empty.
+    pub fn emptied_by(&self) -> Option<&[usize]> {
+        self.emptied_by.as_deref()
+    }
+
+    /// The common line of all polygon planes, when there is one, as approximate
+    /// unit Plücker coordinates. Then the cone is `C' ⊕ ℝ·Π(L)` and the vertices,
+    /// edges and face lattice are those of the pointed part `C'`.
+    pub fn lineality(&self) -> Option<[f64; 6]> {
+        self.lineality.as_ref().map(|l| {
+            let x = self.space.to_scene(l.approx);
+            let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            x.map(|v| v / n)
+        })
+    }
+
+    /// Number of constraints (edges of the scene).
+    pub fn constraint_count(&self) -> usize {
+        self.space.n()
+    }
+
+    /// Converts working-scale full coordinates to scene Plücker coordinates.
+    pub(crate) fn to_scene(&self, x: [f64; 6]) -> [f64; 6] {
+        self.space.to_scene(x)
+    }
+
+    /// Ball enclosures of the full R⁶ coordinates of vertex `v`.
+    pub(crate) fn balls(&self, v: usize) -> [Ball; 6] {
+        ray_balls(&self.space, &self.rays[v])
+    }
+
+    /// Exact full R⁶ coordinates of vertex `v` (a positive multiple).
+    pub(crate) fn exact_full(&self, v: usize) -> [BigInt; 6] {
+        self.space.full(self.space.exact_cross(&self.rays[v]))
+    }
+
+    pub(crate) fn lineality_balls(&self) -> Option<[Ball; 6]> {
+        self.lineality.as_ref().map(|l| {
+            let a = l.approx;
+            let p = l.perm;
+            // (computed in R⁶ before the reduction)
+            std::array::from_fn(|j| Ball {
+                m: a[j],
+                r: filter::K * p[j] + filter::TINY,
+            })
+        })
+    }
+
+    pub(crate) fn lineality_exact(&self) -> Option<[BigInt; 6]> {
+        self.lineality.as_ref().map(|l| {
+            // The lineality vector was computed before the reduction, in R⁶.
+            l.exact
+                .get()
+                .cloned()
+                .expect("lineality computed exactly during construction")
+        })
+    }
+
+    /// Its face lattice, from the vertex–constraint incidences.
     pub fn face_lattice(&self) -> FaceLattice {
-        todo!()
+        face_lattice(&self.vertices)
+    }
+}
+
+fn ray_balls(space: &Space, r: &Ray) -> [Ball; 6] {
+    let a = space.full(&r.approx);
+    let p = space.full(&r.perm);
+    std::array::from_fn(|j| Ball {
+        m: a[j],
+        r: filter::K * p[j] + filter::TINY,
+    })
+}
+
+/// Order the rows by a Gram–Schmidt pass that picks the largest residual first
+/// (a numerical guess of an independent set; verified exactly afterwards).
+fn greedy_order(rows: &[[f64; 6]]) -> Vec<usize> {
+    let n = rows.len();
+    let mut res: Vec<[f64; 6]> = rows
+        .iter()
+        .map(|r| {
+            let nr = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if nr > 0.0 {
+                r.map(|v| v / nr)
+            } else {
+                *r
+            }
+        })
+        .collect();
+    let mut used = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    for _ in 0..6.min(n) {
+        let best = (0..n)
+            .filter(|&i| !used[i])
+            .max_by(|&a, &b| {
+                let na: f64 = res[a].iter().map(|v| v * v).sum();
+                let nb: f64 = res[b].iter().map(|v| v * v).sum();
+                na.total_cmp(&nb)
+            })
+            .unwrap();
+        used[best] = true;
+        order.push(best);
+        let q = res[best];
+        let nq = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if nq == 0.0 {
+            continue;
+        }
+        let q = q.map(|v| v / nq);
+        for (i, r) in res.iter_mut().enumerate() {
+            if used[i] {
+                continue;
+            }
+            let dq: f64 = r.iter().zip(&q).map(|(a, b)| a * b).sum();
+            for j in 0..6 {
+                r[j] -= dq * q[j];
+            }
+        }
+    }
+    for (i, u) in used.iter().enumerate() {
+        if !u {
+            order.push(i);
+        }
+    }
+    order
+}
+
+/// Whether `d − 1` rows are independent (their cross product is non-zero),
+/// exactly.
+fn cross_nonzero(space: &Space, rows_: &[u32]) -> bool {
+    let d = rows_.len() + 1;
+    let rows: Vec<&[f64; 6]> = rows_.iter().map(|&b| &space.rows[b as usize]).collect();
+    let mags: Vec<&[f64; 6]> = rows_.iter().map(|&b| &space.mags[b as usize]).collect();
+    let (c, p) = filter::cross(&rows, &mags, d);
+    if space.filter_ok && (0..d).any(|j| c[j].abs() > filter::K * p[j] + filter::TINY) {
+        return true;
+    }
+    space.independent(rows_)
+}
+
+/// Exact greedy choice of up to `want` independent rows.
+fn exact_greedy(space: &Space, want: usize) -> Vec<u32> {
+    let mut chosen: Vec<u32> = Vec::new();
+    for k in 0..space.n() as u32 {
+        chosen.push(k);
+        if !space.independent(&chosen) {
+            chosen.pop();
+        }
+        if chosen.len() == want {
+            break;
+        }
+    }
+    chosen
+}
+
+/// One double-description step: insert constraint `h` given the signs of the
+/// current rays on it (some negative, some not).
+fn insert(
+    space: &Space,
+    h: u32,
+    rays: Vec<Ray>,
+    edges: &[(u32, u32)],
+    signs: &[Sign],
+) -> (Vec<Ray>, Vec<(u32, u32)>) {
+    let d = space.d;
+    let mut map = vec![u32::MAX; rays.len()];
+    let mut out: Vec<Ray> = Vec::with_capacity(rays.len() + 8);
+    let mut on_h: Vec<u32> = Vec::new();
+    for (i, r) in rays.iter().enumerate() {
+        if signs[i] != Sign::Negative {
+            map[i] = out.len() as u32;
+            let mut r = r.clone();
+            if signs[i] == Sign::Zero {
+                insert_sorted(&mut r.tight, h);
+                on_h.push(out.len() as u32);
+            }
+            out.push(r);
+        }
+    }
+    let mut new_edges: Vec<(u32, u32)> = Vec::with_capacity(edges.len());
+    for &(a, b) in edges {
+        let (sa, sb) = (signs[a as usize], signs[b as usize]);
+        if sa != Sign::Negative && sb != Sign::Negative {
+            new_edges.push((map[a as usize], map[b as usize]));
+        } else if sa == Sign::Positive && sb == Sign::Negative
+            || sa == Sign::Negative && sb == Sign::Positive
+        {
+            let (p, m) = if sa == Sign::Positive { (a, b) } else { (b, a) };
+            let (rp, rm) = (&rays[p as usize], &rays[m as usize]);
+            let common = intersect(&rp.tight, &rm.tight);
+            let basis = choose_basis(space, &common, h, d);
+            // A constraint tight at the positive end but not at the negative
+            // end is positive on the new ray.
+            let kref = *rp
+                .tight
+                .iter()
+                .find(|t| rm.tight.binary_search(t).is_err())
+                .expect("distinct extreme rays have incomparable tight sets");
+            let mut tight = common;
+            insert_sorted(&mut tight, h);
+            let ray = space.make_ray(&basis, kref, tight);
+            let idx = out.len() as u32;
+            out.push(ray);
+            on_h.push(idx);
+            new_edges.push((map[p as usize], idx));
+        }
+    }
+    // Edges of the new facet: rays on h sharing d − 3 further constraints are
+    // candidates; confirm with the combinatorial test.
+    let t = d - 3;
+    let mut buckets: HashMap<[u32; 3], Vec<u32>> = HashMap::new();
+    for &x in &on_h {
+        let rest: Vec<u32> = out[x as usize]
+            .tight
+            .iter()
+            .copied()
+            .filter(|&c| c != h)
+            .collect();
+        for_subsets(&rest, t, &mut |s| {
+            let mut key = [u32::MAX; 3];
+            key[..t].copy_from_slice(s);
+            buckets.entry(key).or_default().push(x);
+        });
+    }
+    let mut seen: HashSet<(u32, u32)> = HashSet::new();
+    for list in buckets.values() {
+        if list.len() < 2 {
+            continue;
+        }
+        for (i, &x) in list.iter().enumerate() {
+            for &y in &list[i + 1..] {
+                let key = (x.min(y), x.max(y));
+                if !seen.insert(key) {
+                    continue;
+                }
+                let common = intersect(&out[x as usize].tight, &out[y as usize].tight);
+                if common.len() < d - 2 {
+                    continue;
+                }
+                let blocked = list.iter().any(|&z| {
+                    z != x && z != y && is_subset(&common, &out[z as usize].tight)
+                });
+                if !blocked {
+                    new_edges.push(key);
+                }
+            }
+        }
+    }
+    new_edges.iter_mut().for_each(|e| *e = (e.0.min(e.1), e.0.max(e.1)));
+    new_edges.sort_unstable();
+    new_edges.dedup();
+    (out, new_edges)
+}
+
+/// A basis for a new ray on `h`: `d − 2` independent constraints of `common`
+/// (which has rank exactly `d − 2`) plus `h`.
+fn choose_basis(space: &Space, common: &[u32], h: u32, d: usize) -> Vec<u32> {
+    if common.len() == d - 2 {
+        let mut b = common.to_vec();
+        b.push(h);
+        return b;
+    }
+    // Degenerate: pick an independent subset, numerically guided, verified
+    // exactly.
+    let rows: Vec<[f64; 6]> = common.iter().map(|&c| space.rows[c as usize]).collect();
+    let order = greedy_order(&rows);
+    let mut b: Vec<u32> = Vec::with_capacity(d - 1);
+    for &i in order.iter().take(6) {
+        b.push(common[i]);
+        if b.len() == d - 2 {
+            break;
+        }
+    }
+    b.push(h);
+    if b.len() == d - 1 && cross_nonzero(space, &b) {
+        return b;
+    }
+    let mut chosen: Vec<u32> = vec![h];
+    for &c in common {
+        chosen.push(c);
+        if !space.independent(&chosen) {
+            chosen.pop();
+        }
+        if chosen.len() == d - 1 {
+            break;
+        }
+    }
+    assert_eq!(chosen.len(), d - 1, "edge tight set has too small a rank");
+    chosen.rotate_left(1);
+    chosen
+}
+
+/// The face lattice from vertex tight sets (see the module docs).
+fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
+    if vertices.is_empty() {
+        return FaceLattice::default();
+    }
+    let z: Vec<&[usize]> = vertices.iter().map(|v| v.tight.as_slice()).collect();
+    let closure = |vs: &[usize]| -> Vec<usize> {
+        let mut t = z[vs[0]].to_vec();
+        for &v in &vs[1..] {
+            let zv = z[v];
+            t.retain(|c| zv.binary_search(c).is_ok());
+        }
+        t
+    };
+    let all: Vec<usize> = (0..vertices.len()).collect();
+    let top = Face {
+        tight: closure(&all),
+        vertices: all,
+        subfaces: Vec::new(),
+    };
+    // levels from the top down
+    let mut levels: Vec<Vec<Face>> = vec![vec![top]];
+    loop {
+        let cur = levels.last_mut().unwrap();
+        if cur.iter().all(|f| f.vertices.len() <= 1) {
+            break;
+        }
+        let mut next: Vec<Face> = Vec::new();
+        let mut index: HashMap<Vec<usize>, usize> = HashMap::new();
+        for f in cur.iter_mut() {
+            let mut buckets: HashMap<usize, Vec<usize>> = HashMap::new();
+            for &v in &f.vertices {
+                for &c in z[v] {
+                    if f.tight.binary_search(&c).is_err() {
+                        buckets.entry(c).or_default().push(v);
+                    }
+                }
+            }
+            let mut counts: HashMap<Vec<usize>, usize> = HashMap::new();
+            for (_, vs) in buckets {
+                *counts.entry(vs).or_default() += 1;
+            }
+            let mut subs = Vec::new();
+            for (vs, count) in counts {
+                let t = closure(&vs);
+                if count != t.len() - f.tight.len() {
+                    continue;
+                }
+                let id = *index.entry(vs.clone()).or_insert_with(|| {
+                    next.push(Face {
+                        vertices: vs,
+                        tight: t,
+                        subfaces: Vec::new(),
+                    });
+                    next.len() - 1
+                });
+                subs.push(id);
+            }
+            subs.sort_unstable();
+            f.subfaces = subs;
+        }
+        levels.push(next);
+    }
+    // The bottom level holds single vertices in some order: renumber it to
+    // vertex order.
+    let bottom = levels.len() - 1;
+    let perm: Vec<usize> = levels[bottom].iter().map(|f| f.vertices[0]).collect();
+    if bottom > 0 {
+        for f in levels[bottom - 1].iter_mut() {
+            for s in f.subfaces.iter_mut() {
+                *s = perm[*s];
+            }
+            f.subfaces.sort_unstable();
+        }
+    }
+    let mut verts: Vec<Face> = (0..vertices.len())
+        .map(|v| Face {
+            vertices: vec![v],
+            tight: z[v].to_vec(),
+            subfaces: Vec::new(),
+        })
+        .collect();
+    levels.pop();
+    levels.reverse();
+    let mut faces = vec![std::mem::take(&mut verts)];
+    faces.extend(levels);
+    FaceLattice { faces }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn subsets_are_enumerated() {
+        let mut got = Vec::new();
+        for_subsets(&[1, 2, 3, 4], 2, &mut |s| got.push(s.to_vec()));
+        assert_eq!(got.len(), 6);
+        let mut got = Vec::new();
+        for_subsets(&[1, 2, 3], 3, &mut |s| got.push(s.to_vec()));
+        assert_eq!(got, vec![vec![1, 2, 3]]);
+        let mut got = Vec::new();
+        for_subsets(&[1, 2, 3], 0, &mut |s| got.push(s.to_vec()));
+        assert_eq!(got.len(), 1);
+    }
+
+    #[test]
+    fn set_helpers() {
+        assert_eq!(intersect(&[1, 3, 5, 7], &[3, 4, 5]), vec![3, 5]);
+        assert!(is_subset(&[3, 5], &[1, 3, 5]));
+        assert!(!is_subset(&[3, 6], &[1, 3, 5]));
     }
 }

@@ -2,6 +2,10 @@
 //!
 //! (Skeleton: implemented by the core work package.)
 
+use num_bigint::BigInt;
+
+use crate::kernel::filter::Ball;
+use crate::kernel::{exact, predicates, Sign};
 use crate::plucker::Plucker;
 use crate::polytope::{FaceLattice, Polytope};
 use crate::scene::Scene;
@@ -74,14 +78,302 @@ pub struct Computation {
 
 /// Builds the polytope, its face lattice and its extremal stabbing lines.
 pub fn compute(scene: &Scene) -> Computation {
-    let _ = scene;
-    todo!()
+    let polytope = Polytope::new(scene);
+    let lattice = polytope.face_lattice();
+    let extremal_lines = extremal_lines(scene, &polytope);
+    Computation {
+        polytope,
+        lattice,
+        extremal_lines,
+    }
+}
+
+/// Exact sign of `x ⊙ y` for two vertices.
+fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
+    let (a, b) = (p.balls(u), p.balls(w));
+    if let Some(s) = side_ball(&a, &b).sign() {
+        return s;
+    }
+    let (a, b) = (p.exact_full(u), p.exact_full(w));
+    exact::sign(&side_exact(&a, &b))
+}
+
+fn side_ball(a: &[Ball; 6], b: &[Ball; 6]) -> Ball {
+    a[0].mul(b[4])
+        .add(a[1].mul(b[5]))
+        .add(a[2].mul(b[3]))
+        .add(a[4].mul(b[0]))
+        .add(a[5].mul(b[1]))
+        .add(a[3].mul(b[2]))
+}
+
+fn side_exact(a: &[BigInt; 6], b: &[BigInt; 6]) -> BigInt {
+    &a[0] * &b[4] + &a[1] * &b[5] + &a[2] * &b[3] + &a[4] * &b[0] + &a[5] * &b[1] + &a[3] * &b[2]
+}
+
+/// Exact sign of `(u⊙w)² − (u⊙u)(w⊙w)`.
+fn disc_sign(p: &Polytope, u: usize, w: usize) -> Sign {
+    let (a, b) = (p.balls(u), p.balls(w));
+    let disc = {
+        let bb = side_ball(&a, &b);
+        bb.mul(bb).sub(side_ball(&a, &a).mul(side_ball(&b, &b)))
+    };
+    if let Some(s) = disc.sign() {
+        return s;
+    }
+    let (a, b) = (p.exact_full(u), p.exact_full(w));
+    let bb = side_exact(&a, &b);
+    exact::sign(&(&bb * &bb - side_exact(&a, &a) * side_exact(&b, &b)))
+}
+
+/// Exact sign of `r ⊙ L` for a vertex and the lineality line.
+fn lineality_side_sign(p: &Polytope, u: usize) -> Sign {
+    let a = p.balls(u);
+    let l = p.lineality_balls().expect("lineality");
+    if let Some(s) = side_ball(&a, &l).sign() {
+        return s;
+    }
+    let l = p.lineality_exact().expect("lineality");
+    exact::sign(&side_exact(&p.exact_full(u), &l))
+}
+
+fn approx_side(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    crate::plucker::side(a, b)
+}
+
+/// Working-scale unit approximations of a vertex's full coordinates.
+fn unit(p: &Polytope, v: usize) -> [f64; 6] {
+    let b = p.balls(v);
+    let x: [f64; 6] = std::array::from_fn(|j| b[j].m);
+    let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    x.map(|v| v / n)
+}
+
+/// The kind of a line from the set of edges it meets.
+pub fn classify(scene: &Scene, tight: &[usize]) -> LineKind {
+    if tight.len() != 4 {
+        return LineKind::Degenerate;
+    }
+    let edges = scene.edges();
+    let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
+    for &t in tight {
+        let e = &edges[t];
+        match groups.iter_mut().find(|g| g.0 == e.polygon) {
+            Some(g) => g.1.push(e.index),
+            None => groups.push((e.polygon, vec![e.index])),
+        }
+    }
+    let (mut vertices, mut singles) = (0, 0);
+    for (poly, idx) in &groups {
+        let k = scene.polygons()[*poly].len();
+        match idx.len() {
+            1 => singles += 1,
+            2 => {
+                let (a, b) = (idx[0].min(idx[1]), idx[0].max(idx[1]));
+                if b == a + 1 || (a == 0 && b == k - 1) {
+                    vertices += 1;
+                } else {
+                    return LineKind::Degenerate;
+                }
+            }
+            _ => return LineKind::Degenerate,
+        }
+    }
+    match (vertices, singles) {
+        (2, 0) => LineKind::VV,
+        (1, 2) => LineKind::VEE,
+        (0, 4) => LineKind::FourE,
+        _ => LineKind::Degenerate,
+    }
+}
+
+fn make_line(
+    scene: &Scene,
+    polytope: &Polytope,
+    x: [f64; 6],
+    tight: Vec<usize>,
+    face: FaceRef,
+) -> ExtremalLine {
+    let pl = Plucker(polytope.to_scene(x)).normalized();
+    ExtremalLine {
+        kind: classify(scene, &tight),
+        edges: tight,
+        plucker: pl,
+        through: through_points(scene, &pl),
+        bounds_family: false,
+        face,
+    }
+}
+
+/// Where a line crosses the planes of the first and the last polygon.
+pub fn through_points(scene: &Scene, pl: &Plucker) -> [[f64; 3]; 2] {
+    let last = scene.polygon_count() - 1;
+    let (o0, n0) = scene.plane(0);
+    let (o1, n1) = scene.plane(last);
+    let fallback = || pl.to_line().map(|(p, _)| p).unwrap_or([f64::NAN; 3]);
+    [
+        pl.cross_plane(o0, n0).unwrap_or_else(fallback),
+        pl.cross_plane(o1, n1).unwrap_or_else(fallback),
+    ]
+}
+
+/// The points `s u + t w` (s, t ≥ 0) of an edge on the quadric
+/// `A s² + 2B st + C t² = 0`, for the number of interior roots `count`
+/// decided exactly; returned as combination coefficients.
+fn edge_roots(a: f64, b: f64, c: f64, count: usize) -> Vec<(f64, f64)> {
+    // Roots ρ = s / t of A ρ² + 2B ρ + C = 0, positive ones wanted.
+    let to_coeffs = |rho: f64| -> (f64, f64) {
+        if !rho.is_finite() || rho <= 0.0 {
+            // The exact analysis found a root; rounding put it at an end.
+            if rho.is_finite() {
+                (f64::MIN_POSITIVE, 1.0)
+            } else {
+                (1.0, f64::MIN_POSITIVE)
+            }
+        } else if rho <= 1.0 {
+            (rho, 1.0)
+        } else {
+            (1.0, 1.0 / rho)
+        }
+    };
+    if a == 0.0 {
+        return vec![to_coeffs(-c / (2.0 * b))];
+    }
+    if c == 0.0 {
+        return vec![to_coeffs(-2.0 * b / a)];
+    }
+    let disc = (b * b - a * c).max(0.0).sqrt();
+    let q = -(b + b.signum() * disc);
+    let r1 = q / a;
+    let r2 = c / q;
+    let mut roots: Vec<f64> = vec![r1, r2];
+    if count == 1 {
+        roots.sort_by(|x, y| y.total_cmp(x));
+        roots.truncate(1);
+        if disc == 0.0 || !(roots[0] > 0.0) {
+            roots = vec![-b / a];
+        }
+    }
+    roots.into_iter().map(to_coeffs).collect()
 }
 
 /// The extremal stabbing lines of an already built polytope.
 pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
-    let _ = (scene, polytope);
-    todo!()
+    let nv = polytope.vertices().len();
+    let mut out = Vec::new();
+    if nv == 0 {
+        return out;
+    }
+    if polytope.lineality().is_some() {
+        // Each vertex r of the pointed part spans, with L, a half-plane of the
+        // cone meeting the quadric in exactly one point x = r − (r⊙r)/(2 r⊙L) L.
+        let lb = polytope.lineality_balls().expect("lineality");
+        let l: [f64; 6] = std::array::from_fn(|j| lb[j].m);
+        for v in 0..nv {
+            if lineality_side_sign(polytope, v) == Sign::Zero {
+                continue; // no genuine line meets L (see the module docs)
+            }
+            let r = unit(polytope, v);
+            let t = -(approx_side(&r, &r)) / (2.0 * approx_side(&r, &l));
+            let x: [f64; 6] = std::array::from_fn(|j| r[j] + t * l[j]);
+            let tight = polytope.vertices()[v].tight.clone();
+            out.push(make_line(scene, polytope, x, tight, FaceRef::Vertex(v)));
+        }
+        mark_families_lineality(polytope, &mut out);
+        return out;
+    }
+    let qs: Vec<Sign> = (0..nv).map(|v| side_sign(polytope, v, v)).collect();
+    let mut vertex_line = vec![usize::MAX; nv];
+    for v in 0..nv {
+        if qs[v] == Sign::Zero {
+            vertex_line[v] = out.len();
+            let r = unit(polytope, v);
+            let tight = polytope.vertices()[v].tight.clone();
+            out.push(make_line(scene, polytope, r, tight, FaceRef::Vertex(v)));
+        }
+    }
+    for (ei, &(u, w)) in polytope.edges().iter().enumerate() {
+        let (sa, sc) = (qs[u], qs[w]);
+        let count = match (sa, sc) {
+            (Sign::Zero, Sign::Zero) => {
+                if side_sign(polytope, u, w) == Sign::Zero {
+                    // The whole edge is on the quadric: a continuous family of
+                    // extremal lines, bounded by the two vertex lines.
+                    out[vertex_line[u]].bounds_family = true;
+                    out[vertex_line[w]].bounds_family = true;
+                }
+                0
+            }
+            (Sign::Zero, s) | (s, Sign::Zero) => {
+                let sb = side_sign(polytope, u, w);
+                usize::from(sb != Sign::Zero && sb != s)
+            }
+            (x, y) if x != y => 1,
+            (s, _) => {
+                let sb = side_sign(polytope, u, w);
+                if sb == Sign::Zero || sb == s {
+                    0
+                } else {
+                    match disc_sign(polytope, u, w) {
+                        Sign::Positive => 2,
+                        Sign::Zero => 1,
+                        Sign::Negative => 0,
+                    }
+                }
+            }
+        };
+        if count == 0 {
+            continue;
+        }
+        let (ru, rw) = (unit(polytope, u), unit(polytope, w));
+        let a = if sa == Sign::Zero { 0.0 } else { approx_side(&ru, &ru) };
+        let b = approx_side(&ru, &rw);
+        let c = if sc == Sign::Zero { 0.0 } else { approx_side(&rw, &rw) };
+        let tight = intersect_usize(
+            &polytope.vertices()[u].tight,
+            &polytope.vertices()[w].tight,
+        );
+        for (s, t) in edge_roots(a, b, c, count) {
+            let x: [f64; 6] = std::array::from_fn(|j| s * ru[j] + t * rw[j]);
+            out.push(make_line(scene, polytope, x, tight.clone(), FaceRef::Edge(ei)));
+        }
+    }
+    out
+}
+
+/// With a lineality line, a family arises when an edge `[r, s]` of the pointed
+/// part has its whole span with `L` on the quadric; its two vertex lines bound
+/// it. Detected with approximate values only to set the flag (the lines
+/// themselves were decided exactly).
+fn mark_families_lineality(polytope: &Polytope, out: &mut [ExtremalLine]) {
+    let index: std::collections::HashMap<usize, usize> = out
+        .iter()
+        .enumerate()
+        .filter_map(|(i, l)| match l.face {
+            FaceRef::Vertex(v) => Some((v, i)),
+            _ => None,
+        })
+        .collect();
+    for &(u, w) in polytope.edges() {
+        let (Some(&a), Some(&b)) = (index.get(&u), index.get(&w)) else {
+            continue;
+        };
+        // Both vertex lines meet the same edge set beyond the edge's own: the
+        // segment between them is made of lines tight on the edge's set iff the
+        // two lines meet each other (their combination stays on the quadric).
+        let (x, y) = (out[a].plucker.0, out[b].plucker.0);
+        if crate::plucker::side(&x, &y).abs() <= 1e-12 {
+            out[a].bounds_family = true;
+            out[b].bounds_family = true;
+        }
+    }
+}
+
+fn intersect_usize(a: &[usize], b: &[usize]) -> Vec<usize> {
+    a.iter()
+        .copied()
+        .filter(|x| b.binary_search(x).is_ok())
+        .collect()
 }
 
 /// A line that stabs every polygon of the scene in order.
@@ -127,9 +419,112 @@ pub enum StabAnswer {
 }
 
 /// Does any line stab the whole sequence? With a witness or the reason why not.
+///
+/// First tries the line through the centroids of the light and of the last
+/// hole, checked exactly with `orient3d` side tests; only when that fails is the
+/// polytope built. A witness returned with `strict: true` has been verified
+/// exactly: the line through its two `through` points passes strictly inside
+/// every polygon. When only grazing lines exist the witness is an extremal
+/// stabbing line (its existence decided exactly, its coordinates rounded) and
+/// `strict` is `false`.
 pub fn stab_query(scene: &Scene) -> StabAnswer {
-    let _ = scene;
-    todo!()
+    let m = scene.polygon_count();
+    let c0 = centroid(&scene.polygons()[0]);
+    let c1 = centroid(&scene.polygons()[m - 1]);
+    if let Some(strict) = exact_stabs(scene, c0, c1) {
+        if strict {
+            return StabAnswer::Stabs(witness(c0, c1, true));
+        }
+    }
+    let polytope = Polytope::new(scene);
+    if polytope.is_empty() {
+        return StabAnswer::None(NoStab::EmptyPolytope {
+            edges: polytope.emptied_by().map(|e| e.to_vec()).unwrap_or_default(),
+        });
+    }
+    let lines = extremal_lines(scene, &polytope);
+    if lines.is_empty() {
+        let sign = polytope
+            .vertices()
+            .first()
+            .map(|_| {
+                if side_sign(&polytope, 0, 0) == Sign::Negative {
+                    -1
+                } else {
+                    1
+                }
+            })
+            .unwrap_or(1);
+        return StabAnswer::None(NoStab::MissesQuadric {
+            sign,
+            vertices: polytope.vertices().len(),
+            edges: polytope.edges().len(),
+        });
+    }
+    // Average the extremal lines' crossings of the first and last planes: a
+    // line well inside when the feasible set has room.
+    let k = lines.len() as f64;
+    let mean = |i: usize| -> [f64; 3] {
+        std::array::from_fn(|j| lines.iter().map(|l| l.through[i][j]).sum::<f64>() / k)
+    };
+    let (p, q) = (mean(0), mean(1));
+    if exact_stabs(scene, p, q) == Some(true) {
+        return StabAnswer::Stabs(witness(p, q, true));
+    }
+    for l in &lines {
+        let p: [f64; 3] = std::array::from_fn(|j| 0.5 * (l.through[0][j] + mean(0)[j]));
+        let q: [f64; 3] = std::array::from_fn(|j| 0.5 * (l.through[1][j] + mean(1)[j]));
+        if exact_stabs(scene, p, q) == Some(true) {
+            return StabAnswer::Stabs(witness(p, q, true));
+        }
+    }
+    let l = &lines[0];
+    let strict = exact_stabs(scene, l.through[0], l.through[1]) == Some(true);
+    StabAnswer::Stabs(Witness {
+        plucker: l.plucker,
+        through: l.through,
+        strict,
+    })
+}
+
+fn witness(p: [f64; 3], q: [f64; 3], strict: bool) -> Witness {
+    Witness {
+        plucker: Plucker::from_points(p, q).normalized(),
+        through: [p, q],
+        strict,
+    }
+}
+
+fn centroid(poly: &[[f64; 3]]) -> [f64; 3] {
+    let k = poly.len() as f64;
+    std::array::from_fn(|j| poly.iter().map(|v| v[j]).sum::<f64>() / k)
+}
+
+/// Exactly: does the directed line through `p` then `q` stab every polygon?
+/// `Some(true)` strictly inside all, `Some(false)` touching some boundary,
+/// `None` not at all. A line lying in every polygon plane satisfies every side
+/// constraint with equality without stabbing anything; it is rejected.
+pub fn exact_stabs(scene: &Scene, p: [f64; 3], q: [f64; 3]) -> Option<bool> {
+    if p == q {
+        return None;
+    }
+    let mut strict = true;
+    let mut light_all_zero = true;
+    for e in scene.edges() {
+        match predicates::side_sign(p, q, e.from, e.to) {
+            Sign::Negative => return None,
+            Sign::Zero => strict = false,
+            Sign::Positive => {
+                if e.polygon == 0 {
+                    light_all_zero = false;
+                }
+            }
+        }
+    }
+    if light_all_zero {
+        return None;
+    }
+    Some(strict)
 }
 
 /// Shorthand for [`stab_query`]: a witness line, or `None`.

@@ -1,4 +1,17 @@
-//! The exact kernel: number types and predicates.
+//! The exact kernel: number types and predicates, kept apart from
+//! constructions and from I/O.
 //!
-//! (Skeleton: implemented by the core work package.)
+//! * [`predicates`]: exact signs on `f64` input points (orientation, side).
+//! * [`filter`]: semi-static floating-point filters with derived error bounds,
+//!   and a small ball (midpoint–radius) arithmetic for secondary predicates.
+//! * [`exact`]: the exact fallback: `f64` values are dyadic rationals, turned
+//!   into integers and evaluated with arbitrary-precision integers.
+//!
+//! Every decision the algorithms take goes through a function here that returns
+//! a [`predicates::Sign`]; a filter either decides for certain or declines, and a
+//! declined case is recomputed exactly.
+pub mod exact;
+pub mod filter;
 pub mod predicates;
+
+pub use predicates::Sign;

@@ -1,0 +1,228 @@
+//! Floating-point filters with derived error bounds.
+//!
+//! # Rows
+//! A Plücker hyperplane row of an edge through `f64` points is computed with
+//! error-free transformations (`fma`), giving `ã` and a magnitude `M ≥ |ã|` with
+//! `|ã − a| ≤ u·M` entrywise (`u = 2⁻⁵³`): for `a = p·q − r·s`,
+//! `M = 2|ã|(1+4u) + 4u(|pq| + |rs|)` (see [`row`]); for `a = p − q`, `M = |ã|`.
+//!
+//! # Minors and the sign test
+//! A ray is the generalised cross product of `d − 1` rows, computed by Laplace
+//! expansion; alongside we compute the same expansion on the magnitudes (the
+//! permanent `P`). By induction on the size `k` of a minor, its computed value is
+//! within `θ_k · P` of the exact minor with `θ_1 = u` and
+//! `θ_k = θ_{k−1} + u + γ_k (1 + θ_{k−1})`, `γ_k = k u / (1 − k u)`, so
+//! `θ_6 < 27u`. A sign test `h · r` is one more Laplace level, so it is within
+//! `θ_6 · Σ M_h,j P_j` of the exact value. [`sign_dot`] uses the bound
+//! `K · Σ M_h,j P_j + 2⁻¹⁰⁰⁰` with `K = 2⁻⁴⁵ > 256u`, which also covers the
+//! rounding of the bound itself and of `P`; the absolute term covers gradual
+//! underflow (callers make sure no input is below `2⁻²⁰⁰` after scaling, so
+//! products of inputs never underflow, and nothing overflows). When `|h · r|` is
+//! not above the bound the filter declines and the caller decides exactly.
+//!
+//! # Balls
+//! [`Ball`] is midpoint–radius arithmetic with every radius rounded outward, for
+//! the secondary predicates (quadric forms at rays, discriminants).
+
+use super::predicates::Sign;
+
+const U: f64 = 1.0 / 9007199254740992.0; // 2^-53
+/// Relative bound of a Laplace-expanded determinant of size ≤ 6 against its
+/// permanent of magnitudes (with a wide margin).
+pub const K: f64 = 1.0 / 35184372088832.0; // 2^-45
+/// Absolute allowance for gradual underflow.
+pub const TINY: f64 = 9.332636185032189e-302; // 2^-1000
+
+/// `a·b − c·d` with a magnitude bound: returns `(ã, M)` with `|ã − exact| ≤ u·M`.
+#[inline]
+pub fn prod_diff(a: f64, b: f64, c: f64, d: f64) -> (f64, f64) {
+    let p1 = a * b;
+    let e1 = a.mul_add(b, -p1);
+    let p2 = c * d;
+    let e2 = c.mul_add(d, -p2);
+    let v = (p1 - p2) + (e1 - e2);
+    let m = 2.000_000_1 * v.abs() + 4.0 * U * (p1.abs() + p2.abs());
+    (v, m)
+}
+
+/// The approximate hyperplane row `J Π(a→b)` and its magnitudes.
+pub fn row(p: [f64; 3], q: [f64; 3]) -> ([f64; 6], [f64; 6]) {
+    let (pi0, m0) = prod_diff(p[0], q[1], q[0], p[1]);
+    let (pi1, m1) = prod_diff(p[0], q[2], q[0], p[2]);
+    let (pi3, m3) = prod_diff(p[1], q[2], q[1], p[2]);
+    let pi2 = p[0] - q[0];
+    let pi4 = p[2] - q[2];
+    let pi5 = q[1] - p[1];
+    (
+        [pi4, pi5, pi3, pi2, pi0, pi1],
+        [pi4.abs(), pi5.abs(), m3, pi2.abs(), m0, m1],
+    )
+}
+
+/// The generalised cross product of `d − 1` approximate rows (see
+/// [`super::exact::cross`]) and the matching permanents of magnitudes.
+pub fn cross(rows: &[&[f64; 6]], mags: &[&[f64; 6]], d: usize) -> ([f64; 6], [f64; 6]) {
+    debug_assert!(rows.len() + 1 == d && d <= 6);
+    let mut val = [0.0f64; 64];
+    let mut per = [0.0f64; 64];
+    let k = d - 1;
+    for c in 0..d {
+        val[1 << c] = rows[k - 1][c];
+        per[1 << c] = mags[k - 1][c];
+    }
+    for t in 2..=k {
+        let r = rows[k - t];
+        let m = mags[k - t];
+        for &mask in masks(d, t) {
+            let mut acc = 0.0;
+            let mut pacc = 0.0;
+            let mut neg = false;
+            for c in 0..d {
+                if mask & (1 << c) == 0 {
+                    continue;
+                }
+                let sub = mask & !(1 << c);
+                let term = r[c] * val[sub];
+                acc = if neg { acc - term } else { acc + term };
+                pacc += m[c] * per[sub];
+                neg = !neg;
+            }
+            val[mask] = acc;
+            per[mask] = pacc;
+        }
+    }
+    let full = (1usize << d) - 1;
+    let mut out = [0.0; 6];
+    let mut perm = [0.0; 6];
+    for j in 0..d {
+        let v = val[full & !(1 << j)];
+        out[j] = if (d - 1 + j) % 2 == 0 { v } else { -v };
+        perm[j] = per[full & !(1 << j)];
+    }
+    (out, perm)
+}
+
+fn masks(d: usize, t: usize) -> &'static [usize] {
+    use std::sync::OnceLock;
+    static TABLE: OnceLock<Vec<Vec<Vec<usize>>>> = OnceLock::new();
+    let table = TABLE.get_or_init(|| {
+        (0..=6)
+            .map(|d| {
+                (0..=6)
+                    .map(|t| {
+                        (0usize..(1 << d))
+                            .filter(|m| m.count_ones() as usize == t)
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect()
+    });
+    &table[d][t]
+}
+
+/// The filtered sign of `h · r` for a row `h` (magnitudes `hm`) and a ray `r`
+/// with permanents `rp`, over the first `d` coordinates. `None`: undecided.
+#[inline]
+pub fn sign_dot(
+    h: &[f64; 6],
+    hm: &[f64; 6],
+    r: &[f64; 6],
+    rp: &[f64; 6],
+    d: usize,
+) -> Option<Sign> {
+    let mut v = 0.0;
+    let mut b = 0.0;
+    for j in 0..d {
+        v += h[j] * r[j];
+        b += hm[j] * rp[j];
+    }
+    let bound = K * b + TINY;
+    if v > bound {
+        Some(Sign::Positive)
+    } else if v < -bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
+/// A real number known to lie in `[m − r, m + r]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ball {
+    /// Midpoint.
+    pub m: f64,
+    /// Radius (an upper bound on the error of `m`).
+    pub r: f64,
+}
+
+const GROW: f64 = 1.0 + 1.0 / 281474976710656.0; // 1 + 2^-48
+
+impl Ball {
+    /// An exact value.
+    pub fn exact(m: f64) -> Ball {
+        Ball { m, r: 0.0 }
+    }
+    /// Product.
+    #[inline]
+    pub fn mul(self, o: Ball) -> Ball {
+        let m = self.m * o.m;
+        let r =
+            (self.m.abs() * o.r + o.m.abs() * self.r + self.r * o.r + U * m.abs()) * GROW + TINY;
+        Ball { m, r }
+    }
+    /// Sum.
+    #[inline]
+    pub fn add(self, o: Ball) -> Ball {
+        let m = self.m + o.m;
+        Ball {
+            m,
+            r: (self.r + o.r + U * m.abs()) * GROW + TINY,
+        }
+    }
+    /// Difference.
+    #[inline]
+    pub fn sub(self, o: Ball) -> Ball {
+        self.add(Ball { m: -o.m, r: o.r })
+    }
+    /// The certain sign, or `None`.
+    pub fn sign(self) -> Option<Sign> {
+        if self.m > self.r {
+            Some(Sign::Positive)
+        } else if self.m < -self.r {
+            Some(Sign::Negative)
+        } else if self.r == 0.0 && self.m == 0.0 {
+            Some(Sign::Zero)
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_error_constant_covers_the_derived_bound() {
+        // θ_1 = u, θ_k = θ_{k−1} + u + γ_k (1 + θ_{k−1}); the sign test is θ_6.
+        let u = U;
+        let mut theta = u;
+        for k in 2..=6 {
+            let g = k as f64 * u / (1.0 - k as f64 * u);
+            theta = theta + u + g * (1.0 + theta);
+        }
+        assert!(theta < 27.0 * u, "{theta}");
+        assert!(K > 8.0 * theta);
+    }
+
+    #[test]
+    fn prod_diff_bound_holds_under_cancellation() {
+        // a·b − c·d with heavy cancellation: compare against exact integers.
+        let a = 1.0 + f64::EPSILON;
+        let b = 1.0 - f64::EPSILON;
+        let (v, m) = prod_diff(a, b, 1.0, 1.0);
+        let exact = -(f64::EPSILON * f64::EPSILON); // (1+e)(1−e) − 1
+        assert!((v - exact).abs() <= U * m);
+    }
+}
