@@ -36,7 +36,7 @@ pub enum ErrorKind {
         vertex: usize,
     },
     /// A coordinate is outside the supported magnitude range: nonzero values
-    /// must lie in `[2^-400, 2^400]` so that exact predicates never overflow or
+    /// must lie in `[2^-200, 2^200]` so that exact predicates never overflow or
     /// underflow.
     OutOfRange {
         /// The polygon.
@@ -118,7 +118,7 @@ impl fmt::Display for Error {
             ),
             OutOfRange { polygon, vertex } => write!(
                 f,
-                "polygon {polygon}, vertex {vertex}: a coordinate's magnitude is outside [2^-400, 2^400]"
+                "polygon {polygon}, vertex {vertex}: a coordinate's magnitude is outside [2^-200, 2^200]"
             ),
             RepeatedVertex { polygon, vertex } => write!(
                 f,

@@ -27,7 +27,11 @@ impl Sign {
 /// The exact sign of `orient3d(a, b, c, d) = det[a−d; b−d; c−d]`: positive when
 /// `d` lies below the plane through `a, b, c` seen counter-clockwise from above.
 pub fn orient3d(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Sign {
-    let c3 = |p: [f64; 3]| robust::Coord3D { x: p[0], y: p[1], z: p[2] };
+    let c3 = |p: [f64; 3]| robust::Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    };
     Sign::of(robust::orient3d(c3(a), c3(b), c3(c), c3(d)))
 }
 
