@@ -67,7 +67,7 @@ impl Plucker {
         let d = self.direction();
         let m = self.moment();
         let dd = dot3(&d, &d);
-        if !(dd > 0.0) || !dd.is_finite() {
+        if !(dd.is_finite() && dd > 0.0) {
             return None;
         }
         // m = p × d for any point p of the line; d × m / |d|² is the foot of the
@@ -165,8 +165,11 @@ pub fn lines_through_four(lines: [&Plucker; 4]) -> FourLines {
             let b = u.side(&v) / 2.0;
             let c = v.quadric() / 2.0;
             let scale = (a.abs() + b.abs() + c.abs()).max(f64::MIN_POSITIVE);
-            if a.abs() <= 1e-14 * scale && b.abs() <= 1e-14 * scale && c.abs() <= 1e-14 * scale
-            {
+            // u and v are orthonormal, so a, b and c are O(1) for a pencil that is
+            // not on the quadric; a pencil of real lines computes as rounding
+            // noise. (A test relative to `scale` itself could never succeed
+            // unless all three were exactly zero.)
+            if a.abs().max(b.abs()).max(c.abs()) <= FAMILY_TOL {
                 return FourLines::Family(vec![u, v]);
             }
             let disc = b * b - a * c;
@@ -217,49 +220,65 @@ fn same_point(a: &Plucker, b: &Plucker) -> bool {
     d1.min(d2) < 1e-9
 }
 
+/// Absolute tolerance on the quadric restricted to an orthonormal null-space
+/// basis below which the transversal pencil counts as a family of real lines.
+const FAMILY_TOL: f64 = 1e-12;
+
 /// Orthonormal basis of the null space of a 4×6 matrix (SVD-free: Gram–Schmidt
-/// on the complement of the row space, with a relative rank threshold).
+/// on the complement of the row space, with a relative rank threshold). Rows are
+/// normalised first (the null space does not change), and the complement is
+/// completed greedily from the unit vector with the largest residual, so every
+/// null vector is normalised from a residual of length at least `1/√6` and keeps
+/// full accuracy.
 fn null_space(m: &[[f64; 6]; 4]) -> Vec<[f64; 6]> {
-    // Orthonormalise the rows.
-    let mut basis: Vec<[f64; 6]> = Vec::new();
-    let scale = m.iter().map(|r| norm2(r).sqrt()).fold(0.0, f64::max);
-    for r in m {
-        let mut v = *r;
+    let project_out = |v: &mut [f64; 6], basis: &[[f64; 6]]| {
         for _ in 0..2 {
-            for b in &basis {
+            for b in basis {
                 let d: f64 = (0..6).map(|i| v[i] * b[i]).sum();
                 for i in 0..6 {
                     v[i] -= d * b[i];
                 }
             }
         }
+    };
+    // Orthonormalise the (normalised) rows.
+    let mut basis: Vec<[f64; 6]> = Vec::new();
+    for r in m {
+        let n = norm2(r).sqrt();
+        if !(n.is_finite() && n > 0.0) {
+            continue;
+        }
+        let mut v = r.map(|x| x / n);
+        project_out(&mut v, &basis);
         let n = norm2(&v).sqrt();
-        if n > 1e-10 * scale {
+        if n > 1e-10 {
             basis.push(v.map(|x| x / n));
         }
     }
     let row_rank = basis.len();
-    let mut null = Vec::new();
-    for j in 0..6 {
-        let mut v = [0.0; 6];
-        v[j] = 1.0;
-        for _ in 0..2 {
-            for b in basis.iter().chain(null.iter()) {
-                let d: f64 = (0..6).map(|i| v[i] * b[i]).sum();
-                for i in 0..6 {
-                    v[i] -= d * b[i];
-                }
+    let mut used = [false; 6];
+    while basis.len() < 6 {
+        let mut best: Option<(usize, [f64; 6], f64)> = None;
+        for (j, &taken) in used.iter().enumerate() {
+            if taken {
+                continue;
+            }
+            let mut v = [0.0; 6];
+            v[j] = 1.0;
+            project_out(&mut v, &basis);
+            let n = norm2(&v).sqrt();
+            if best.as_ref().is_none_or(|b| n > b.2) {
+                best = Some((j, v, n));
             }
         }
-        let n = norm2(&v).sqrt();
-        if n > 1e-6 {
-            null.push(v.map(|x| x / n));
-        }
-        if null.len() + row_rank == 6 {
+        let Some((j, v, n)) = best else { break };
+        if n.is_nan() || n <= 1e-6 {
             break;
         }
+        used[j] = true;
+        basis.push(v.map(|x| x / n));
     }
-    null
+    basis.split_off(row_rank)
 }
 
 #[cfg(test)]
@@ -315,10 +334,13 @@ mod tests {
             FourLines::Family(_) => {}
             other => panic!("expected a family, got {other:?}"),
         }
-        let l4 = Plucker::from_points([0.0, 0.0, -5.0], [1.0, 0.3, 5.0]);
+        // The fourth line must cross the hyperboloid x² + y² − z² = 1 (the line
+        // from (0, 0, −5) to (1, 0.3, 5) misses it: no transversal at all).
+        // This one runs from inside (the origin) to outside, crossing it twice.
+        let l4 = Plucker::from_points([0.0, 0.0, 0.0], [3.0, 0.5, 0.2]);
         match lines_through_four([&l[0], &l[1], &l[2], &l4]) {
             FourLines::Lines(v) => {
-                assert!(!v.is_empty());
+                assert_eq!(v.len(), 2);
                 for x in &v {
                     assert!(x.quadric().abs() < 1e-9);
                     for y in [&l[0], &l[1], &l[2], &l4] {
@@ -327,6 +349,62 @@ mod tests {
                 }
             }
             other => panic!("expected lines, got {other:?}"),
+        }
+        let miss = Plucker::from_points([0.0, 0.0, -5.0], [1.0, 0.3, 5.0]);
+        assert_eq!(
+            lines_through_four([&l[0], &l[1], &l[2], &miss]),
+            FourLines::None
+        );
+    }
+
+    #[test]
+    fn a_pencil_of_real_transversals_is_a_family() {
+        // Three sides of a triangle in z = 0 and a line piercing that plane at
+        // (0.3, 0.2, 0): the transversals are the lines of z = 0 through the
+        // piercing point, a pencil on the quadric. Rounding makes the restricted
+        // quadric tiny but not exactly zero.
+        let a = [0.1, 0.0, 0.0];
+        let b = [1.3, 0.1, 0.0];
+        let c = [0.2, 0.9, 0.0];
+        let l = [
+            Plucker::from_points(a, b),
+            Plucker::from_points(b, c),
+            Plucker::from_points(c, a),
+            Plucker::from_points([0.3, 0.2, 0.0], [0.7, -0.1, 1.3]),
+        ];
+        match lines_through_four([&l[0], &l[1], &l[2], &l[3]]) {
+            FourLines::Family(basis) => {
+                assert_eq!(basis.len(), 2);
+                for x in &basis {
+                    assert!(x.quadric().abs() < 1e-12);
+                    for y in &l {
+                        assert!(x.side(&y.normalized()).abs() < 1e-12);
+                    }
+                }
+            }
+            other => panic!("expected a family, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn null_vectors_are_accurate_for_unbalanced_rows() {
+        // Rows of very different lengths (a short edge far away, a long one near
+        // the origin) must not lose accuracy in the null vectors.
+        let l = [
+            Plucker::from_points([0.0, 0.0, 0.0], [1e3, 1.0, 2.0]),
+            Plucker::from_points([5.0, 7.0, 1.0], [5.001, 7.0, 1.002]),
+            Plucker::from_points([-1.0, 2.0, 3.0], [2.0, -1.0, 0.5]),
+            Plucker::from_points([0.5, 0.5, -2.0], [0.25, 1.5, 4.0]),
+        ];
+        let m: [[f64; 6]; 4] = std::array::from_fn(|k| l[k].normalized().hyperplane());
+        let null = null_space(&m);
+        assert_eq!(null.len(), 2);
+        for x in &null {
+            assert!((norm2(x) - 1.0).abs() < 1e-14);
+            for r in &m {
+                let d: f64 = (0..6).map(|i| r[i] * x[i]).sum();
+                assert!(d.abs() < 1e-14, "{d}");
+            }
         }
     }
 }

@@ -32,7 +32,8 @@
 //! Dimensions are projective: vertices are 0-faces, the edges meeting the
 //! quadric give the extremal stabbing lines, 2-faces give the swaths.
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use smallvec::SmallVec;
 use std::sync::{Arc, OnceLock};
 
 use num_bigint::BigInt;
@@ -126,7 +127,7 @@ impl Space {
             }
         }
         // Scale by a power of two so the largest coordinate is in [1, 2); exact
-        // because validated coordinates lie in [2^-400, 2^400].
+        // because validated coordinates lie in [2^-200, 2^200].
         let scale = if max > 0.0 {
             2f64.powi(-(max.log2().floor() as i32))
         } else {
@@ -237,7 +238,7 @@ impl Space {
 
     /// A ray from `d − 1` basis constraints, oriented so that constraint `kref`
     /// is positive on it.
-    fn make_ray(&self, basis: &[u32], kref: u32, tight: Vec<u32>) -> Ray {
+    fn make_ray(&self, basis: &[u32], kref: u32, tight: Tight) -> Ray {
         let d = self.d;
         let rows: Vec<&[f64; 6]> = basis.iter().map(|&b| &self.rows[b as usize]).collect();
         let mags: Vec<&[f64; 6]> = basis.iter().map(|&b| &self.mags[b as usize]).collect();
@@ -257,7 +258,10 @@ impl Space {
             raw_exact = Some(e);
             s
         });
-        debug_assert!(s != Sign::Zero, "reference constraint vanishes on a new ray");
+        debug_assert!(
+            s != Sign::Zero,
+            "reference constraint vanishes on a new ray"
+        );
         let negative = s == Sign::Negative;
         let ray = Ray {
             basis: b,
@@ -271,7 +275,7 @@ impl Space {
             if negative {
                 e = e.map(|v| -v);
             }
-            let _ = ray.exact.set(e);
+            let _ = ray.exact.set(Box::new(e));
         }
         ray
     }
@@ -287,11 +291,7 @@ impl Space {
     fn exact_cross<'a>(&self, ray: &'a Ray) -> &'a [BigInt; 6] {
         ray.exact.get_or_init(|| {
             let c = self.raw_exact(&ray.basis[..self.d - 1]);
-            if ray.negative {
-                c.map(|v| -v)
-            } else {
-                c
-            }
+            Box::new(if ray.negative { c.map(|v| -v) } else { c })
         })
     }
 
@@ -319,6 +319,9 @@ impl Space {
     }
 }
 
+/// A sorted set of constraint indices.
+pub(crate) type Tight = SmallVec<[u32; 7]>;
+
 /// A ray of the working cone.
 #[derive(Debug, Clone)]
 pub(crate) struct Ray {
@@ -330,8 +333,8 @@ pub(crate) struct Ray {
     /// Permanents of magnitudes: `|approx − exact| ≤ K · perm` coordinatewise.
     pub perm: [f64; 6],
     /// Tight constraints, ascending.
-    pub tight: Vec<u32>,
-    exact: OnceLock<[BigInt; 6]>,
+    pub tight: Tight,
+    exact: OnceLock<Box<[BigInt; 6]>>,
 }
 
 /// The polyhedral cone of Plücker points on or above every edge hyperplane.
@@ -345,8 +348,8 @@ pub struct Polytope {
     emptied_by: Option<Vec<usize>>,
 }
 
-fn intersect(a: &[u32], b: &[u32]) -> Vec<u32> {
-    let mut out = Vec::with_capacity(a.len().min(b.len()));
+fn intersect(a: &[u32], b: &[u32]) -> Tight {
+    let mut out = Tight::new();
     let (mut i, mut j) = (0, 0);
     while i < a.len() && j < b.len() {
         match a[i].cmp(&b[j]) {
@@ -376,7 +379,7 @@ fn is_subset(small: &[u32], big: &[u32]) -> bool {
     true
 }
 
-fn insert_sorted(v: &mut Vec<u32>, x: u32) {
+fn insert_sorted(v: &mut Tight, x: u32) {
     if let Err(p) = v.binary_search(&x) {
         v.insert(p, x);
     }
@@ -426,7 +429,10 @@ impl Polytope {
         let n = space.n();
         // --- choose an initial basis and detect lineality -----------------
         let order = greedy_order(&space.rows);
-        let first5: Vec<u32> = order[..5.min(order.len())].iter().map(|&i| i as u32).collect();
+        let first5: Vec<u32> = order[..5.min(order.len())]
+            .iter()
+            .map(|&i| i as u32)
+            .collect();
         let first5 = if first5.len() == 5 && cross_nonzero(&space, &first5) {
             first5
         } else {
@@ -449,7 +455,7 @@ impl Polytope {
                 negative: false,
                 approx: c,
                 perm: p,
-                tight: Vec::new(),
+                tight: Tight::new(),
                 exact: OnceLock::new(),
             }
         };
@@ -498,7 +504,7 @@ impl Polytope {
                     .filter(|&(t, _)| t != i)
                     .map(|(_, &b)| b)
                     .collect();
-                let mut tight = others.clone();
+                let mut tight: Tight = others.iter().copied().collect();
                 tight.sort_unstable();
                 space.make_ray(&others, basis[i], tight)
             })
@@ -514,11 +520,11 @@ impl Polytope {
         }
         let mut emptied_by = None;
         let mut done: Vec<usize> = basis.iter().map(|&b| b as usize).collect();
-        for h in 0..n {
-            if inserted[h] {
+        for (h, ins) in inserted.iter_mut().enumerate() {
+            if *ins {
                 continue;
             }
-            inserted[h] = true;
+            *ins = true;
             done.push(h);
             let signs: Vec<Sign> = rays.iter().map(|r| space.sign(h, r)).collect();
             let any_neg = signs.contains(&Sign::Negative);
@@ -548,7 +554,7 @@ impl Polytope {
                 let full = space.to_scene(space.full(&r.approx));
                 let norm = full.iter().map(|v| v * v).sum::<f64>().sqrt();
                 Vertex {
-                    tight: r.tight.iter().map(|&t| t as usize).collect(),
+                    tight: r.tight.iter().map(|&t| t as usize).collect::<Vec<usize>>(),
                     approx: full.map(|v| v / norm),
                 }
             })
@@ -637,10 +643,10 @@ impl Polytope {
     pub(crate) fn lineality_exact(&self) -> Option<[BigInt; 6]> {
         self.lineality.as_ref().map(|l| {
             // The lineality vector was computed before the reduction, in R⁶.
-            l.exact
+            (**l.exact
                 .get()
-                .cloned()
-                .expect("lineality computed exactly during construction")
+                .expect("lineality computed exactly during construction"))
+            .clone()
         })
     }
 
@@ -750,19 +756,14 @@ fn insert(
 ) -> (Vec<Ray>, Vec<(u32, u32)>) {
     let d = space.d;
     let mut map = vec![u32::MAX; rays.len()];
-    let mut out: Vec<Ray> = Vec::with_capacity(rays.len() + 8);
-    let mut on_h: Vec<u32> = Vec::new();
-    for (i, r) in rays.iter().enumerate() {
-        if signs[i] != Sign::Negative {
-            map[i] = out.len() as u32;
-            let mut r = r.clone();
-            if signs[i] == Sign::Zero {
-                insert_sorted(&mut r.tight, h);
-                on_h.push(out.len() as u32);
-            }
-            out.push(r);
+    let mut kept = 0u32;
+    for (i, s) in signs.iter().enumerate() {
+        if *s != Sign::Negative {
+            map[i] = kept;
+            kept += 1;
         }
     }
+    let mut new_rays: Vec<Ray> = Vec::new();
     let mut new_edges: Vec<(u32, u32)> = Vec::with_capacity(edges.len());
     for &(a, b) in edges {
         let (sa, sb) = (signs[a as usize], signs[b as usize]);
@@ -784,31 +785,41 @@ fn insert(
                 .expect("distinct extreme rays have incomparable tight sets");
             let mut tight = common;
             insert_sorted(&mut tight, h);
-            let ray = space.make_ray(&basis, kref, tight);
-            let idx = out.len() as u32;
-            out.push(ray);
-            on_h.push(idx);
+            let idx = kept + new_rays.len() as u32;
+            new_rays.push(space.make_ray(&basis, kref, tight));
             new_edges.push((map[p as usize], idx));
         }
     }
+    let mut out: Vec<Ray> = Vec::with_capacity(kept as usize + new_rays.len());
+    let mut on_h: Vec<u32> = Vec::new();
+    for (mut r, s) in rays.into_iter().zip(signs) {
+        match s {
+            Sign::Negative => {}
+            Sign::Zero => {
+                insert_sorted(&mut r.tight, h);
+                on_h.push(out.len() as u32);
+                out.push(r);
+            }
+            Sign::Positive => out.push(r),
+        }
+    }
+    on_h.extend(kept..kept + new_rays.len() as u32);
+    out.extend(new_rays);
     // Edges of the new facet: rays on h sharing d − 3 further constraints are
     // candidates; confirm with the combinatorial test.
     let t = d - 3;
-    let mut buckets: HashMap<[u32; 3], Vec<u32>> = HashMap::new();
+    let mut buckets: HashMap<[u32; 3], SmallVec<[u32; 2]>> = HashMap::default();
+    let mut rest: Vec<u32> = Vec::new();
     for &x in &on_h {
-        let rest: Vec<u32> = out[x as usize]
-            .tight
-            .iter()
-            .copied()
-            .filter(|&c| c != h)
-            .collect();
+        rest.clear();
+        rest.extend(out[x as usize].tight.iter().copied().filter(|&c| c != h));
         for_subsets(&rest, t, &mut |s| {
             let mut key = [u32::MAX; 3];
             key[..t].copy_from_slice(s);
             buckets.entry(key).or_default().push(x);
         });
     }
-    let mut seen: HashSet<(u32, u32)> = HashSet::new();
+    let mut seen: HashSet<(u32, u32)> = HashSet::default();
     for list in buckets.values() {
         if list.len() < 2 {
             continue;
@@ -816,23 +827,25 @@ fn insert(
         for (i, &x) in list.iter().enumerate() {
             for &y in &list[i + 1..] {
                 let key = (x.min(y), x.max(y));
-                if !seen.insert(key) {
+                if list.len() > 2 && !seen.insert(key) {
                     continue;
                 }
                 let common = intersect(&out[x as usize].tight, &out[y as usize].tight);
                 if common.len() < d - 2 {
                     continue;
                 }
-                let blocked = list.iter().any(|&z| {
-                    z != x && z != y && is_subset(&common, &out[z as usize].tight)
-                });
+                let blocked = list
+                    .iter()
+                    .any(|&z| z != x && z != y && is_subset(&common, &out[z as usize].tight));
                 if !blocked {
                     new_edges.push(key);
                 }
             }
         }
     }
-    new_edges.iter_mut().for_each(|e| *e = (e.0.min(e.1), e.0.max(e.1)));
+    new_edges
+        .iter_mut()
+        .for_each(|e| *e = (e.0.min(e.1), e.0.max(e.1)));
     new_edges.sort_unstable();
     new_edges.dedup();
     (out, new_edges)
@@ -904,9 +917,9 @@ fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
             break;
         }
         let mut next: Vec<Face> = Vec::new();
-        let mut index: HashMap<Vec<usize>, usize> = HashMap::new();
+        let mut index: HashMap<Vec<usize>, usize> = HashMap::default();
         for f in cur.iter_mut() {
-            let mut buckets: HashMap<usize, Vec<usize>> = HashMap::new();
+            let mut buckets: HashMap<usize, Vec<usize>> = HashMap::default();
             for &v in &f.vertices {
                 for &c in z[v] {
                     if f.tight.binary_search(&c).is_err() {
@@ -914,7 +927,7 @@ fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
                     }
                 }
             }
-            let mut counts: HashMap<Vec<usize>, usize> = HashMap::new();
+            let mut counts: HashMap<Vec<usize>, usize> = HashMap::default();
             for (_, vs) in buckets {
                 *counts.entry(vs).or_default() += 1;
             }
@@ -984,7 +997,7 @@ mod tests {
 
     #[test]
     fn set_helpers() {
-        assert_eq!(intersect(&[1, 3, 5, 7], &[3, 4, 5]), vec![3, 5]);
+        assert_eq!(intersect(&[1, 3, 5, 7], &[3, 4, 5]).to_vec(), vec![3, 5]);
         assert!(is_subset(&[3, 5], &[1, 3, 5]));
         assert!(!is_subset(&[3, 6], &[1, 3, 5]));
     }

@@ -99,12 +99,12 @@ fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
 }
 
 fn side_ball(a: &[Ball; 6], b: &[Ball; 6]) -> Ball {
-    a[0].mul(b[4])
-        .add(a[1].mul(b[5]))
-        .add(a[2].mul(b[3]))
-        .add(a[4].mul(b[0]))
-        .add(a[5].mul(b[1]))
-        .add(a[3].mul(b[2]))
+    a[0].times(b[4])
+        .plus(a[1].times(b[5]))
+        .plus(a[2].times(b[3]))
+        .plus(a[4].times(b[0]))
+        .plus(a[5].times(b[1]))
+        .plus(a[3].times(b[2]))
 }
 
 fn side_exact(a: &[BigInt; 6], b: &[BigInt; 6]) -> BigInt {
@@ -116,7 +116,8 @@ fn disc_sign(p: &Polytope, u: usize, w: usize) -> Sign {
     let (a, b) = (p.balls(u), p.balls(w));
     let disc = {
         let bb = side_ball(&a, &b);
-        bb.mul(bb).sub(side_ball(&a, &a).mul(side_ball(&b, &b)))
+        bb.times(bb)
+            .minus(side_ball(&a, &a).times(side_ball(&b, &b)))
     };
     if let Some(s) = disc.sign() {
         return s;
@@ -250,7 +251,7 @@ fn edge_roots(a: f64, b: f64, c: f64, count: usize) -> Vec<(f64, f64)> {
     if count == 1 {
         roots.sort_by(|x, y| y.total_cmp(x));
         roots.truncate(1);
-        if disc == 0.0 || !(roots[0] > 0.0) {
+        if disc == 0.0 || roots[0].is_nan() || roots[0] <= 0.0 {
             roots = vec![-b / a];
         }
     }
@@ -326,16 +327,27 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
             continue;
         }
         let (ru, rw) = (unit(polytope, u), unit(polytope, w));
-        let a = if sa == Sign::Zero { 0.0 } else { approx_side(&ru, &ru) };
+        let a = if sa == Sign::Zero {
+            0.0
+        } else {
+            approx_side(&ru, &ru)
+        };
         let b = approx_side(&ru, &rw);
-        let c = if sc == Sign::Zero { 0.0 } else { approx_side(&rw, &rw) };
-        let tight = intersect_usize(
-            &polytope.vertices()[u].tight,
-            &polytope.vertices()[w].tight,
-        );
+        let c = if sc == Sign::Zero {
+            0.0
+        } else {
+            approx_side(&rw, &rw)
+        };
+        let tight = intersect_usize(&polytope.vertices()[u].tight, &polytope.vertices()[w].tight);
         for (s, t) in edge_roots(a, b, c, count) {
             let x: [f64; 6] = std::array::from_fn(|j| s * ru[j] + t * rw[j]);
-            out.push(make_line(scene, polytope, x, tight.clone(), FaceRef::Edge(ei)));
+            out.push(make_line(
+                scene,
+                polytope,
+                x,
+                tight.clone(),
+                FaceRef::Edge(ei),
+            ));
         }
     }
     out
@@ -439,7 +451,10 @@ pub fn stab_query(scene: &Scene) -> StabAnswer {
     let polytope = Polytope::new(scene);
     if polytope.is_empty() {
         return StabAnswer::None(NoStab::EmptyPolytope {
-            edges: polytope.emptied_by().map(|e| e.to_vec()).unwrap_or_default(),
+            edges: polytope
+                .emptied_by()
+                .map(|e| e.to_vec())
+                .unwrap_or_default(),
         });
     }
     let lines = extremal_lines(scene, &polytope);

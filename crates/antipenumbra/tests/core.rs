@@ -18,11 +18,7 @@ fn check_lines(scene: &Scene) -> antipenumbra::Computation {
     for l in &c.extremal_lines {
         let [p, q] = l.through;
         let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-        assert!(
-            scene.stabs_closed(p, d, 1e-9),
-            "line {:?} does not stab",
-            l
-        );
+        assert!(scene.stabs_closed(p, d, 1e-9), "line {:?} does not stab", l);
         for &e in &l.edges {
             let edge = &scene.edges()[e];
             let el = antipenumbra::Plucker::from_points(edge.from, edge.to).normalized();
@@ -55,8 +51,8 @@ fn check_lines(scene: &Scene) -> antipenumbra::Computation {
 #[test]
 fn two_parallel_squares_have_only_vv_lines_and_a_lineality_line() {
     // Two squares in parallel planes: the planes share the line at infinity.
-    let scene = Scene::from_polygons(vec![square(0.0, 0.0, 0.0, 1.0), square(1.0, 0.0, 0.0, 1.0)])
-        .unwrap();
+    let scene =
+        Scene::from_polygons(vec![square(0.0, 0.0, 0.0, 1.0), square(1.0, 0.0, 0.0, 1.0)]).unwrap();
     let c = check_lines(&scene);
     assert!(c.polytope.lineality().is_some());
     assert!(!c.extremal_lines.is_empty());
@@ -67,8 +63,18 @@ fn two_parallel_squares_have_only_vv_lines_and_a_lineality_line() {
 fn triangle_through_two_tilted_quads() {
     let scene = Scene::from_polygons(vec![
         vec![[0.0, 0.0, 0.0], [1.0, 0.125, 0.0625], [0.25, 1.0, 0.015625]],
-        vec![[0.0, 0.0, 1.0], [1.0, 0.0, 1.125], [1.0, 1.0, 1.1875], [0.0, 1.0, 1.0625]],
-        vec![[0.0, 0.0, 2.0], [1.0, 0.0, 2.25], [1.0, 1.0, 2.125], [0.0, 1.0, 1.875]],
+        vec![
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 1.125],
+            [1.0, 1.0, 1.1875],
+            [0.0, 1.0, 1.0625],
+        ],
+        vec![
+            [0.0, 0.0, 2.0],
+            [1.0, 0.0, 2.25],
+            [1.0, 1.0, 2.125],
+            [0.0, 1.0, 1.875],
+        ],
     ])
     .unwrap();
     let c = check_lines(&scene);

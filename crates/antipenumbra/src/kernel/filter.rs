@@ -62,64 +62,156 @@ pub fn row(p: [f64; 3], q: [f64; 3]) -> ([f64; 6], [f64; 6]) {
 /// The generalised cross product of `d − 1` approximate rows (see
 /// [`super::exact::cross`]) and the matching permanents of magnitudes.
 pub fn cross(rows: &[&[f64; 6]], mags: &[&[f64; 6]], d: usize) -> ([f64; 6], [f64; 6]) {
-    debug_assert!(rows.len() + 1 == d && d <= 6);
-    let mut val = [0.0f64; 64];
-    let mut per = [0.0f64; 64];
+    debug_assert!(rows.len() + 1 == d && (2..=6).contains(&d));
+    let tab = &TABLES[d];
     let k = d - 1;
-    for c in 0..d {
-        val[1 << c] = rows[k - 1][c];
-        per[1 << c] = mags[k - 1][c];
-    }
+    // Dense minors of the bottom rows: level t holds all t-subsets of columns.
+    let mut val = [[0.0f64; 20]; 2];
+    let mut per = [[0.0f64; 20]; 2];
+    val[1][..d].copy_from_slice(&rows[k - 1][..d]);
+    per[1][..d].copy_from_slice(&mags[k - 1][..d]);
     for t in 2..=k {
-        let r = rows[k - t];
-        let m = mags[k - t];
-        for &mask in masks(d, t) {
-            let mut acc = 0.0;
-            let mut pacc = 0.0;
-            let mut neg = false;
-            for c in 0..d {
-                if mask & (1 << c) == 0 {
-                    continue;
-                }
-                let sub = mask & !(1 << c);
-                let term = r[c] * val[sub];
-                acc = if neg { acc - term } else { acc + term };
-                pacc += m[c] * per[sub];
-                neg = !neg;
-            }
-            val[mask] = acc;
-            per[mask] = pacc;
+        let (r, m) = (rows[k - t], mags[k - t]);
+        let [a, b] = &mut val;
+        let [pa, pb] = &mut per;
+        let (cur, prev, pcur, pprev) = if t % 2 == 0 {
+            (a, &*b, pa, &*pb)
+        } else {
+            (b, &*a, pb, &*pa)
+        };
+        let lv = &tab.levels[t];
+        match t {
+            2 => level::<2>(lv, r, m, prev, pprev, cur, pcur),
+            3 => level::<3>(lv, r, m, prev, pprev, cur, pcur),
+            4 => level::<4>(lv, r, m, prev, pprev, cur, pcur),
+            _ => level::<5>(lv, r, m, prev, pprev, cur, pcur),
         }
     }
-    let full = (1usize << d) - 1;
+    // The last level holds the (d−1)-subsets; subset i omits column omit[i].
+    let last = k % 2;
     let mut out = [0.0; 6];
     let mut perm = [0.0; 6];
-    for j in 0..d {
-        let v = val[full & !(1 << j)];
+    for i in 0..d {
+        let j = tab.omit[i] as usize;
+        let v = val[last][i];
         out[j] = if (d - 1 + j) % 2 == 0 { v } else { -v };
-        perm[j] = per[full & !(1 << j)];
+        perm[j] = per[last][i];
     }
     (out, perm)
 }
 
-fn masks(d: usize, t: usize) -> &'static [usize] {
-    use std::sync::OnceLock;
-    static TABLE: OnceLock<Vec<Vec<Vec<usize>>>> = OnceLock::new();
-    let table = TABLE.get_or_init(|| {
-        (0..=6)
-            .map(|d| {
-                (0..=6)
-                    .map(|t| {
-                        (0usize..(1 << d))
-                            .filter(|m| m.count_ones() as usize == t)
-                            .collect()
-                    })
-                    .collect()
-            })
-            .collect()
-    });
-    &table[d][t]
+#[inline(always)]
+fn level<const T: usize>(
+    lv: &Level,
+    r: &[f64; 6],
+    m: &[f64; 6],
+    prev: &[f64; 20],
+    pprev: &[f64; 20],
+    cur: &mut [f64; 20],
+    pcur: &mut [f64; 20],
+) {
+    for i in 0..lv.count.min(20) {
+        let terms = &lv.terms[i];
+        let mut acc = 0.0;
+        let mut pacc = 0.0;
+        for (p, &(c, sub)) in terms.iter().enumerate().take(T) {
+            let (c, sub) = (c as usize % 6, sub as usize % 20);
+            let term = r[c] * prev[sub];
+            acc = if p % 2 == 0 { acc + term } else { acc - term };
+            pacc += m[c] * pprev[sub];
+        }
+        cur[i] = acc;
+        pcur[i] = pacc;
+    }
 }
+
+/// Expansion tables for the minors of a `(d−1) × d` matrix.
+struct Tables {
+    levels: [Level; 7],
+    omit: [u8; 6],
+}
+
+#[derive(Clone, Copy)]
+struct Level {
+    count: usize,
+    /// For subset i (lexicographic by mask): (column, index of the subset
+    /// without that column one level down), columns ascending.
+    terms: [[(u8, u8); 6]; 20],
+}
+
+const fn subset_index(d: usize, mask: usize) -> usize {
+    // position of `mask` among the masks of d bits with the same popcount,
+    // in increasing order
+    let t = mask.count_ones();
+    let mut i = 0;
+    let mut m = 0;
+    while m < mask {
+        if m.count_ones() == t {
+            i += 1;
+        }
+        m += 1;
+    }
+    let _ = d;
+    i
+}
+
+const fn tables(d: usize) -> Tables {
+    let mut levels = [Level {
+        count: 0,
+        terms: [[(0, 0); 6]; 20],
+    }; 7];
+    let mut t = 1;
+    while t <= d {
+        let mut n = 0;
+        let mut mask: usize = 0;
+        while mask < (1 << d) {
+            if mask.count_ones() as usize == t {
+                let mut p = 0;
+                let mut c = 0;
+                while c < d {
+                    if mask & (1 << c) != 0 {
+                        levels[t].terms[n][p] = (c as u8, subset_index(d, mask & !(1 << c)) as u8);
+                        p += 1;
+                    }
+                    c += 1;
+                }
+                n += 1;
+            }
+            mask += 1;
+        }
+        levels[t].count = n;
+        t += 1;
+    }
+    let mut omit = [0u8; 6];
+    if d >= 1 {
+        let mut mask: usize = 0;
+        let mut n = 0;
+        while mask < (1 << d) {
+            if mask.count_ones() as usize == d - 1 {
+                let mut c = 0;
+                while c < d {
+                    if mask & (1 << c) == 0 {
+                        omit[n] = c as u8;
+                    }
+                    c += 1;
+                }
+                n += 1;
+            }
+            mask += 1;
+        }
+    }
+    Tables { levels, omit }
+}
+
+static TABLES: [Tables; 7] = [
+    tables(0),
+    tables(1),
+    tables(2),
+    tables(3),
+    tables(4),
+    tables(5),
+    tables(6),
+];
 
 /// The filtered sign of `h · r` for a row `h` (magnitudes `hm`) and a ray `r`
 /// with permanents `rp`, over the first `d` coordinates. `None`: undecided.
@@ -165,7 +257,7 @@ impl Ball {
     }
     /// Product.
     #[inline]
-    pub fn mul(self, o: Ball) -> Ball {
+    pub fn times(self, o: Ball) -> Ball {
         let m = self.m * o.m;
         let r =
             (self.m.abs() * o.r + o.m.abs() * self.r + self.r * o.r + U * m.abs()) * GROW + TINY;
@@ -173,7 +265,7 @@ impl Ball {
     }
     /// Sum.
     #[inline]
-    pub fn add(self, o: Ball) -> Ball {
+    pub fn plus(self, o: Ball) -> Ball {
         let m = self.m + o.m;
         Ball {
             m,
@@ -182,8 +274,8 @@ impl Ball {
     }
     /// Difference.
     #[inline]
-    pub fn sub(self, o: Ball) -> Ball {
-        self.add(Ball { m: -o.m, r: o.r })
+    pub fn minus(self, o: Ball) -> Ball {
+        self.plus(Ball { m: -o.m, r: o.r })
     }
     /// The certain sign, or `None`.
     pub fn sign(self) -> Option<Sign> {

@@ -1,0 +1,447 @@
+//! The JSON wire format of the command-line tool.
+//!
+//! These types exist only to be serialised. They are kept apart from the
+//! library's types so that the library can change its internals without
+//! changing what other tools read, and so that the format is written down in
+//! one place: here.
+//!
+//! Every document is one JSON object on one line, followed by a newline
+//! (pipe it through `jq .` to read it). Fields may be
+//! added in later versions; fields are never renamed or removed without a
+//! version bump. Readers should ignore fields they do not know.
+//!
+//! Coordinates are JSON numbers printed from `f64` (shortest round-trip form).
+//! Polygons and edges are numbered from 0 in input order; polygon 0 is the
+//! light source, the last polygon is the last hole.
+//!
+//! # `antipenumbra compute --format json`
+//!
+//! ```text
+//! {
+//!   "scene": {
+//!     "polygons": m,              // number of polygons (light + holes)
+//!     "edges": n                  // total number of polygon edges
+//!   },
+//!   "edges": [                    // the n directed generator edges, by id
+//!     {
+//!       "id": 0,                  // global edge id (polygons in input order)
+//!       "polygon": 0,             // the polygon it belongs to (0 = light)
+//!       "index": 0,               // edge `index` joins input vertices
+//!                                 // `index` and `index + 1` (mod count)
+//!       "from": [x, y, z],        // start, after orientation
+//!       "to": [x, y, z]           // end, after orientation
+//!     }, ...
+//!   ],
+//!   "polytope": {                 // the polytope of stabbing lines in
+//!                                 // oriented projective Plücker 5-space
+//!     "f_vector": [f0, f1, ...],  // faces per dimension, vertices first,
+//!                                 // up to the facets
+//!     "vertices": V,              // number of vertices (extreme rays)
+//!     "edges": E,                 // number of edges (1-faces)
+//!     "euler_characteristic": k,  // f0 - f1 + f2 - ... over "f_vector"
+//!     "lineality": null           // or [p0, ..., p5]: when all polygon
+//!                                 // planes share a line L, the cone is
+//!                                 // C' + R·Π(L); these are Π(L)'s unit
+//!                                 // Plücker coordinates, and the counts
+//!                                 // above are those of the pointed part C'
+//!   },
+//!   "extremal_lines": [           // the extremal stabbing lines
+//!     {
+//!       "id": 0,                  // index in this list
+//!       "kind": "VV",             // "VV", "VEE", "4E" or "degenerate"
+//!       "edges": [0, 5, ...],     // ids of every edge whose line it meets,
+//!                                 // ascending (decided exactly)
+//!       "through": [[x, y, z],    // where it crosses the plane of the light
+//!                   [x, y, z]],   // and the plane of the last hole
+//!       "bounds_family": false,   // it bounds a continuous family of
+//!                                 // extremal lines (degenerate input)
+//!       "plucker": [p0, ..., p5], // Plücker coordinates, unit norm,
+//!                                 // oriented from the light
+//!       "face": {"vertex": i}     // where it lies on the polytope: a vertex
+//!               | {"edge": i}     // or inside an edge, by index
+//!     }, ...
+//!   ],
+//!   "summary": {                  // number of extremal lines of each kind
+//!     "VV": a, "VEE": b, "4E": c, "degenerate": d
+//!   },
+//!   "timing_ms": t                // wall-clock milliseconds spent in
+//!                                 // `antipenumbra::compute` (not parsing)
+//! }
+//! ```
+//!
+//! # `antipenumbra stab --format json`
+//!
+//! ```text
+//! {
+//!   "stabs": true,                // does some line stab every polygon in order?
+//!   "witness": {                  // one such line, or null
+//!     "through": [[x, y, z],      // where it crosses the plane of the light
+//!                 [x, y, z]],     // and the plane of the last hole
+//!     "strict": true,             // strictly inside every polygon (false when
+//!                                 // only grazing lines exist)
+//!     "plucker": [p0, ..., p5]    // its Plücker coordinates
+//!   },
+//!   "reason": null,               // when "stabs" is false: "empty-polytope"
+//!                                 // or "misses-quadric"; otherwise null
+//!   "detail": null                // when "stabs" is false, why in numbers:
+//!                                 // {"edges": [...]} for "empty-polytope" (the
+//!                                 // constraints that together admit nothing),
+//!                                 // {"sign": ±1, "vertices": V, "edges": E} for
+//!                                 // "misses-quadric" (every vertex of the
+//!                                 // V-vertex, E-edge polytope has x⊙x of that
+//!                                 // sign)
+//! }
+//! ```
+
+use antipenumbra::stabbing::FaceRef;
+use antipenumbra::{Computation, ExtremalLine, LineKind, NoStab, Scene, StabAnswer};
+use serde::Serialize;
+
+/// The document printed by `compute --format json`.
+#[derive(Debug, Serialize)]
+pub struct ComputeDoc {
+    /// Counts of the input.
+    pub scene: SceneSummary,
+    /// Every directed edge, by id.
+    pub edges: Vec<EdgeDoc>,
+    /// The polytope of stabbing lines.
+    pub polytope: PolytopeDoc,
+    /// The extremal stabbing lines.
+    pub extremal_lines: Vec<LineDoc>,
+    /// Counts of extremal lines by kind.
+    pub summary: KindSummary,
+    /// Milliseconds spent in the computation.
+    pub timing_ms: f64,
+}
+
+/// `"scene"`: polygon and edge counts.
+#[derive(Debug, Serialize)]
+pub struct SceneSummary {
+    /// Number of polygons, light included.
+    pub polygons: usize,
+    /// Number of edges.
+    pub edges: usize,
+}
+
+/// One entry of `"edges"`.
+#[derive(Debug, Serialize)]
+pub struct EdgeDoc {
+    /// Global edge id.
+    pub id: usize,
+    /// Its polygon.
+    pub polygon: usize,
+    /// Its index within the polygon.
+    pub index: usize,
+    /// Start point after orientation.
+    pub from: [f64; 3],
+    /// End point after orientation.
+    pub to: [f64; 3],
+}
+
+/// `"polytope"`: the size of the polytope.
+#[derive(Debug, Serialize)]
+pub struct PolytopeDoc {
+    /// Faces per dimension, vertices first.
+    pub f_vector: Vec<usize>,
+    /// Number of vertices.
+    pub vertices: usize,
+    /// Number of edges.
+    pub edges: usize,
+    /// Alternating sum of the f-vector.
+    pub euler_characteristic: i64,
+    /// Plücker coordinates of the common line of all polygon planes, if any.
+    pub lineality: Option<[f64; 6]>,
+}
+
+/// One entry of `"extremal_lines"`.
+#[derive(Debug, Serialize)]
+pub struct LineDoc {
+    /// Index in the list.
+    pub id: usize,
+    /// `VV`, `VEE`, `4E` or `degenerate`.
+    pub kind: &'static str,
+    /// Ids of the edges it meets.
+    pub edges: Vec<usize>,
+    /// Crossings with the first and last polygon planes.
+    pub through: [[f64; 3]; 2],
+    /// Whether it bounds a continuous family.
+    pub bounds_family: bool,
+    /// Plücker coordinates.
+    pub plucker: [f64; 6],
+    /// Where it lies on the polytope.
+    pub face: FaceDoc,
+}
+
+/// `"face"` of an extremal line.
+#[derive(Debug, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FaceDoc {
+    /// At a vertex of the polytope.
+    Vertex(usize),
+    /// Inside an edge of the polytope.
+    Edge(usize),
+}
+
+/// `"summary"`: extremal lines per kind.
+#[derive(Debug, Default, Serialize)]
+pub struct KindSummary {
+    /// Vertex–vertex lines.
+    #[serde(rename = "VV")]
+    pub vv: usize,
+    /// Vertex–edge–edge lines.
+    #[serde(rename = "VEE")]
+    pub vee: usize,
+    /// Lines meeting four edges.
+    #[serde(rename = "4E")]
+    pub four_e: usize,
+    /// Degenerate lines.
+    pub degenerate: usize,
+}
+
+impl KindSummary {
+    /// Counts the lines of each kind.
+    pub fn of(lines: &[ExtremalLine]) -> KindSummary {
+        let mut s = KindSummary::default();
+        for line in lines {
+            match line.kind {
+                LineKind::VV => s.vv += 1,
+                LineKind::VEE => s.vee += 1,
+                LineKind::FourE => s.four_e += 1,
+                LineKind::Degenerate => s.degenerate += 1,
+            }
+        }
+        s
+    }
+}
+
+/// The alternating sum `f0 − f1 + f2 − …`.
+pub fn euler_characteristic(f_vector: &[usize]) -> i64 {
+    f_vector
+        .iter()
+        .enumerate()
+        .map(|(i, &f)| if i % 2 == 0 { f as i64 } else { -(f as i64) })
+        .sum()
+}
+
+impl ComputeDoc {
+    /// Builds the document from a scene and what was computed for it.
+    pub fn new(scene: &Scene, result: &Computation, timing_ms: f64) -> ComputeDoc {
+        let f_vector = result.lattice.f_vector();
+        ComputeDoc {
+            scene: SceneSummary {
+                polygons: scene.polygons().len(),
+                edges: scene.edges().len(),
+            },
+            edges: scene
+                .edges()
+                .iter()
+                .map(|e| EdgeDoc {
+                    id: e.id,
+                    polygon: e.polygon,
+                    index: e.index,
+                    from: e.from,
+                    to: e.to,
+                })
+                .collect(),
+            polytope: PolytopeDoc {
+                euler_characteristic: euler_characteristic(&f_vector),
+                f_vector,
+                vertices: result.polytope.vertices().len(),
+                edges: result.polytope.edges().len(),
+                lineality: result.polytope.lineality(),
+            },
+            extremal_lines: result
+                .extremal_lines
+                .iter()
+                .enumerate()
+                .map(|(id, line)| LineDoc {
+                    id,
+                    kind: line.kind.name(),
+                    edges: line.edges.clone(),
+                    through: line.through,
+                    bounds_family: line.bounds_family,
+                    plucker: line.plucker.0,
+                    face: match line.face {
+                        FaceRef::Vertex(i) => FaceDoc::Vertex(i),
+                        FaceRef::Edge(i) => FaceDoc::Edge(i),
+                    },
+                })
+                .collect(),
+            summary: KindSummary::of(&result.extremal_lines),
+            timing_ms,
+        }
+    }
+}
+
+/// The document printed by `stab --format json`.
+#[derive(Debug, Serialize)]
+pub struct StabDoc {
+    /// Whether some line stabs the sequence.
+    pub stabs: bool,
+    /// One stabbing line, if any.
+    pub witness: Option<WitnessDoc>,
+    /// Why none does, if none does.
+    pub reason: Option<&'static str>,
+    /// The numbers behind `reason`.
+    pub detail: Option<DetailDoc>,
+}
+
+/// `"witness"` of a stab document.
+#[derive(Debug, Serialize)]
+pub struct WitnessDoc {
+    /// Crossings with the first and last polygon planes.
+    pub through: [[f64; 3]; 2],
+    /// Strictly inside every polygon.
+    pub strict: bool,
+    /// Plücker coordinates.
+    pub plucker: [f64; 6],
+}
+
+/// `"detail"` of a stab document without a stabbing line.
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+pub enum DetailDoc {
+    /// For `empty-polytope`.
+    EmptyPolytope {
+        /// The constraints that admit no point.
+        edges: Vec<usize>,
+    },
+    /// For `misses-quadric`.
+    MissesQuadric {
+        /// The sign of `x ⊙ x` over the whole polytope.
+        sign: i8,
+        /// Vertices of the polytope.
+        vertices: usize,
+        /// Edges of the polytope.
+        edges: usize,
+    },
+}
+
+/// The `"reason"` string of a [`NoStab`].
+pub fn reason_name(reason: &NoStab) -> &'static str {
+    match reason {
+        NoStab::EmptyPolytope { .. } => "empty-polytope",
+        NoStab::MissesQuadric { .. } => "misses-quadric",
+    }
+}
+
+impl StabDoc {
+    /// Builds the document from the answer to the stabbing query.
+    pub fn new(answer: &StabAnswer) -> StabDoc {
+        match answer {
+            StabAnswer::Stabs(w) => StabDoc {
+                stabs: true,
+                witness: Some(WitnessDoc {
+                    through: w.through,
+                    strict: w.strict,
+                    plucker: w.plucker.0,
+                }),
+                reason: None,
+                detail: None,
+            },
+            StabAnswer::None(why) => StabDoc {
+                stabs: false,
+                witness: None,
+                reason: Some(reason_name(why)),
+                detail: Some(match why {
+                    NoStab::EmptyPolytope { edges } => DetailDoc::EmptyPolytope {
+                        edges: edges.clone(),
+                    },
+                    NoStab::MissesQuadric {
+                        sign,
+                        vertices,
+                        edges,
+                    } => DetailDoc::MissesQuadric {
+                        sign: *sign,
+                        vertices: *vertices,
+                        edges: *edges,
+                    },
+                }),
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn euler_characteristic_alternates() {
+        assert_eq!(euler_characteristic(&[]), 0);
+        assert_eq!(euler_characteristic(&[5, 8, 5]), 2);
+        assert_eq!(euler_characteristic(&[4, 4]), 0);
+    }
+
+    #[test]
+    fn summary_names_match_the_library() {
+        let v = serde_json::to_value(KindSummary {
+            vv: 1,
+            vee: 2,
+            four_e: 3,
+            degenerate: 4,
+        })
+        .unwrap();
+        for (kind, n) in [
+            (LineKind::VV, 1),
+            (LineKind::VEE, 2),
+            (LineKind::FourE, 3),
+            (LineKind::Degenerate, 4),
+        ] {
+            assert_eq!(v[kind.name()], n);
+        }
+    }
+
+    #[test]
+    fn stab_document_shapes() {
+        use antipenumbra::{Plucker, Witness};
+        let yes = StabAnswer::Stabs(Witness {
+            plucker: Plucker::from_points([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+            through: [[0.0, 0.0, 0.0], [0.0, 0.0, 2.0]],
+            strict: true,
+        });
+        let v = serde_json::to_value(StabDoc::new(&yes)).unwrap();
+        assert_eq!(v["stabs"], true);
+        assert_eq!(v["witness"]["strict"], true);
+        assert_eq!(v["witness"]["through"][1][2], 2.0);
+        assert!(v["reason"].is_null());
+        assert!(v["detail"].is_null());
+
+        let no = StabAnswer::None(NoStab::EmptyPolytope { edges: vec![1, 4] });
+        let v = serde_json::to_value(StabDoc::new(&no)).unwrap();
+        assert_eq!(v["stabs"], false);
+        assert!(v["witness"].is_null());
+        assert_eq!(v["reason"], "empty-polytope");
+        assert_eq!(v["detail"]["edges"], serde_json::json!([1, 4]));
+
+        let no = StabAnswer::None(NoStab::MissesQuadric {
+            sign: 1,
+            vertices: 5,
+            edges: 9,
+        });
+        let v = serde_json::to_value(StabDoc::new(&no)).unwrap();
+        assert_eq!(v["reason"], "misses-quadric");
+        assert_eq!(v["detail"]["sign"], 1);
+    }
+
+    #[test]
+    fn face_and_detail_shapes() {
+        assert_eq!(
+            serde_json::to_string(&FaceDoc::Vertex(3)).unwrap(),
+            r#"{"vertex":3}"#
+        );
+        assert_eq!(
+            serde_json::to_string(&FaceDoc::Edge(7)).unwrap(),
+            r#"{"edge":7}"#
+        );
+        let d = DetailDoc::MissesQuadric {
+            sign: -1,
+            vertices: 4,
+            edges: 6,
+        };
+        assert_eq!(
+            serde_json::to_string(&d).unwrap(),
+            r#"{"sign":-1,"vertices":4,"edges":6}"#
+        );
+    }
+}
