@@ -30,7 +30,9 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod antiumbra;
 pub mod brute;
+pub mod cells;
 pub mod error;
 pub mod generate;
 pub mod kernel;
@@ -38,6 +40,7 @@ pub mod plucker;
 pub mod polytope;
 pub mod scene;
 pub mod stabbing;
+pub mod view;
 
 pub use error::{Error, ErrorKind};
 pub use plucker::Plucker;

@@ -1,0 +1,1 @@
+//! The antiumbra: points that see the whole light. (In progress.)

@@ -1,0 +1,1 @@
+//! Cell/portal models and potentially visible sets. (In progress.)
