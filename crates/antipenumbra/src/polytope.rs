@@ -266,6 +266,7 @@ impl Space {
         let ray = Ray {
             basis: b,
             negative,
+            kref: u32::MAX,
             approx: if negative { c.map(|v| -v) } else { c },
             perm: p,
             tight,
@@ -280,6 +281,87 @@ impl Space {
         ray
     }
 
+    /// The ray on `h` between `rp` (where `h` is positive) and `rm` (negative),
+    /// as the positive combination `(h·rp) rm − (h·rm) rp`, with a rigorous
+    /// error radius carried over from both ends. `None` when the filter cannot
+    /// certify the two signs or the radius grows too large; the caller then
+    /// builds the ray from its basis.
+    fn combine_ray(
+        &self,
+        h: usize,
+        rp: &Ray,
+        rm: &Ray,
+        basis: &[u32],
+        kref: u32,
+        tight: Tight,
+    ) -> Result<Ray, Tight> {
+        if !self.filter_ok {
+            return Err(tight);
+        }
+        let d = self.d;
+        let (row, mag) = (&self.rows[h], &self.mags[h]);
+        let ball = |r: &Ray| {
+            let mut v = 0.0;
+            let mut b = 0.0;
+            for j in 0..d {
+                v += row[j] * r.approx[j];
+                b += mag[j] * r.perm[j];
+            }
+            (v, filter::K * b + filter::TINY)
+        };
+        let (a, ea) = ball(rp);
+        let (b, eb) = ball(rm);
+        let certain = a > ea && -b > eb;
+        if !certain {
+            return Err(tight);
+        }
+        let b = -b;
+        const U: f64 = 1.0 / 9007199254740992.0;
+        let mut w = [0.0f64; 6];
+        let mut rho = [0.0f64; 6];
+        let mut big = 0.0f64;
+        for j in 0..d {
+            let (xm, xp) = (rm.approx[j], rp.approx[j]);
+            let (qm, qp) = (filter::K * rm.perm[j], filter::K * rp.perm[j]);
+            w[j] = a * xm + b * xp;
+            rho[j] = (a * qm
+                + ea * (xm.abs() + qm)
+                + b * qp
+                + eb * (xp.abs() + qp)
+                + 2.0 * U * (a * xm.abs() + b * xp.abs()))
+                * (1.0 + 4.0 * U)
+                + filter::TINY;
+            big = big.max(w[j].abs());
+        }
+        let rmax = rho.iter().fold(0.0f64, |m, &v| m.max(v));
+        // (written so that NaN also fails)
+        let fine = big > 0.0 && big.is_finite() && rmax < big * 1e-6;
+        if !fine {
+            return Err(tight);
+        }
+        // Rescale by a power of two (exact) so coordinates stay near 1.
+        let s = 2f64.powi(-(big.log2().floor() as i32));
+        let mut perm = [0.0f64; 6];
+        for j in 0..d {
+            w[j] *= s;
+            let r = rho[j] * s;
+            // The sign test bound K·Σ M_h,j perm_j must cover
+            // Σ M_h,j [ρ_j (1 + u) + (u + γ₆) |w̃_j|].
+            perm[j] = (r * (1.0 + 2.0 * U) + 8.0 * U * w[j].abs()) / filter::K * (1.0 + 4.0 * U);
+        }
+        let mut bs = [u32::MAX; 5];
+        bs[..basis.len()].copy_from_slice(basis);
+        Ok(Ray {
+            basis: bs,
+            negative: false,
+            kref,
+            approx: w,
+            perm,
+            tight,
+            exact: OnceLock::new(),
+        })
+    }
+
     /// The exact cross product of a basis (unoriented).
     fn raw_exact(&self, basis: &[u32]) -> [BigInt; 6] {
         let rows = self.exact_rows();
@@ -291,7 +373,13 @@ impl Space {
     fn exact_cross<'a>(&self, ray: &'a Ray) -> &'a [BigInt; 6] {
         ray.exact.get_or_init(|| {
             let c = self.raw_exact(&ray.basis[..self.d - 1]);
-            Box::new(if ray.negative { c.map(|v| -v) } else { c })
+            let negative = if ray.kref == u32::MAX {
+                ray.negative
+            } else {
+                let k = ray.kref as usize;
+                exact::sign(&exact::dot(&self.exact_rows()[k], &c, self.d)) == Sign::Negative
+            };
+            Box::new(if negative { c.map(|v| -v) } else { c })
         })
     }
 
@@ -328,6 +416,10 @@ pub(crate) struct Ray {
     basis: [u32; 5],
     /// Whether the ray is the negated cross product of its basis.
     negative: bool,
+    /// When not `u32::MAX`: the orientation is not yet known relative to the
+    /// basis (the ray was built as a positive combination of two rays); it is
+    /// the one on which constraint `kref` is positive.
+    kref: u32,
     /// Approximate coordinates (working space), correctly oriented.
     pub approx: [f64; 6],
     /// Permanents of magnitudes: `|approx − exact| ≤ K · perm` coordinatewise.
@@ -453,6 +545,7 @@ impl Polytope {
             Ray {
                 basis: b,
                 negative: false,
+                kref: u32::MAX,
                 approx: c,
                 perm: p,
                 tight: Tight::new(),
@@ -496,7 +589,7 @@ impl Polytope {
             inserted[b as usize] = true;
         }
         // Initial simplicial cone: ray i tight on basis \ {i}, positive on i.
-        let mut rays: Vec<Ray> = (0..d)
+        let rays: Vec<Ray> = (0..d)
             .map(|i| {
                 let others: Vec<u32> = basis
                     .iter()
@@ -509,15 +602,7 @@ impl Polytope {
                 space.make_ray(&others, basis[i], tight)
             })
             .collect();
-        let mut edges: Vec<(u32, u32)> = Vec::new();
-        for i in 0..d as u32 {
-            for j in i + 1..d as u32 {
-                edges.push((i, j));
-            }
-        }
-        if d == 1 {
-            edges.clear();
-        }
+        let mut dd = Dd::new(&space, rays, &basis);
         let mut emptied_by = None;
         let mut done: Vec<usize> = basis.iter().map(|&b| b as usize).collect();
         for (h, ins) in inserted.iter_mut().enumerate() {
@@ -526,28 +611,17 @@ impl Polytope {
             }
             *ins = true;
             done.push(h);
-            let signs: Vec<Sign> = rays.iter().map(|r| space.sign(h, r)).collect();
-            let any_neg = signs.contains(&Sign::Negative);
-            if !any_neg {
-                for (r, s) in rays.iter_mut().zip(&signs) {
-                    if *s == Sign::Zero {
-                        insert_sorted(&mut r.tight, h as u32);
-                    }
-                }
-                continue;
-            }
-            if !signs.iter().any(|&s| s != Sign::Negative) {
-                rays.clear();
-                edges.clear();
-                let mut e = done.clone();
-                e.sort_unstable();
-                emptied_by = Some(e);
+            if !dd.insert(h as u32) {
+                done.sort_unstable();
+                emptied_by = Some(done.clone());
                 break;
             }
-            let (r2, e2) = insert(&space, h as u32, rays, &edges, &signs);
-            rays = r2;
-            edges = e2;
         }
+        let (rays, edges) = if emptied_by.is_some() {
+            (Vec::new(), Vec::new())
+        } else {
+            dd.finish()
+        };
         let vertices = rays
             .iter()
             .map(|r| {
@@ -559,12 +633,6 @@ impl Polytope {
                 }
             })
             .collect();
-        let mut edges: Vec<(usize, usize)> = edges
-            .into_iter()
-            .map(|(a, b)| (a.min(b) as usize, a.max(b) as usize))
-            .collect();
-        edges.sort_unstable();
-        edges.dedup();
         Polytope {
             space,
             rays,
@@ -745,110 +813,361 @@ fn exact_greedy(space: &Space, want: usize) -> Vec<u32> {
     chosen
 }
 
-/// One double-description step: insert constraint `h` given the signs of the
-/// current rays on it (some negative, some not).
-fn insert(
-    space: &Space,
-    h: u32,
+/// The incremental double-description engine.
+///
+/// Rays live in a slab (dead slots are reused) with adjacency lists, so an
+/// insertion costs in proportion to the part of the polytope it changes: a
+/// simplex-style walk on the graph finds a ray minimising the new constraint
+/// relative to a positive functional `w` (the sum of the initial basis rows);
+/// if that minimum is negative or zero, a breadth-first search from it visits
+/// exactly the rays on or beyond the new hyperplane (they induce a connected
+/// subgraph) and their neighbours. Where the walk cannot certify that the
+/// minimum is positive (ties, rounding), every ray is scanned instead. All
+/// signs that decide anything are exact; the walk only chooses where to look.
+struct Dd<'s> {
+    space: &'s Space,
     rays: Vec<Ray>,
-    edges: &[(u32, u32)],
-    signs: &[Sign],
-) -> (Vec<Ray>, Vec<(u32, u32)>) {
-    let d = space.d;
-    let mut map = vec![u32::MAX; rays.len()];
-    let mut kept = 0u32;
-    for (i, s) in signs.iter().enumerate() {
-        if *s != Sign::Negative {
-            map[i] = kept;
-            kept += 1;
-        }
-    }
-    let mut new_rays: Vec<Ray> = Vec::new();
-    let mut new_edges: Vec<(u32, u32)> = Vec::with_capacity(edges.len());
-    for &(a, b) in edges {
-        let (sa, sb) = (signs[a as usize], signs[b as usize]);
-        if sa != Sign::Negative && sb != Sign::Negative {
-            new_edges.push((map[a as usize], map[b as usize]));
-        } else if sa == Sign::Positive && sb == Sign::Negative
-            || sa == Sign::Negative && sb == Sign::Positive
-        {
-            let (p, m) = if sa == Sign::Positive { (a, b) } else { (b, a) };
-            let (rp, rm) = (&rays[p as usize], &rays[m as usize]);
-            let common = intersect(&rp.tight, &rm.tight);
-            let basis = choose_basis(space, &common, h, d);
-            // A constraint tight at the positive end but not at the negative
-            // end is positive on the new ray.
-            let kref = *rp
-                .tight
-                .iter()
-                .find(|t| rm.tight.binary_search(t).is_err())
-                .expect("distinct extreme rays have incomparable tight sets");
-            let mut tight = common;
-            insert_sorted(&mut tight, h);
-            let idx = kept + new_rays.len() as u32;
-            new_rays.push(space.make_ray(&basis, kref, tight));
-            new_edges.push((map[p as usize], idx));
-        }
-    }
-    let mut out: Vec<Ray> = Vec::with_capacity(kept as usize + new_rays.len());
-    let mut on_h: Vec<u32> = Vec::new();
-    for (mut r, s) in rays.into_iter().zip(signs) {
-        match s {
-            Sign::Negative => {}
-            Sign::Zero => {
-                insert_sorted(&mut r.tight, h);
-                on_h.push(out.len() as u32);
-                out.push(r);
+    alive: Vec<bool>,
+    adj: Vec<SmallVec<[u32; 8]>>,
+    free: Vec<u32>,
+    n_alive: usize,
+    /// Approximate `w · ray` per ray, for the walk.
+    wval: Vec<f64>,
+    w: [f64; 6],
+    wm: [f64; 6],
+    last: u32,
+    /// Exact signs of the constraint being inserted, by ray (valid where
+    /// `stamp == epoch`).
+    sign: Vec<Sign>,
+    stamp: Vec<u32>,
+    /// Breadth-first search marks (by epoch).
+    visit: Vec<u32>,
+    epoch: u32,
+}
+
+impl<'s> Dd<'s> {
+    fn new(space: &'s Space, rays: Vec<Ray>, basis: &[u32]) -> Dd<'s> {
+        let d = space.d;
+        let mut w = [0.0; 6];
+        let mut wm = [0.0; 6];
+        for &b in basis {
+            for j in 0..d {
+                w[j] += space.rows[b as usize][j];
+                wm[j] += space.mags[b as usize][j];
             }
-            Sign::Positive => out.push(r),
+        }
+        // |w̃ − w| ≤ u·(d + 1)·Σ M_b: widen the magnitudes accordingly.
+        for v in wm.iter_mut() {
+            *v *= (d + 2) as f64;
+        }
+        let n = rays.len();
+        let adj = (0..n as u32)
+            .map(|i| (0..n as u32).filter(|&j| j != i).collect())
+            .collect();
+        let mut dd = Dd {
+            space,
+            rays: Vec::new(),
+            alive: Vec::new(),
+            adj,
+            free: Vec::new(),
+            n_alive: n,
+            wval: Vec::new(),
+            w,
+            wm,
+            last: 0,
+            sign: vec![Sign::Zero; n],
+            stamp: vec![0; n],
+            visit: vec![0; n],
+            epoch: 0,
+        };
+        for r in rays {
+            dd.wval.push(dot6(&dd.w, &r.approx));
+            dd.rays.push(r);
+            dd.alive.push(true);
+        }
+        dd
+    }
+
+    fn sign_of(&mut self, h: usize, x: u32) -> Sign {
+        let i = x as usize;
+        if self.stamp[i] != self.epoch {
+            self.stamp[i] = self.epoch;
+            self.sign[i] = self.space.sign(h, &self.rays[i]);
+        }
+        self.sign[i]
+    }
+
+    fn ratio(&self, h: usize, x: u32) -> f64 {
+        let r = &self.rays[x as usize];
+        dot6(&self.space.rows[h], &r.approx) / self.wval[x as usize].max(f64::MIN_POSITIVE)
+    }
+
+    /// Ball enclosure of `row · ray` from the filter's error bound.
+    fn ball(&self, row: &[f64; 6], mag: &[f64; 6], x: u32) -> Ball {
+        let r = &self.rays[x as usize];
+        let d = self.space.d;
+        let mut v = 0.0;
+        let mut b = 0.0;
+        for j in 0..d {
+            v += row[j] * r.approx[j];
+            b += mag[j] * r.perm[j];
+        }
+        Ball {
+            m: v,
+            r: filter::K * b + filter::TINY,
         }
     }
-    on_h.extend(kept..kept + new_rays.len() as u32);
-    out.extend(new_rays);
-    // Edges of the new facet: rays on h sharing d − 3 further constraints are
-    // candidates; confirm with the combinatorial test.
-    let t = d - 3;
-    let mut buckets: HashMap<[u32; 3], SmallVec<[u32; 2]>> = HashMap::default();
-    let mut rest: Vec<u32> = Vec::new();
-    for &x in &on_h {
-        rest.clear();
-        rest.extend(out[x as usize].tight.iter().copied().filter(|&c| c != h));
-        for_subsets(&rest, t, &mut |s| {
-            let mut key = [u32::MAX; 3];
-            key[..t].copy_from_slice(s);
-            buckets.entry(key).or_default().push(x);
-        });
-    }
-    let mut seen: HashSet<(u32, u32)> = HashSet::default();
-    for list in buckets.values() {
-        if list.len() < 2 {
-            continue;
+
+    /// Whether `x` certainly minimises `h` over the polytope (relative to
+    /// `w`): no neighbour is better, checked with rigorous error bounds.
+    fn certainly_optimal(&self, h: usize, x: u32) -> bool {
+        if !self.space.filter_ok {
+            return false;
         }
-        for (i, &x) in list.iter().enumerate() {
-            for &y in &list[i + 1..] {
-                let key = (x.min(y), x.max(y));
-                if list.len() > 2 && !seen.insert(key) {
+        let (hr, hm) = (&self.space.rows[h], &self.space.mags[h]);
+        let hx = self.ball(hr, hm, x);
+        let wx = self.ball(&self.w, &self.wm, x);
+        self.adj[x as usize].iter().all(|&y| {
+            let hy = self.ball(hr, hm, y);
+            let wy = self.ball(&self.w, &self.wm, y);
+            // h(y)/w(y) ≥ h(x)/w(x)  ⟺  h(y) w(x) − h(x) w(y) ≥ 0
+            hy.times(wx).minus(hx.times(wy)).sign() == Some(Sign::Positive)
+        })
+    }
+
+    /// Inserts constraint `h`; returns `false` when the cone becomes `{0}`.
+    fn insert(&mut self, h: u32) -> bool {
+        let hu = h as usize;
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = u32::MAX);
+            self.visit.iter_mut().for_each(|s| *s = u32::MAX);
+            self.epoch = 1;
+        }
+        // Walk to a minimiser of h / w.
+        let mut cur = if self.alive.get(self.last as usize) == Some(&true) {
+            self.last
+        } else {
+            self.alive.iter().position(|&a| a).unwrap() as u32
+        };
+        let mut cur_val = self.ratio(hu, cur);
+        loop {
+            let mut best = cur;
+            let mut best_val = cur_val;
+            for &y in &self.adj[cur as usize] {
+                let v = self.ratio(hu, y);
+                if v < best_val {
+                    best = y;
+                    best_val = v;
+                }
+            }
+            if best == cur {
+                break;
+            }
+            cur = best;
+            cur_val = best_val;
+        }
+        // Collect the rays on or beyond h.
+        let mut neg: Vec<u32> = Vec::new();
+        let mut zero: Vec<u32> = Vec::new();
+        if self.sign_of(hu, cur) == Sign::Positive {
+            if self.certainly_optimal(hu, cur) {
+                return true; // every ray is strictly inside: h is redundant
+            }
+            for x in 0..self.rays.len() as u32 {
+                if self.alive[x as usize] {
+                    match self.sign_of(hu, x) {
+                        Sign::Negative => neg.push(x),
+                        Sign::Zero => zero.push(x),
+                        Sign::Positive => {}
+                    }
+                }
+            }
+        } else {
+            let mut queue = vec![cur];
+            self.visit.resize(self.rays.len(), 0);
+            self.visit[cur as usize] = self.epoch;
+            while let Some(x) = queue.pop() {
+                match self.sign_of(hu, x) {
+                    Sign::Negative => neg.push(x),
+                    Sign::Zero => zero.push(x),
+                    Sign::Positive => continue,
+                }
+                for k in 0..self.adj[x as usize].len() {
+                    let y = self.adj[x as usize][k];
+                    if self.visit[y as usize] != self.epoch {
+                        self.visit[y as usize] = self.epoch;
+                        queue.push(y);
+                    }
+                }
+            }
+        }
+        if neg.is_empty() {
+            for &z in &zero {
+                insert_sorted(&mut self.rays[z as usize].tight, h);
+            }
+            return true;
+        }
+        if neg.len() == self.n_alive {
+            return false;
+        }
+        // New rays on the cut edges (negative x, positive y).
+        let d = self.space.d;
+        let mut created: Vec<(Ray, u32, u32)> = Vec::new(); // (ray, positive end, negative end)
+        for &x in &neg {
+            for k in 0..self.adj[x as usize].len() {
+                let y = self.adj[x as usize][k];
+                if self.sign_of(hu, y) != Sign::Positive {
                     continue;
                 }
-                let common = intersect(&out[x as usize].tight, &out[y as usize].tight);
-                if common.len() < d - 2 {
-                    continue;
-                }
-                let blocked = list
+                let (rp, rm) = (&self.rays[y as usize], &self.rays[x as usize]);
+                let common = intersect(&rp.tight, &rm.tight);
+                let basis = choose_basis(self.space, &common, h, d);
+                let kref = *rp
+                    .tight
                     .iter()
-                    .any(|&z| z != x && z != y && is_subset(&common, &out[z as usize].tight));
-                if !blocked {
-                    new_edges.push(key);
+                    .find(|t| rm.tight.binary_search(t).is_err())
+                    .expect("distinct extreme rays have incomparable tight sets");
+                let mut tight = common;
+                insert_sorted(&mut tight, h);
+                let ray = match self.space.combine_ray(hu, rp, rm, &basis, kref, tight) {
+                    Ok(r) => r,
+                    Err(tight) => self.space.make_ray(&basis, kref, tight),
+                };
+                created.push((ray, y, x));
+            }
+        }
+        // Remove the negative rays.
+        let negset: HashSet<u32> = neg.iter().copied().collect();
+        for &z in &zero {
+            self.adj[z as usize].retain(|y| !negset.contains(y));
+            insert_sorted(&mut self.rays[z as usize].tight, h);
+        }
+        // Place the new rays and link them to their positive ends (slots
+        // freed by this insertion are reused only by later ones).
+        let mut on_h: Vec<u32> = zero.clone();
+        for (ray, y, x) in created {
+            let wv = dot6(&self.w, &ray.approx);
+            let id = match self.free.pop() {
+                Some(id) => {
+                    self.rays[id as usize] = ray;
+                    self.alive[id as usize] = true;
+                    self.wval[id as usize] = wv;
+                    id
+                }
+                None => {
+                    self.rays.push(ray);
+                    self.alive.push(true);
+                    self.adj.push(SmallVec::new());
+                    self.wval.push(wv);
+                    self.sign.push(Sign::Zero);
+                    self.stamp.push(0);
+                    (self.rays.len() - 1) as u32
+                }
+            };
+            self.stamp[id as usize] = self.epoch;
+            self.sign[id as usize] = Sign::Zero;
+            self.n_alive += 1;
+            for e in self.adj[y as usize].iter_mut() {
+                if *e == x {
+                    *e = id;
+                }
+            }
+            self.adj[id as usize].push(y);
+            on_h.push(id);
+            self.last = id;
+        }
+        for &x in &neg {
+            self.alive[x as usize] = false;
+            self.adj[x as usize].clear();
+            self.free.push(x);
+            self.n_alive -= 1;
+        }
+        // Edges of the new facet: rays on h sharing d − 3 further constraints
+        // are candidates; confirm with the combinatorial test.
+        let t = d - 3;
+        let mut buckets: HashMap<[u32; 3], SmallVec<[u32; 2]>> =
+            HashMap::with_capacity_and_hasher(on_h.len() * (d - 2), Default::default());
+        let mut rest: Vec<u32> = Vec::new();
+        for &x in &on_h {
+            rest.clear();
+            rest.extend(
+                self.rays[x as usize]
+                    .tight
+                    .iter()
+                    .copied()
+                    .filter(|&c| c != h),
+            );
+            for_subsets(&rest, t, &mut |s| {
+                let mut key = [u32::MAX; 3];
+                key[..t].copy_from_slice(s);
+                buckets.entry(key).or_default().push(x);
+            });
+        }
+        let mut seen: HashSet<(u32, u32)> = HashSet::default();
+        for list in buckets.values() {
+            if list.len() < 2 {
+                continue;
+            }
+            for (i, &x) in list.iter().enumerate() {
+                for &y in &list[i + 1..] {
+                    let key = (x.min(y), x.max(y));
+                    if list.len() > 2 && !seen.insert(key) {
+                        continue;
+                    }
+                    if self.adj[x as usize].contains(&y) {
+                        continue;
+                    }
+                    let common =
+                        intersect(&self.rays[x as usize].tight, &self.rays[y as usize].tight);
+                    if common.len() < d - 2 {
+                        continue;
+                    }
+                    let blocked = list.iter().any(|&z| {
+                        z != x && z != y && is_subset(&common, &self.rays[z as usize].tight)
+                    });
+                    if !blocked {
+                        self.adj[x as usize].push(y);
+                        self.adj[y as usize].push(x);
+                    }
                 }
             }
         }
+        true
     }
-    new_edges
-        .iter_mut()
-        .for_each(|e| *e = (e.0.min(e.1), e.0.max(e.1)));
-    new_edges.sort_unstable();
-    new_edges.dedup();
-    (out, new_edges)
+
+    /// The surviving rays (compacted) and the edge list.
+    fn finish(self) -> (Vec<Ray>, Vec<(usize, usize)>) {
+        let mut map = vec![usize::MAX; self.rays.len()];
+        let mut rays = Vec::with_capacity(self.n_alive);
+        let mut ids = Vec::with_capacity(self.n_alive);
+        for (i, a) in self.alive.iter().enumerate() {
+            if *a {
+                map[i] = ids.len();
+                ids.push(i);
+            }
+        }
+        let mut edges = Vec::new();
+        for &i in &ids {
+            for &j in &self.adj[i] {
+                let (a, b) = (map[i], map[j as usize]);
+                if a < b {
+                    edges.push((a, b));
+                }
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let mut slab: Vec<Option<Ray>> = self.rays.into_iter().map(Some).collect();
+        for &i in &ids {
+            rays.push(slab[i].take().unwrap());
+        }
+        (rays, edges)
+    }
+}
+
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
 }
 
 /// A basis for a new ray on `h`: `d − 2` independent constraints of `common`

@@ -4,7 +4,7 @@
 
 use num_bigint::BigInt;
 
-use crate::kernel::filter::Ball;
+use crate::kernel::filter::{self, Ball};
 use crate::kernel::{exact, predicates, Sign};
 use crate::plucker::Plucker;
 use crate::polytope::{FaceLattice, Polytope};
@@ -88,14 +88,31 @@ pub fn compute(scene: &Scene) -> Computation {
     }
 }
 
-/// Exact sign of `x ⊙ y` for two vertices.
-fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
-    let (a, b) = (p.balls(u), p.balls(w));
-    if let Some(s) = side_ball(&a, &b).sign() {
+/// Exact sign of `x ⊙ y` for two vertices, with their enclosures `enc`.
+fn side_sign_enc(p: &Polytope, enc: &[Enclosure], u: usize, w: usize) -> Sign {
+    if let Some(s) = filter::side_sign(&enc[u].0, &enc[u].1, &enc[w].0, &enc[w].1) {
         return s;
     }
     let (a, b) = (p.exact_full(u), p.exact_full(w));
     exact::sign(&side_exact(&a, &b))
+}
+
+/// Exact sign of `x ⊙ y` for two vertices.
+fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
+    let enc = [enclosure(p, u), enclosure(p, w)];
+    if let Some(s) = filter::side_sign(&enc[0].0, &enc[0].1, &enc[1].0, &enc[1].1) {
+        return s;
+    }
+    let (a, b) = (p.exact_full(u), p.exact_full(w));
+    exact::sign(&side_exact(&a, &b))
+}
+
+/// Full-space approximate coordinates of a vertex and their error radii.
+type Enclosure = ([f64; 6], [f64; 6]);
+
+fn enclosure(p: &Polytope, v: usize) -> Enclosure {
+    let b = p.balls(v);
+    (b.map(|x| x.m), b.map(|x| x.r))
 }
 
 fn side_ball(a: &[Ball; 6], b: &[Ball; 6]) -> Ball {
@@ -156,21 +173,29 @@ pub fn classify(scene: &Scene, tight: &[usize]) -> LineKind {
         return LineKind::Degenerate;
     }
     let edges = scene.edges();
-    let mut groups: Vec<(usize, Vec<usize>)> = Vec::new();
+    // (polygon, first index, second index, count) for up to four polygons
+    let mut groups = [(usize::MAX, 0usize, 0usize, 0usize); 4];
+    let mut ng = 0;
     for &t in tight {
         let e = &edges[t];
-        match groups.iter_mut().find(|g| g.0 == e.polygon) {
-            Some(g) => g.1.push(e.index),
-            None => groups.push((e.polygon, vec![e.index])),
+        match groups[..ng].iter_mut().find(|g| g.0 == e.polygon) {
+            Some(g) => {
+                g.2 = e.index;
+                g.3 += 1;
+            }
+            None => {
+                groups[ng] = (e.polygon, e.index, 0, 1);
+                ng += 1;
+            }
         }
     }
     let (mut vertices, mut singles) = (0, 0);
-    for (poly, idx) in &groups {
-        let k = scene.polygons()[*poly].len();
-        match idx.len() {
+    for &(poly, i, j, count) in &groups[..ng] {
+        let k = scene.polygons()[poly].len();
+        match count {
             1 => singles += 1,
             2 => {
-                let (a, b) = (idx[0].min(idx[1]), idx[0].max(idx[1]));
+                let (a, b) = (i.min(j), i.max(j));
                 if b == a + 1 || (a == 0 && b == k - 1) {
                     vertices += 1;
                 } else {
@@ -283,7 +308,10 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
         mark_families_lineality(polytope, &mut out);
         return out;
     }
-    let qs: Vec<Sign> = (0..nv).map(|v| side_sign(polytope, v, v)).collect();
+    let enc: Vec<Enclosure> = (0..nv).map(|v| enclosure(polytope, v)).collect();
+    let qs: Vec<Sign> = (0..nv)
+        .map(|v| side_sign_enc(polytope, &enc, v, v))
+        .collect();
     let mut vertex_line = vec![usize::MAX; nv];
     for v in 0..nv {
         if qs[v] == Sign::Zero {
@@ -297,7 +325,7 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
         let (sa, sc) = (qs[u], qs[w]);
         let count = match (sa, sc) {
             (Sign::Zero, Sign::Zero) => {
-                if side_sign(polytope, u, w) == Sign::Zero {
+                if side_sign_enc(polytope, &enc, u, w) == Sign::Zero {
                     // The whole edge is on the quadric: a continuous family of
                     // extremal lines, bounded by the two vertex lines.
                     out[vertex_line[u]].bounds_family = true;
@@ -306,12 +334,12 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
                 0
             }
             (Sign::Zero, s) | (s, Sign::Zero) => {
-                let sb = side_sign(polytope, u, w);
+                let sb = side_sign_enc(polytope, &enc, u, w);
                 usize::from(sb != Sign::Zero && sb != s)
             }
             (x, y) if x != y => 1,
             (s, _) => {
-                let sb = side_sign(polytope, u, w);
+                let sb = side_sign_enc(polytope, &enc, u, w);
                 if sb == Sign::Zero || sb == s {
                     0
                 } else {

@@ -239,6 +239,30 @@ pub fn sign_dot(
     }
 }
 
+/// The filtered sign of `x ⊙ y` for enclosures `(x̃, ρx)`, `(ỹ, ρy)` of two
+/// six-vectors (`|x̃ − x| ≤ ρx` coordinatewise). `None`: undecided.
+pub fn side_sign(x: &[f64; 6], rx: &[f64; 6], y: &[f64; 6], ry: &[f64; 6]) -> Option<Sign> {
+    const P: [usize; 6] = [4, 5, 3, 2, 0, 1];
+    let mut v = 0.0;
+    let mut b = 0.0;
+    let mut a = 0.0;
+    for i in 0..6 {
+        let j = P[i];
+        v += x[i] * y[j];
+        a += (x[i] * y[j]).abs();
+        b += x[i].abs() * ry[j] + rx[i] * y[j].abs() + rx[i] * ry[j];
+    }
+    // rounding of six products and five sums, and of the bound itself
+    let bound = (b + 8.0 * U * a) * (1.0 + 16.0 * U) + TINY;
+    if v > bound {
+        Some(Sign::Positive)
+    } else if v < -bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
 /// A real number known to lie in `[m − r, m + r]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ball {
