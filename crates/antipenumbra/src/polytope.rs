@@ -605,7 +605,8 @@ impl Polytope {
         let mut dd = Dd::new(&space, rays, &basis);
         let mut emptied_by = None;
         let mut done: Vec<usize> = basis.iter().map(|&b| b as usize).collect();
-        for (h, ins) in inserted.iter_mut().enumerate() {
+        for h in insertion_order(n) {
+            let ins = &mut inserted[h];
             if *ins {
                 continue;
             }
@@ -731,6 +732,26 @@ fn ray_balls(space: &Space, r: &Ray) -> [Ball; 6] {
         m: a[j],
         r: filter::K * p[j] + filter::TINY,
     })
+}
+
+/// The order in which constraints are inserted: a fixed pseudo-random
+/// permutation (deterministic). Random insertion keeps the intermediate
+/// polytopes small (Clarkson–Shor); in input order, the edges of one polygon
+/// arrive together and the rays lying in its plane — tight on all of its edges,
+/// so with huge tight sets — stay alive for long.
+fn insertion_order(n: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    // Fisher–Yates with a fixed splitmix64 stream.
+    let mut z: u64 = 0x9E37_79B9_7F4A_7C15;
+    for i in (1..n).rev() {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut x = z;
+        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        x ^= x >> 31;
+        order.swap(i, (x % (i as u64 + 1)) as usize);
+    }
+    order
 }
 
 /// Order the rows by a Gram–Schmidt pass that picks the largest residual first
