@@ -1229,6 +1229,13 @@ fn choose_basis(space: &Space, common: &[u32], h: u32, d: usize) -> Vec<u32> {
     chosen
 }
 
+fn mix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
 /// The face lattice from vertex tight sets (see the module docs).
 fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
     if vertices.is_empty() {
@@ -1249,6 +1256,10 @@ fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
         vertices: all,
         subfaces: Vec::new(),
     };
+    // Vertex sets are compared through a fingerprint: the wrapping sum of a
+    // random 64-bit key per vertex (lists are compared when fingerprints agree).
+    let key: Vec<u64> = (0..vertices.len() as u64).map(mix64).collect();
+    let fingerprint = |vs: &[usize]| vs.iter().fold(0u64, |a, &v| a.wrapping_add(key[v]));
     // levels from the top down
     let mut levels: Vec<Vec<Face>> = vec![vec![top]];
     loop {
@@ -1257,7 +1268,7 @@ fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
             break;
         }
         let mut next: Vec<Face> = Vec::new();
-        let mut index: HashMap<Vec<usize>, usize> = HashMap::default();
+        let mut index: HashMap<u64, SmallVec<[usize; 1]>> = HashMap::default();
         for f in cur.iter_mut() {
             let mut buckets: HashMap<usize, Vec<usize>> = HashMap::default();
             for &v in &f.vertices {
@@ -1267,30 +1278,74 @@ fn face_lattice(vertices: &[Vertex]) -> FaceLattice {
                     }
                 }
             }
-            let mut counts: HashMap<Vec<usize>, usize> = HashMap::default();
+            // distinct candidate vertex sets with how many constraints give each
+            let mut cands: Vec<(Vec<usize>, u64, usize)> = Vec::new();
+            let mut by_fp: HashMap<u64, SmallVec<[usize; 1]>> = HashMap::default();
             for (_, vs) in buckets {
-                *counts.entry(vs).or_default() += 1;
+                let h = fingerprint(&vs);
+                let slot = by_fp.entry(h).or_default();
+                match slot.iter().find(|&&i| cands[i].0 == vs) {
+                    Some(&i) => cands[i].2 += 1,
+                    None => {
+                        slot.push(cands.len());
+                        cands.push((vs, h, 1));
+                    }
+                }
             }
             let mut subs = Vec::new();
-            for (vs, count) in counts {
+            for (vs, h, count) in cands {
                 let t = closure(&vs);
                 if count != t.len() - f.tight.len() {
                     continue;
                 }
-                let id = *index.entry(vs.clone()).or_insert_with(|| {
-                    next.push(Face {
-                        vertices: vs,
-                        tight: t,
-                        subfaces: Vec::new(),
-                    });
-                    next.len() - 1
-                });
+                let slot = index.entry(h).or_default();
+                let id = match slot.iter().find(|&&i| next[i].vertices == vs) {
+                    Some(&i) => i,
+                    None => {
+                        next.push(Face {
+                            vertices: vs,
+                            tight: t,
+                            subfaces: Vec::new(),
+                        });
+                        slot.push(next.len() - 1);
+                        next.len() - 1
+                    }
+                };
                 subs.push(id);
             }
             subs.sort_unstable();
             f.subfaces = subs;
         }
         levels.push(next);
+    }
+    // Canonical order within each level (by vertex list), so that the output
+    // does not depend on hashing; renumber the subface references.
+    for l in (1..levels.len()).rev() {
+        let mut order: Vec<usize> = (0..levels[l].len()).collect();
+        order.sort_by(|&a, &b| levels[l][a].vertices.cmp(&levels[l][b].vertices));
+        let mut rank = vec![0; order.len()];
+        for (r, &i) in order.iter().enumerate() {
+            rank[i] = r;
+        }
+        let mut old = std::mem::take(&mut levels[l]);
+        let mut sorted: Vec<Face> = Vec::with_capacity(old.len());
+        for &i in &order {
+            sorted.push(std::mem::replace(
+                &mut old[i],
+                Face {
+                    vertices: Vec::new(),
+                    tight: Vec::new(),
+                    subfaces: Vec::new(),
+                },
+            ));
+        }
+        levels[l] = sorted;
+        for f in levels[l - 1].iter_mut() {
+            for s in f.subfaces.iter_mut() {
+                *s = rank[*s];
+            }
+            f.subfaces.sort_unstable();
+        }
     }
     // The bottom level holds single vertices in some order: renumber it to
     // vertex order.
