@@ -5,6 +5,8 @@
 //! * `compute/full/n`: `compute` (also the face lattice);
 //! * `stab/n`: the stabbing query;
 //! * `brute_force/n`: the `O(n^5)` oracle `brute::extremal_lines`;
+//! * `stab_doorways/...`: the stabbing query on degenerate doorway scenes where
+//!   the polytope decides, against `brute::stabs`;
 //!
 //! for `n = 15, 39, 100, 300, 1000` (the brute force for `n ≤ 100`).
 //!
@@ -125,6 +127,27 @@ fn bench_stab(c: &mut Criterion) {
     group.finish();
 }
 
+/// The stabbing query where the quick centroid witness fails and the polytope
+/// decides: axis-aligned doorways (degenerate input, exact arithmetic busy),
+/// with a stabbing line (`shift = 0.75`) and without (`shift = 1.5`), next to
+/// the brute force on the same scenes.
+fn bench_stab_polytope(c: &mut Criterion) {
+    let mut group = c.benchmark_group("stab_doorways");
+    for walls in [3usize, 6] {
+        for (name, shift) in [("some", 0.75), ("none", 1.5)] {
+            let scene = generate::doorways_parallel(walls, shift);
+            let id = format!("{name}/walls{walls}");
+            group.bench_function(BenchmarkId::new("polytope", &id), |b| {
+                b.iter(|| black_box(stab(&scene)))
+            });
+            group.bench_function(BenchmarkId::new("brute_force", &id), |b| {
+                b.iter(|| black_box(brute::stabs(&scene)))
+            });
+        }
+    }
+    group.finish();
+}
+
 fn bench_brute_force(c: &mut Criterion) {
     let mut group = c.benchmark_group("brute_force");
     for n in BRUTE_SIZES {
@@ -155,6 +178,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = bench_compute, bench_stab, bench_brute_force
+    targets = bench_compute, bench_stab, bench_stab_polytope, bench_brute_force
 }
 criterion_main!(benches);
