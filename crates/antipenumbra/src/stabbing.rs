@@ -74,17 +74,27 @@ pub struct Computation {
     pub lattice: FaceLattice,
     /// Its extremal stabbing lines.
     pub extremal_lines: Vec<ExtremalLine>,
+    /// Its extremal swaths, classified ([`crate::swath::swaths`]).
+    pub swaths: Vec<crate::swath::Swath>,
+    /// The connected components of the antipenumbra's boundary: loops of
+    /// penumbral swaths ([`crate::swath::components`]).
+    pub components: Vec<crate::swath::Component>,
 }
 
-/// Builds the polytope, its face lattice and its extremal stabbing lines.
+/// Builds the polytope, its face lattice, its extremal stabbing lines, its
+/// extremal swaths and the loops of penumbral swaths.
 pub fn compute(scene: &Scene) -> Computation {
     let polytope = Polytope::new(scene);
     let lattice = polytope.face_lattice();
     let extremal_lines = extremal_lines(scene, &polytope);
+    let swaths = crate::swath::swaths(scene, &polytope, &lattice, &extremal_lines);
+    let components = crate::swath::components(&swaths);
     Computation {
         polytope,
         lattice,
         extremal_lines,
+        swaths,
+        components,
     }
 }
 
@@ -292,7 +302,9 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
     }
     if polytope.lineality().is_some() {
         // Each vertex r of the pointed part spans, with L, a half-plane of the
-        // cone meeting the quadric in exactly one point x = r − (r⊙r)/(2 r⊙L) L.
+        // cone meeting the quadric in exactly one point x = r − (r⊙r)/(2 r⊙L) L
+        // (r⊙L ≠ 0 for every genuine line, which never meets L). So with a
+        // lineality line there are no continuous families of extremal lines.
         let lb = polytope.lineality_balls().expect("lineality");
         let l: [f64; 6] = std::array::from_fn(|j| lb[j].m);
         for v in 0..nv {
@@ -305,7 +317,6 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
             let tight = polytope.vertices()[v].tight.clone();
             out.push(make_line(scene, polytope, x, tight, FaceRef::Vertex(v)));
         }
-        mark_families_lineality(polytope, &mut out);
         return out;
     }
     let enc: Vec<Enclosure> = (0..nv).map(|v| enclosure(polytope, v)).collect();
@@ -328,8 +339,10 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
                 if side_sign_enc(polytope, &enc, u, w) == Sign::Zero {
                     // The whole edge is on the quadric: a continuous family of
                     // extremal lines, bounded by the two vertex lines.
-                    out[vertex_line[u]].bounds_family = true;
-                    out[vertex_line[w]].bounds_family = true;
+                    for l in [vertex_line[u], vertex_line[w]] {
+                        out[l].bounds_family = true;
+                        out[l].kind = LineKind::Degenerate;
+                    }
                 }
                 0
             }
@@ -379,34 +392,6 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
         }
     }
     out
-}
-
-/// With a lineality line, a family arises when an edge `[r, s]` of the pointed
-/// part has its whole span with `L` on the quadric; its two vertex lines bound
-/// it. Detected with approximate values only to set the flag (the lines
-/// themselves were decided exactly).
-fn mark_families_lineality(polytope: &Polytope, out: &mut [ExtremalLine]) {
-    let index: std::collections::HashMap<usize, usize> = out
-        .iter()
-        .enumerate()
-        .filter_map(|(i, l)| match l.face {
-            FaceRef::Vertex(v) => Some((v, i)),
-            _ => None,
-        })
-        .collect();
-    for &(u, w) in polytope.edges() {
-        let (Some(&a), Some(&b)) = (index.get(&u), index.get(&w)) else {
-            continue;
-        };
-        // Both vertex lines meet the same edge set beyond the edge's own: the
-        // segment between them is made of lines tight on the edge's set iff the
-        // two lines meet each other (their combination stays on the quadric).
-        let (x, y) = (out[a].plucker.0, out[b].plucker.0);
-        if crate::plucker::side(&x, &y).abs() <= 1e-12 {
-            out[a].bounds_family = true;
-            out[b].bounds_family = true;
-        }
-    }
 }
 
 fn intersect_usize(a: &[usize], b: &[usize]) -> Vec<usize> {
