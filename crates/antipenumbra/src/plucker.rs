@@ -210,6 +210,90 @@ pub fn lines_through_four(lines: [&Plucker; 4]) -> FourLines {
     }
 }
 
+/// How many real lines meet four given lines, decided exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TransversalCount {
+    /// No real transversal.
+    None,
+    /// Exactly one (the quadric is tangent to the pencil of solutions).
+    One,
+    /// Exactly two.
+    Two,
+    /// Infinitely many.
+    Family,
+}
+
+/// The number of real lines meeting the four lines through the given pairs of
+/// `f64` points, decided exactly: the four Plücker rows (exact integers) span
+/// a null space of dimension `6 − rank`; for rank 4 it is spanned by two
+/// generalised cross products `u`, `w` of the rows with two unit vectors, and
+/// the transversals are the real roots of `(su + tw) ⊙ (su + tw) = 0`, counted
+/// with the exact signs of `u⊙u`, `u⊙w`, `w⊙w` and the discriminant. Each
+/// transversal counts once (not once per orientation).
+pub fn count_lines_through_four(lines: [([f64; 3], [f64; 3]); 4]) -> TransversalCount {
+    use crate::kernel::exact;
+    use crate::kernel::Sign;
+    use num_bigint::BigInt;
+    use num_traits::{One, Zero};
+    let rows: Vec<[BigInt; 6]> = lines
+        .iter()
+        .map(|(p, q)| exact::plucker_row(*p, *q))
+        .collect();
+    let refs: Vec<&[BigInt; 6]> = rows.iter().collect();
+    if exact::rank(&refs, 6) < 4 {
+        return TransversalCount::Family;
+    }
+    // rows are J·Π; null vectors x of the rows are Plücker points with
+    // x ⊙ Π_k = 0.
+    let unit = |i: usize| -> [BigInt; 6] {
+        std::array::from_fn(|j| {
+            if i == j {
+                BigInt::one()
+            } else {
+                BigInt::zero()
+            }
+        })
+    };
+    let mut basis: Vec<[BigInt; 6]> = Vec::new();
+    'outer: for i in 0..6 {
+        for j in i + 1..6 {
+            let (ei, ej) = (unit(i), unit(j));
+            let mut r5: Vec<&[BigInt; 6]> = refs.clone();
+            r5.push(&ei);
+            let u = exact::cross(&r5, 6);
+            r5.pop();
+            r5.push(&ej);
+            let w = exact::cross(&r5, 6);
+            let uw = [&u, &w];
+            if u.iter().any(|v| !v.is_zero())
+                && w.iter().any(|v| !v.is_zero())
+                && exact::rank(&uw, 6) == 2
+            {
+                basis = vec![u, w];
+                break 'outer;
+            }
+        }
+    }
+    let (u, w) = (&basis[0], &basis[1]);
+    let side = |a: &[BigInt; 6], b: &[BigInt; 6]| -> BigInt {
+        &a[0] * &b[4]
+            + &a[1] * &b[5]
+            + &a[2] * &b[3]
+            + &a[4] * &b[0]
+            + &a[5] * &b[1]
+            + &a[3] * &b[2]
+    };
+    let (a, b, c) = (side(u, u), side(u, w), side(w, w));
+    if a.is_zero() && b.is_zero() && c.is_zero() {
+        return TransversalCount::Family;
+    }
+    match exact::sign(&(&b * &b - &a * &c)) {
+        Sign::Positive => TransversalCount::Two,
+        Sign::Zero => TransversalCount::One,
+        Sign::Negative => TransversalCount::None,
+    }
+}
+
 fn norm2(x: &[f64; 6]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>()
 }
@@ -284,6 +368,68 @@ fn null_space(m: &[[f64; 6]; 4]) -> Vec<[f64; 6]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exact_count_agrees_with_the_f64_construction_on_random_lines() {
+        let mut z: u64 = 7;
+        let mut next = || {
+            z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut x = z;
+            x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((x ^ (x >> 31)) >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let mut seen = [0usize; 3];
+        for _ in 0..2000 {
+            let four: [([f64; 3], [f64; 3]); 4] =
+                std::array::from_fn(|_| ([next(), next(), next()], [next(), next(), next()]));
+            let exact = count_lines_through_four(four);
+            let pl = four.map(|(p, q)| Plucker::from_points(p, q).normalized());
+            let approx = lines_through_four([&pl[0], &pl[1], &pl[2], &pl[3]]);
+            let n = match approx {
+                FourLines::None => 0,
+                FourLines::Lines(v) => v.len(),
+                FourLines::Family(_) => 99,
+            };
+            match exact {
+                TransversalCount::None => assert_eq!(n, 0),
+                TransversalCount::Two => assert_eq!(n, 2),
+                other => panic!("generic lines gave {other:?}"),
+            }
+            seen[n.min(2)] += 1;
+        }
+        assert!(seen[0] > 100 && seen[2] > 100, "{seen:?}");
+    }
+
+    #[test]
+    fn exact_transversal_counts() {
+        // One ruling of the saddle z = x·y: the lines x = a, z = a·y, exact in
+        // f64 for small integers a. Four of them have the whole other ruling
+        // (y = b, z = b·x) as transversals.
+        let ruling = |a: f64| ([a, 0.0, 0.0], [a, 1.0, a]);
+        let four = [0.0, 1.0, 2.0, 3.0].map(ruling);
+        assert_eq!(count_lines_through_four(four), TransversalCount::Family);
+        // Three lines of the ruling and a fourth line: the transversals are the
+        // lines of the other ruling through the fourth line's points on the
+        // saddle. The line x = y = t, z = c meets it where t² = c.
+        let mut l = four;
+        l[3] = ([0.0, 0.0, 1.0], [1.0, 1.0, 1.0]);
+        assert_eq!(count_lines_through_four(l), TransversalCount::Two);
+        l[3] = ([0.0, 0.0, 0.0], [1.0, 1.0, 0.0]);
+        assert_eq!(count_lines_through_four(l), TransversalCount::One);
+        l[3] = ([0.0, 0.0, -1.0], [1.0, 1.0, -1.0]);
+        assert_eq!(count_lines_through_four(l), TransversalCount::None);
+        // Four lines through one point: a family (all lines through it).
+        let o = [1.0, 2.0, 3.0];
+        let star = [
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 1.0, 1.0],
+        ]
+        .map(|d| (o, [o[0] + d[0], o[1] + d[1], o[2] + d[2]]));
+        assert_eq!(count_lines_through_four(star), TransversalCount::Family);
+    }
 
     #[test]
     fn real_lines_lie_on_the_quadric() {
