@@ -64,8 +64,54 @@
 //!   "summary": {                  // number of extremal lines of each kind
 //!     "VV": a, "VEE": b, "4E": c, "degenerate": d
 //!   },
-//!   "timing_ms": t                // wall-clock milliseconds spent in
+//!   "swaths": [                   // the extremal swaths: traces of the
+//!                                 // polytope's 2-faces on the quadric
+//!     {
+//!       "id": 0,                  // index in this list
+//!       "kind": "VE",             // "VE" (planar), "EEE" (regulus) or
+//!                                 // "degenerate"
+//!       "edges": [a, b, c],       // its generator edges (the constraints
+//!                                 // tight on its face; more if degenerate)
+//!       "class": "penumbral",     // "penumbral" (bounds the antipenumbra)
+//!                                 // or "internal"
+//!       "ends": [i, j],           // ids of its end extremal lines, in the
+//!                                 // order of "samples" (a two-parameter
+//!                                 // family lists all its corner lines)
+//!       "samples": [              // stabbing lines along it, ends included,
+//!         [[x, y, z], [x, y, z]], // each by its crossings of the planes of
+//!         ...                     // the light and of the last hole
+//!       ]
+//!     }, ...
+//!   ],
+//!   "components": [               // one per connected component of the
+//!     {"swaths": [i, j, ...]}, ...// antipenumbra's boundary: its penumbral
+//!   ],                            // swaths in loop order
 //!                                 // `antipenumbra::compute` (not parsing)
+//!   "antiumbra": {                // the points that see all of the light
+//!     "halfspaces": [             // it is the intersection of these (index
+//!                                 // 0: the last hole's plane, open; then
+//!                                 // per hole edge the planes through it and
+//!                                 // its two extreme light vertices)
+//!       {
+//!         "normal": [x, y, z],    // the closed half-space normal·x ≤ offset
+//!         "offset": c,            // (unit outward normal, rounded)
+//!         "light_vertex": i,      // input index of the light vertex the
+//!                                 // plane passes through (null: last plane)
+//!         "edge": id,             // the hole edge it passes through (null:
+//!                                 // last plane)
+//!         "irredundant": true     // it carries a 2-face of the antiumbra
+//!       }, ...
+//!     ],
+//!     "empty": false,             // no interior (empty or flat)
+//!     "bounded": true,            // bounded (else it reaches infinity)
+//!     "depth": d,                 // the slab the polyhedron is clipped to:
+//!                                 // from the last hole's plane to d beyond
+//!     "vertices": [[x, y, z], ...],  // the clipped polyhedron (rounded)
+//!     "faces": [[i, j, k, ...], ...],// vertex loops, counter-clockwise seen
+//!                                    // from outside
+//!     "face_halfspaces": [h, ...]    // each face's index in "halfspaces", or
+//!                                    // null for the far plane of the slab
+//!   }
 //! }
 //! ```
 //!
@@ -92,8 +138,38 @@
 //!                                 // sign)
 //! }
 //! ```
+//!
+//! # `antipenumbra view --format json`
+//!
+//! ```text
+//! {
+//!   "views": [                    // one per point, in the order given
+//!     {
+//!       "point": [x, y, z],       // the observer
+//!       "region": "antipenumbra", // "umbra", "antipenumbra" or "antiumbra"
+//!                                 // (decided exactly)
+//!       "fraction": f,            // visible area / light area: 1 exactly in
+//!                                 // the antiumbra, 0 in the umbra
+//!       "visible": [[x, y, z], ...], // the visible part of the light, a convex
+//!                                 // polygon in its plane, in the light's
+//!                                 // oriented order; [] in the umbra, one or
+//!                                 // two points for a grazing view
+//!       "aspect": [               // per side i (vertex i to i + 1), the
+//!         {"edge": id,            // generator edge whose plane with the
+//!          "polygon": p}, ...     // observer bounds it (polygon 0: a light
+//!       ],                        // edge)
+//!       "corners": [              // per vertex, what it is:
+//!         {"light_vertex": i}     // a light vertex (input index), or
+//!         | {"meet": [g, h]}, ... // where the planes of edges g and h meet
+//!       ]                         // (same hole: a hole vertex; two holes:
+//!     }, ...                      // an apparent crossing)
+//!   ]
+//! }
+//! ```
 
+use antipenumbra::antiumbra::{Antiumbra, Polyhedron};
 use antipenumbra::stabbing::FaceRef;
+use antipenumbra::view::{Corner, View};
 use antipenumbra::{Computation, ExtremalLine, LineKind, NoStab, Scene, StabAnswer};
 use serde::Serialize;
 
@@ -110,8 +186,15 @@ pub struct ComputeDoc {
     pub extremal_lines: Vec<LineDoc>,
     /// Counts of extremal lines by kind.
     pub summary: KindSummary,
+    /// The extremal swaths.
+    pub swaths: Vec<SwathDoc>,
+    /// The loops of penumbral swaths.
+    pub components: Vec<ComponentDoc>,
     /// Milliseconds spent in the computation.
     pub timing_ms: f64,
+    /// The antiumbra (set by the caller; absent when not computed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub antiumbra: Option<AntiumbraDoc>,
 }
 
 /// `"scene"`: polygon and edge counts.
@@ -214,6 +297,30 @@ impl KindSummary {
     }
 }
 
+/// One entry of `"swaths"`.
+#[derive(Debug, Serialize)]
+pub struct SwathDoc {
+    /// Index in the list.
+    pub id: usize,
+    /// `VE`, `EEE` or `degenerate`.
+    pub kind: &'static str,
+    /// Its generator edges.
+    pub edges: Vec<usize>,
+    /// `penumbral` or `internal`.
+    pub class: &'static str,
+    /// Ids of its end extremal lines.
+    pub ends: Vec<usize>,
+    /// Sample stabbing lines, each by two points.
+    pub samples: Vec<[[f64; 3]; 2]>,
+}
+
+/// One entry of `"components"`.
+#[derive(Debug, Serialize)]
+pub struct ComponentDoc {
+    /// Its penumbral swaths in loop order.
+    pub swaths: Vec<usize>,
+}
+
 /// The alternating sum `f0 − f1 + f2 − …`.
 pub fn euler_characteristic(f_vector: &[usize]) -> i64 {
     f_vector
@@ -268,7 +375,28 @@ impl ComputeDoc {
                 })
                 .collect(),
             summary: KindSummary::of(&result.extremal_lines),
+            swaths: result
+                .swaths
+                .iter()
+                .enumerate()
+                .map(|(id, s)| SwathDoc {
+                    id,
+                    kind: s.kind.name(),
+                    edges: s.edges.clone(),
+                    class: s.class.name(),
+                    ends: s.ends.clone(),
+                    samples: s.samples.clone(),
+                })
+                .collect(),
+            components: result
+                .components
+                .iter()
+                .map(|k| ComponentDoc {
+                    swaths: k.swaths.clone(),
+                })
+                .collect(),
             timing_ms,
+            antiumbra: None,
         }
     }
 }
@@ -362,6 +490,141 @@ impl StabDoc {
     }
 }
 
+/// `"antiumbra"` of a compute document.
+#[derive(Debug, Serialize)]
+pub struct AntiumbraDoc {
+    /// The half-spaces it is the intersection of.
+    pub halfspaces: Vec<HalfspaceDoc>,
+    /// No interior.
+    pub empty: bool,
+    /// Bounded.
+    pub bounded: bool,
+    /// Depth of the slab the polyhedron is clipped to.
+    pub depth: f64,
+    /// Vertices of the clipped polyhedron.
+    pub vertices: Vec<[f64; 3]>,
+    /// Its faces, as outward vertex loops.
+    pub faces: Vec<Vec<usize>>,
+    /// Each face's half-space (`null`: the far plane).
+    pub face_halfspaces: Vec<Option<usize>>,
+}
+
+/// One entry of `"halfspaces"`.
+#[derive(Debug, Serialize)]
+pub struct HalfspaceDoc {
+    /// Unit outward normal.
+    pub normal: [f64; 3],
+    /// `normal · x ≤ offset`.
+    pub offset: f64,
+    /// The light vertex the plane passes through (`null`: the last plane).
+    pub light_vertex: Option<usize>,
+    /// The hole edge the plane passes through (`null`: the last plane).
+    pub edge: Option<usize>,
+    /// Carries a 2-face.
+    pub irredundant: bool,
+}
+
+impl AntiumbraDoc {
+    /// Builds the document from the antiumbra and its clipped polyhedron.
+    pub fn new(a: &Antiumbra, clipped: &Polyhedron, depth: f64) -> AntiumbraDoc {
+        AntiumbraDoc {
+            halfspaces: a
+                .halfspaces
+                .iter()
+                .map(|h| HalfspaceDoc {
+                    normal: h.normal,
+                    offset: h.offset,
+                    light_vertex: h.light_vertex,
+                    edge: h.edge,
+                    irredundant: h.irredundant,
+                })
+                .collect(),
+            empty: a.empty,
+            bounded: a.bounded,
+            depth,
+            vertices: clipped.vertices.clone(),
+            faces: clipped.faces.clone(),
+            face_halfspaces: clipped.face_halfspaces.clone(),
+        }
+    }
+}
+
+/// The document printed by `view --format json`.
+#[derive(Debug, Serialize)]
+pub struct ViewsDoc {
+    /// One view per point.
+    pub views: Vec<ViewDoc>,
+}
+
+/// One entry of `"views"`.
+#[derive(Debug, Serialize)]
+pub struct ViewDoc {
+    /// The observer.
+    pub point: [f64; 3],
+    /// `umbra`, `antipenumbra` or `antiumbra`.
+    pub region: &'static str,
+    /// Visible area over light area.
+    pub fraction: f64,
+    /// The visible polygon.
+    pub visible: Vec<[f64; 3]>,
+    /// The generator of each side.
+    pub aspect: Vec<AspectDoc>,
+    /// What each vertex is.
+    pub corners: Vec<CornerDoc>,
+}
+
+/// One entry of `"aspect"`.
+#[derive(Debug, Serialize)]
+pub struct AspectDoc {
+    /// Global edge id.
+    pub edge: usize,
+    /// Its polygon.
+    pub polygon: usize,
+}
+
+/// One entry of `"corners"`.
+#[derive(Debug, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CornerDoc {
+    /// A light vertex, by input index.
+    LightVertex(usize),
+    /// Where the planes of two generator edges meet.
+    Meet([usize; 2]),
+}
+
+impl ViewsDoc {
+    /// Builds the document from the views.
+    pub fn new(views: &[View]) -> ViewsDoc {
+        ViewsDoc {
+            views: views
+                .iter()
+                .map(|v| ViewDoc {
+                    point: v.point,
+                    region: v.region.name(),
+                    fraction: v.fraction,
+                    visible: v.visible.clone(),
+                    aspect: v
+                        .aspect
+                        .iter()
+                        .map(|a| AspectDoc {
+                            edge: a.edge,
+                            polygon: a.polygon,
+                        })
+                        .collect(),
+                    corners: v
+                        .corners
+                        .iter()
+                        .map(|c| match *c {
+                            Corner::LightVertex { vertex } => CornerDoc::LightVertex(vertex),
+                            Corner::Meet { edges } => CornerDoc::Meet(edges),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -425,6 +688,42 @@ mod tests {
     }
 
     #[test]
+    fn view_document_shape() {
+        let scene = antipenumbra::Scene::from_polygons(vec![
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            vec![
+                [0.0, 0.0, 1.0],
+                [1.0, 0.0, 1.0],
+                [1.0, 1.0, 1.0],
+                [0.0, 1.0, 1.0],
+            ],
+        ])
+        .unwrap();
+        let v = antipenumbra::view::view_from(&scene, [1.5, 0.5, 2.0]).unwrap();
+        let doc = serde_json::to_value(ViewsDoc::new(&[v])).unwrap();
+        let view = &doc["views"][0];
+        assert_eq!(view["region"], "antipenumbra");
+        assert_eq!(view["point"], serde_json::json!([1.5, 0.5, 2.0]));
+        assert_eq!(view["visible"].as_array().unwrap().len(), 4);
+        assert!(view["aspect"][0]["edge"].is_u64() && view["aspect"][0]["polygon"].is_u64());
+        assert!(view["corners"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|c| c["meet"].is_array()));
+        assert!(view["corners"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|c| c["light_vertex"].is_u64()));
+    }
+
+    #[test]
     fn face_and_detail_shapes() {
         assert_eq!(
             serde_json::to_string(&FaceDoc::Vertex(3)).unwrap(),
@@ -443,5 +742,28 @@ mod tests {
             serde_json::to_string(&d).unwrap(),
             r#"{"sign":-1,"vertices":4,"edges":6}"#
         );
+    }
+
+    #[test]
+    fn swaths_and_components_are_written() {
+        let scene = antipenumbra::generate::teller_fig16();
+        let result = antipenumbra::compute(&scene);
+        let v = serde_json::to_value(ComputeDoc::new(&scene, &result, 0.0)).unwrap();
+        let swaths = v["swaths"].as_array().unwrap();
+        assert_eq!(swaths.len(), result.swaths.len());
+        for (i, s) in swaths.iter().enumerate() {
+            assert_eq!(s["id"], i);
+            assert!(["VE", "EEE", "degenerate"].contains(&s["kind"].as_str().unwrap()));
+            assert!(["penumbral", "internal"].contains(&s["class"].as_str().unwrap()));
+            assert_eq!(s["edges"].as_array().unwrap().len(), 3);
+            assert_eq!(s["ends"].as_array().unwrap().len(), 2);
+            let samples = s["samples"].as_array().unwrap();
+            assert!(samples.len() >= 8);
+            assert_eq!(samples[0].as_array().unwrap().len(), 2);
+            assert_eq!(samples[0][1].as_array().unwrap().len(), 3);
+        }
+        let comps = v["components"].as_array().unwrap();
+        assert_eq!(comps.len(), 1);
+        assert!(!comps[0]["swaths"].as_array().unwrap().is_empty());
     }
 }

@@ -3,7 +3,12 @@
 //! ```text
 //! antipenumbra compute SCENE.json [--format text|json]
 //! antipenumbra stab    SCENE.json [--format text|json]
+//! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
 //! ```
+//!
+//! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
+//! hole (default: twice the scene's extent along the last hole's normal); `view`
+//! reports what observers see of the light ([`view_cmd`]).
 //!
 //! `SCENE.json` may be `-` to read the scene from standard input. The scene
 //! format is the library's: `{"polygons": [[[x, y, z], ...], ...]}`, the light
@@ -21,6 +26,7 @@
 
 mod json;
 mod text;
+mod view_cmd;
 
 use std::io::{self, Read, Write};
 use std::path::PathBuf;
@@ -43,11 +49,33 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Build the polytope of stabbing lines and list the extremal stabbing
-    /// lines (VV, VEE, 4E, degenerate).
-    Compute(SceneArgs),
+    /// lines (VV, VEE, 4E, degenerate), and the antiumbra.
+    Compute(ComputeArgs),
     /// Decide whether any line stabs every polygon in order; print a witness
     /// line or the reason why none exists (exit status 0 either way).
     Stab(SceneArgs),
+    /// What observers beyond the last hole see of the light: the visible
+    /// polygon, the generator edges bounding it, the visible fraction, and
+    /// whether the point is in the umbra, antipenumbra or antiumbra.
+    View(view_cmd::ViewArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ComputeArgs {
+    #[command(flatten)]
+    common: SceneArgs,
+
+    /// Clip the reported antiumbra this far beyond the last hole's plane
+    /// (scene units; default: twice the scene's extent along its normal).
+    #[arg(long, value_name = "D", value_parser = view_cmd::parse_depth)]
+    depth: Option<f64>,
+}
+
+impl std::ops::Deref for ComputeArgs {
+    type Target = SceneArgs;
+    fn deref(&self) -> &SceneArgs {
+        &self.common
+    }
 }
 
 #[derive(Debug, clap::Args)]
@@ -114,11 +142,22 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let start = Instant::now();
             let result = antipenumbra::compute(&scene);
             let timing_ms = start.elapsed().as_secs_f64() * 1e3;
+            let depth = args
+                .depth
+                .unwrap_or_else(|| view_cmd::default_depth(&scene));
+            let antiumbra = antipenumbra::antiumbra::antiumbra(&scene);
+            let clipped = antiumbra.clipped(depth);
             match args.format {
                 Format::Text => {
-                    text::compute_report(&name, &scene, &result, timing_ms).into_bytes()
+                    let mut report = text::compute_report(&name, &scene, &result, timing_ms);
+                    report.push_str(&text::antiumbra_report(&scene, &antiumbra, &clipped, depth));
+                    report.into_bytes()
                 }
-                Format::Json => to_json(&json::ComputeDoc::new(&scene, &result, timing_ms))?,
+                Format::Json => {
+                    let mut doc = json::ComputeDoc::new(&scene, &result, timing_ms);
+                    doc.antiumbra = Some(json::AntiumbraDoc::new(&antiumbra, &clipped, depth));
+                    to_json(&doc)?
+                }
             }
         }
         Command::Stab(args) => {
@@ -129,6 +168,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 Format::Json => to_json(&json::StabDoc::new(&answer))?,
             }
         }
+        Command::View(args) => view_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout

@@ -6,6 +6,8 @@
 use std::fmt::Write as _;
 
 use crate::json::{euler_characteristic, reason_name, KindSummary};
+use antipenumbra::antiumbra::{Antiumbra, Polyhedron};
+use antipenumbra::view::{Corner, Region, View};
 use antipenumbra::{Computation, NoStab, Scene, StabAnswer};
 
 /// The report of `compute`.
@@ -100,9 +102,95 @@ pub fn compute_report(name: &str, scene: &Scene, result: &Computation, timing_ms
         let _ = writeln!(out);
         table(&mut out, &rows);
     }
+    swath_summary(&mut out, result);
     let _ = writeln!(out);
     let _ = writeln!(out, "Computed in {timing_ms:.3} ms");
     out
+}
+
+/// The extremal swaths and the loops they form, counted in the paper's terms
+/// (section 7: "of the 186 triangles, 78 induce traces on the Plücker
+/// surface …").
+fn swath_summary(out: &mut String, result: &Computation) {
+    use antipenumbra::swath::SwathFace;
+    use antipenumbra::{SwathClass, SwathKind};
+    let swaths = &result.swaths;
+    let count = |class: SwathClass, kind: Option<SwathKind>| {
+        swaths
+            .iter()
+            .filter(|s| s.class == class && kind.is_none_or(|k| s.kind == k))
+            .count()
+    };
+    let lineality = result.polytope.lineality().is_some();
+    let (faces, what) = if lineality {
+        (
+            result.polytope.edges().len(),
+            "edges of the pointed part C'",
+        )
+    } else {
+        (
+            result.lattice.faces.get(2).map_or(0, |l| l.len()),
+            "2-faces",
+        )
+    };
+    let mut traced: Vec<SwathFace> = swaths.iter().map(|s| s.face).collect();
+    traced.sort_unstable_by_key(|f| match *f {
+        SwathFace::Face(i) | SwathFace::Edge(i) => i,
+    });
+    traced.dedup();
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "Extremal swaths: of the {faces} {what}, {} meet the Plücker quadric, giving {} swaths",
+        traced.len(),
+        swaths.len()
+    );
+    for (class, name) in [
+        (SwathClass::Internal, "internal"),
+        (SwathClass::Penumbral, "penumbral"),
+    ] {
+        let _ = writeln!(
+            out,
+            "  {} {name}: {} VE (planar), {} EEE (regulus), {} degenerate",
+            count(class, None),
+            count(class, Some(SwathKind::VE)),
+            count(class, Some(SwathKind::EEE)),
+            count(class, Some(SwathKind::Degenerate))
+        );
+    }
+    let seams: std::collections::BTreeSet<usize> = swaths
+        .iter()
+        .filter(|s| s.class == SwathClass::Penumbral)
+        .flat_map(|s| s.ends.iter().copied())
+        .collect();
+    let _ = writeln!(
+        out,
+        "  {} extremal lines, {} of them seams between penumbral swaths",
+        result.extremal_lines.len(),
+        seams.len()
+    );
+    let k = result.components.len();
+    let sizes: Vec<String> = result
+        .components
+        .iter()
+        .map(|c| c.swaths.len().to_string())
+        .collect();
+    let open = result.components.iter().filter(|c| !c.closed).count();
+    let _ = writeln!(
+        out,
+        "  antipenumbra boundary: {k} connected component{}{}",
+        if k == 1 { "" } else { "s" },
+        if k == 0 {
+            String::new()
+        } else if open == 0 {
+            format!(" (loops of {} penumbral swaths)", sizes.join(", "))
+        } else {
+            format!(
+                " (of {} penumbral swaths; {open} not a simple loop: degenerate input)",
+                sizes.join(", ")
+            )
+        }
+    );
 }
 
 /// The report of `stab`.
@@ -163,6 +251,141 @@ pub fn stab_report(name: &str, scene: &Scene, answer: &StabAnswer) -> String {
                 }
             }
         }
+    }
+    out
+}
+
+/// The antiumbra section of the `compute` report.
+pub fn antiumbra_report(scene: &Scene, a: &Antiumbra, clipped: &Polyhedron, depth: f64) -> String {
+    let mut out = String::new();
+    let m = scene.polygons().len();
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "Antiumbra (the points beyond the last hole that see all of the light)"
+    );
+    if a.empty {
+        let _ = writeln!(
+            out,
+            "  empty: no point beyond the last hole sees all of the light"
+        );
+        return out;
+    }
+    let irredundant: Vec<&antipenumbra::antiumbra::Halfspace> =
+        a.halfspaces.iter().filter(|h| h.irredundant).collect();
+    let _ = writeln!(
+        out,
+        "  {}; {} of the {} listed half-spaces carry its faces:",
+        if a.bounded {
+            "bounded"
+        } else {
+            "unbounded (it reaches infinity beyond the holes)"
+        },
+        irredundant.len(),
+        a.halfspaces.len()
+    );
+    for h in irredundant {
+        let _ = match (h.light_vertex, h.edge) {
+            (Some(v), Some(e)) => writeln!(
+                out,
+                "    the plane through light vertex {v} and edge {}",
+                edge_label(scene, e)
+            ),
+            _ => writeln!(
+                out,
+                "    the plane of the last hole (polygon {})",
+                m.saturating_sub(1)
+            ),
+        };
+    }
+    let _ = writeln!(
+        out,
+        "  clipped to {} beyond the last hole: {} vertices, {} faces, volume {}",
+        num(depth),
+        clipped.vertices.len(),
+        clipped.faces.len(),
+        num(clipped.volume())
+    );
+    out
+}
+
+/// The report of `view`.
+pub fn view_report(name: &str, scene: &Scene, views: &[View]) -> String {
+    let mut out = String::new();
+    let size = scene_size(scene);
+    let _ = writeln!(
+        out,
+        "Scene {name}: the light (polygon 0) seen through {} hole(s) from {} point(s)",
+        scene.polygons().len().saturating_sub(1),
+        views.len()
+    );
+    for (i, v) in views.iter().enumerate() {
+        let _ = writeln!(out);
+        let what = match v.region {
+            Region::Umbra => "umbra, sees none of the light".to_string(),
+            Region::Antiumbra => "antiumbra, sees all of the light".to_string(),
+            Region::Antipenumbra if v.visible.len() < 3 => format!(
+                "antipenumbra, sees only {} of the light (grazing)",
+                if v.visible.len() == 1 {
+                    "a point"
+                } else {
+                    "a segment"
+                }
+            ),
+            Region::Antipenumbra => format!(
+                "antipenumbra, sees {}% of the light",
+                num(100.0 * v.fraction)
+            ),
+        };
+        let _ = writeln!(out, "Point {i} {}: {what}", point(v.point, size));
+        if v.visible.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "  visible part: {} corner(s), in the light's oriented order; each side lies on \
+             the plane through the point and the edge named",
+            v.visible.len()
+        );
+        let mut rows = vec![[
+            "corner".to_string(),
+            "at".to_string(),
+            "what".to_string(),
+            "next side on".to_string(),
+        ]];
+        for (j, (&p, c)) in v.visible.iter().zip(&v.corners).enumerate() {
+            let what = match *c {
+                Corner::LightVertex { vertex } => format!("light vertex {vertex}"),
+                Corner::Meet { edges: [g, h] } => {
+                    let (pg, ph) = (scene.edges()[g].polygon, scene.edges()[h].polygon);
+                    let kind = if pg == 0 || ph == 0 {
+                        "on a light side"
+                    } else if pg == ph {
+                        "a hole vertex"
+                    } else {
+                        "apparent crossing"
+                    };
+                    format!(
+                        "edges {} and {} ({kind})",
+                        edge_label(scene, g),
+                        edge_label(scene, h)
+                    )
+                }
+            };
+            let side = v
+                .aspect
+                .get(j)
+                .map(|a| {
+                    format!(
+                        "{} ({})",
+                        edge_label(scene, a.edge),
+                        if a.polygon == 0 { "light" } else { "hole" }
+                    )
+                })
+                .unwrap_or_default();
+            rows.push([j.to_string(), point(p, size), what, side]);
+        }
+        table(&mut out, &rows);
     }
     out
 }

@@ -765,3 +765,365 @@ fn closed_standard_output_is_not_an_error() {
     assert_success(&out, "compute with stdout closed");
     assert!(out.stderr.is_empty(), "{}", stderr(&out));
 }
+
+// ---------------------------------------------------------------------------
+// `view` and the antiumbra of `compute`.
+
+#[derive(Debug, Deserialize)]
+struct ViewsOut {
+    views: Vec<ViewOut>,
+}
+
+#[derive(Debug, Deserialize)]
+struct ViewOut {
+    point: [f64; 3],
+    region: String,
+    fraction: f64,
+    visible: Vec<[f64; 3]>,
+    aspect: Vec<AspectOut>,
+    corners: Vec<Value>,
+}
+
+#[derive(Debug, Deserialize)]
+struct AspectOut {
+    edge: usize,
+    polygon: usize,
+}
+
+#[derive(Debug, Deserialize)]
+struct ComputeWithAntiumbra {
+    edges: Vec<EdgeOut>,
+    antiumbra: AntiumbraOut,
+}
+
+#[derive(Debug, Deserialize)]
+struct AntiumbraOut {
+    halfspaces: Vec<HalfspaceOut>,
+    empty: bool,
+    bounded: bool,
+    depth: f64,
+    vertices: Vec<[f64; 3]>,
+    faces: Vec<Vec<usize>>,
+    face_halfspaces: Vec<Option<usize>>,
+}
+
+#[derive(Debug, Deserialize)]
+struct HalfspaceOut {
+    normal: [f64; 3],
+    offset: f64,
+    light_vertex: Option<usize>,
+    edge: Option<usize>,
+    irredundant: bool,
+}
+
+/// The centroid and the forward unit normal of the last polygon.
+fn last_frame(scene: &SceneIn) -> ([f64; 3], [f64; 3]) {
+    let last = scene.polygons.last().unwrap();
+    let k = last.len() as f64;
+    let c: [f64; 3] = std::array::from_fn(|j| last.iter().map(|p| p[j]).sum::<f64>() / k);
+    let mut n = normal(last);
+    if dot(n, sub(scene.polygons[0][0], c)) > 0.0 {
+        n = [-n[0], -n[1], -n[2]];
+    }
+    (c, n)
+}
+
+/// Observers beyond the last hole of a scene: along its normal and around it.
+fn observers(scene: &SceneIn) -> Vec<[f64; 3]> {
+    let (c, n) = last_frame(scene);
+    let size = scale(scene);
+    let mut out = Vec::new();
+    for t in [0.05, 0.3, 1.0, 3.0] {
+        for (dx, dy, dz) in [
+            (0.0, 0.0, 0.0),
+            (0.4, 0.0, 0.1),
+            (0.0, -0.3, 0.2),
+            (0.7, 0.7, -0.7),
+        ] {
+            let p = [
+                c[0] + t * size * n[0] + dx * size,
+                c[1] + t * size * n[1] + dy * size,
+                c[2] + t * size * n[2] + dz * size,
+            ];
+            if dot(sub(p, c), n) > 1e-9 * size {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// Checks a `view --format json` document against the scene and its edges.
+fn check_views(
+    doc: &ViewsOut,
+    points: &[[f64; 3]],
+    scene: &SceneIn,
+    edges: &[EdgeOut],
+    what: &str,
+) {
+    let size = scale(scene);
+    assert_eq!(doc.views.len(), points.len(), "{what}: one view per point");
+    for (v, p) in doc.views.iter().zip(points) {
+        assert_eq!(&v.point, p, "{what}");
+        assert!((0.0..=1.0).contains(&v.fraction), "{what}: {v:?}");
+        match v.region.as_str() {
+            "umbra" => assert!(v.visible.is_empty() && v.fraction == 0.0, "{what}: {v:?}"),
+            "antiumbra" => assert_eq!(v.fraction, 1.0, "{what}: {v:?}"),
+            "antipenumbra" => assert!(!v.visible.is_empty() && v.fraction < 1.0, "{what}: {v:?}"),
+            other => panic!("{what}: region {other:?}"),
+        }
+        assert_eq!(v.corners.len(), v.visible.len(), "{what}");
+        for c in &v.corners {
+            assert!(
+                c.get("light_vertex").is_some_and(Value::is_u64)
+                    || c.get("meet")
+                        .is_some_and(|m| m.as_array().is_some_and(|a| a.len() == 2)),
+                "{what}: corner {c}"
+            );
+        }
+        let light = &scene.polygons[0];
+        for &q in &v.visible {
+            assert!(
+                on_plane(q, light, size),
+                "{what}: {q:?} off the light's plane"
+            );
+            assert!(
+                in_polygon(q, light, size),
+                "{what}: {q:?} outside the light"
+            );
+        }
+        if v.visible.len() >= 2 {
+            assert_eq!(v.aspect.len(), v.visible.len(), "{what}");
+        }
+        for (i, a) in v.aspect.iter().enumerate() {
+            let e = &edges[a.edge];
+            assert_eq!(e.polygon, a.polygon, "{what}");
+            // Both ends of side i lie on the plane through the point and the edge.
+            let k = v.visible.len();
+            for q in [v.visible[i], v.visible[(i + 1) % k]] {
+                let (u, w, z) = (sub(e.from, v.point), sub(e.to, v.point), sub(q, v.point));
+                let d = dot(cross(u, w), z).abs() / (norm(u) * norm(w) * norm(z));
+                assert!(
+                    d < TOL,
+                    "{what}: side {i} is off the plane of edge {}",
+                    a.edge
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn view_json_on_every_example() {
+    let files = example_files();
+    assert!(!files.is_empty());
+    for path in files {
+        let what = path.display().to_string();
+        let input: SceneIn =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let compute = run(&["compute", path.to_str().unwrap(), "--format", "json"]);
+        assert_success(&compute, &what);
+        let doc: ComputeWithAntiumbra = parse(&compute, &["antiumbra"], &what);
+        let points = observers(&input);
+        let list = serde_json::to_string(&points).unwrap();
+        let file = scene_file(
+            &format!(
+                "points-{}.json",
+                path.file_stem().unwrap().to_str().unwrap()
+            ),
+            &list,
+        );
+        let out = run(&[
+            "view",
+            path.to_str().unwrap(),
+            "--points",
+            file.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert_success(&out, &what);
+        let views: ViewsOut = parse(&out, &["views"], &what);
+        check_views(&views, &points, &input, &doc.edges, &what);
+        // The same through --point, one by one, in text.
+        let p = points[0];
+        let arg = format!("{},{},{}", p[0], p[1], p[2]);
+        let out = run(&["view", path.to_str().unwrap(), "--point", &arg]);
+        assert_success(&out, &what);
+        assert!(stdout(&out).contains("Point 0"), "{what}: {}", stdout(&out));
+        assert!(
+            stdout(&out).contains(views.views[0].region.as_str()),
+            "{what}"
+        );
+    }
+}
+
+#[test]
+fn view_regions_on_a_made_scene() {
+    // A unit light square under a unit hole at z = 1.
+    let scene = r#"{"polygons": [
+      [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]],
+      [[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+    ]}"#;
+    let path = scene_file("view-squares.json", scene);
+    let input: SceneIn = serde_json::from_str(scene).unwrap();
+    let out = run(&[
+        "view",
+        path.to_str().unwrap(),
+        "--point",
+        "0.5,0.5,2",
+        "--point",
+        "1.5,0.5,2",
+        "--point",
+        "-3,0.5,2",
+        "--point",
+        "2,2,2",
+        "--format",
+        "json",
+    ]);
+    assert_success(&out, "view");
+    let doc: ViewsOut = parse(&out, &["views"], "view");
+    let regions: Vec<&str> = doc.views.iter().map(|v| v.region.as_str()).collect();
+    assert_eq!(
+        regions,
+        ["antiumbra", "antipenumbra", "umbra", "antipenumbra"]
+    );
+    assert!((doc.views[1].fraction - 0.5).abs() < 1e-12);
+    // From (2, 2, 2) only the light's corner (0, 0, 0) is seen: a grazing view.
+    assert_eq!(doc.views[3].visible, vec![[0.0, 0.0, 0.0]]);
+    assert!(doc.views[1].aspect.iter().any(|a| a.polygon == 1));
+    let compute = run(&["compute", path.to_str().unwrap(), "--format", "json"]);
+    let edges: ComputeWithAntiumbra = parse(&compute, &["antiumbra"], "compute");
+    let points = [
+        [0.5, 0.5, 2.0],
+        [1.5, 0.5, 2.0],
+        [-3.0, 0.5, 2.0],
+        [2.0, 2.0, 2.0],
+    ];
+    check_views(&doc, &points, &input, &edges.edges, "view");
+    // Text names the regions; the scene may come from standard input.
+    let out = run_with_stdin(
+        &["view", "-", "--point", "-3,0.5,2", "--point", "0.5,0.5,2"],
+        scene,
+    );
+    assert_success(&out, "view -");
+    let text = stdout(&out);
+    assert!(text.contains("umbra, sees none of the light"), "{text}");
+    assert!(text.contains("antiumbra, sees all of the light"), "{text}");
+}
+
+#[test]
+fn view_bad_points_are_input_errors() {
+    let path = scene_file("view-bad.json", STACK);
+    let p = path.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["view", p, "--point", "1,2"], "X,Y,Z"),
+        (vec!["view", p, "--point", "a,b,c"], "X,Y,Z"),
+        (
+            vec!["view", p, "--point", "0.2,0.2,1.5"],
+            "not beyond the last hole",
+        ),
+        (
+            vec!["view", p, "--point", "0.2,0.2,2"],
+            "not beyond the last hole",
+        ),
+        (
+            vec!["view", p, "--point", "0.2,0.2,3", "--point", "0.2,0.2,-1"],
+            "point 1",
+        ),
+        (vec!["view", p], "--point"),
+    ] {
+        let out = run(&args);
+        let err = assert_input_error(&out, &format!("{args:?}"));
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let bad = scene_file("view-bad-points.json", "[[0, 0], [1, 2, 3]]");
+    let out = run(&["view", p, "--points", bad.to_str().unwrap()]);
+    let err = assert_input_error(&out, "bad points file");
+    assert!(
+        err.contains(bad.to_str().unwrap()) && err.contains("array of points"),
+        "{err}"
+    );
+    let out = run(&["view", p, "--points", "/nonexistent/points.json"]);
+    let err = assert_input_error(&out, "missing points file");
+    assert!(err.contains("/nonexistent/points.json"), "{err}");
+    // Refused before anything is read.
+    let out = run(&["view", "-", "--points", "-"]);
+    let err = assert_input_error(&out, "both from stdin");
+    assert!(err.contains("standard input"), "{err}");
+}
+
+#[test]
+fn compute_json_reports_the_antiumbra() {
+    // A 3×3 light under a unit hole: the antiumbra is the pyramid over the hole
+    // with apex (1.5, 1.5, 1.5), of volume 1/6.
+    let scene = r#"{"polygons": [
+      [[0, 0, 0], [3, 0, 0], [3, 3, 0], [0, 3, 0]],
+      [[1, 1, 1], [2, 1, 1], [2, 2, 1], [1, 2, 1]]
+    ]}"#;
+    let path = scene_file("antiumbra-pyramid.json", scene);
+    let out = run(&["compute", path.to_str().unwrap(), "--format", "json"]);
+    assert_success(&out, "compute");
+    let doc: ComputeWithAntiumbra = parse(&out, &["antiumbra"], "compute");
+    let a = &doc.antiumbra;
+    assert!(!a.empty && a.bounded);
+    // Default depth: twice the extent along the normal (1).
+    assert_eq!(a.depth, 2.0);
+    assert_eq!(a.halfspaces.len(), 1 + 2 * 4);
+    assert!(a.halfspaces[0].light_vertex.is_none() && a.halfspaces[0].edge.is_none());
+    assert_eq!(a.halfspaces.iter().filter(|h| h.irredundant).count(), 5);
+    for h in &a.halfspaces[1..] {
+        assert!(h.light_vertex.unwrap() < 4 && doc.edges[h.edge.unwrap()].polygon == 1);
+        assert!((norm(h.normal) - 1.0).abs() < 1e-12);
+    }
+    assert_eq!(a.vertices.len(), 5);
+    assert_eq!(a.faces.len(), 5);
+    assert_eq!(a.face_halfspaces.len(), a.faces.len());
+    assert!(a.vertices.contains(&[1.5, 1.5, 1.5]));
+    for v in &a.vertices {
+        for h in &a.halfspaces {
+            assert!(dot(h.normal, *v) <= h.offset + 1e-12, "{v:?} outside {h:?}");
+        }
+    }
+    let mut volume = 0.0;
+    for f in &a.faces {
+        let o = a.vertices[f[0]];
+        for i in 1..f.len() - 1 {
+            let (p, q) = (sub(a.vertices[f[i]], o), sub(a.vertices[f[i + 1]], o));
+            volume += dot(sub(o, a.vertices[0]), cross(p, q));
+        }
+    }
+    assert!((volume / 6.0 - 1.0 / 6.0).abs() < 1e-12, "{}", volume / 6.0);
+
+    // --depth clips the slab; a bad depth is an input error.
+    let out = run(&[
+        "compute",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+        "--depth",
+        "0.25",
+    ]);
+    assert_success(&out, "compute --depth");
+    let doc: ComputeWithAntiumbra = parse(&out, &["antiumbra"], "compute --depth");
+    assert_eq!(doc.antiumbra.depth, 0.25);
+    assert_eq!(doc.antiumbra.vertices.len(), 8);
+    assert!(doc.antiumbra.face_halfspaces.contains(&None));
+    assert!(doc.antiumbra.vertices.iter().all(|v| v[2] <= 1.25 + 1e-12));
+    for bad in ["-1", "0", "x"] {
+        let out = run(&["compute", path.to_str().unwrap(), "--depth", bad]);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "--depth {bad}: {}",
+            stderr(&out)
+        );
+    }
+    // Text mentions it.
+    let out = run(&["compute", path.to_str().unwrap()]);
+    assert!(stdout(&out).contains("Antiumbra"), "{}", stdout(&out));
+    // A blocked scene's antiumbra is empty.
+    let path = scene_file("antiumbra-blocked.json", BLOCKED);
+    let out = run(&["compute", path.to_str().unwrap(), "--format", "json"]);
+    let doc: ComputeWithAntiumbra = parse(&out, &["antiumbra"], "compute blocked");
+    assert!(doc.antiumbra.empty && doc.antiumbra.vertices.is_empty());
+}

@@ -40,8 +40,10 @@ pub mod plucker;
 pub mod polytope;
 pub mod scene;
 pub mod stabbing;
+pub mod swath;
 pub mod view;
 
+pub use antiumbra::{antiumbra, Antiumbra, Halfspace, Polyhedron};
 pub use error::{Error, ErrorKind};
 pub use plucker::Plucker;
 pub use polytope::Polytope;
@@ -50,3 +52,5 @@ pub use stabbing::{
     compute, extremal_lines, stab, stab_query, Computation, ExtremalLine, LineKind, NoStab,
     StabAnswer, Witness,
 };
+pub use swath::{Component, Swath, SwathClass, SwathKind};
+pub use view::{view_from, AspectEdge, Corner, Region, View, ViewError};

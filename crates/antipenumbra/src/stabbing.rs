@@ -74,17 +74,27 @@ pub struct Computation {
     pub lattice: FaceLattice,
     /// Its extremal stabbing lines.
     pub extremal_lines: Vec<ExtremalLine>,
+    /// Its extremal swaths, classified ([`crate::swath::swaths`]).
+    pub swaths: Vec<crate::swath::Swath>,
+    /// The connected components of the antipenumbra's boundary: loops of
+    /// penumbral swaths ([`crate::swath::components`]).
+    pub components: Vec<crate::swath::Component>,
 }
 
-/// Builds the polytope, its face lattice and its extremal stabbing lines.
+/// Builds the polytope, its face lattice, its extremal stabbing lines, its
+/// extremal swaths and the loops of penumbral swaths.
 pub fn compute(scene: &Scene) -> Computation {
     let polytope = Polytope::new(scene);
     let lattice = polytope.face_lattice();
     let extremal_lines = extremal_lines(scene, &polytope);
+    let swaths = crate::swath::swaths(scene, &polytope, &lattice, &extremal_lines);
+    let components = crate::swath::components(&swaths);
     Computation {
         polytope,
         lattice,
         extremal_lines,
+        swaths,
+        components,
     }
 }
 

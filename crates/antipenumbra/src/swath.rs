@@ -1,0 +1,1383 @@
+//! Extremal swaths and the boundary of the antipenumbra (paper, sections 4–6).
+//!
+//! A *swath* is a one-parameter family of stabbing lines tight on three
+//! generator edges: the trace of a 2-face of the polytope `∩ h_k⁺` on the
+//! Plücker quadric, a conic arc in 5D and a planar (VE) or regulus (EEE) patch
+//! in 3D. Its two ends are extremal stabbing lines. [`swaths`] finds every swath
+//! and classifies it as *penumbral* (on the boundary of the antipenumbra) or
+//! *internal*; [`components`] links the penumbral swaths, across the extremal
+//! lines they share, into closed loops, one per connected component of the
+//! antipenumbra's boundary.
+//!
+//! # Arcs of a 2-face
+//!
+//! A 2-face `F` is the cone over a convex spherical polygon with vertices `r_i`
+//! spanning a 3-dimensional subspace `W`. The quadric `x ⊙ x` restricted to `W`
+//! is a ternary quadratic form whose inertia is known **exactly**: (1,1) for a
+//! VE face; for an EEE face, from the generators' side signs (`W` is the
+//! `⊙`-complement of the span of the generator lines, see `eee_inertia`); for
+//! a degenerate face, by Descartes' rule of signs on the characteristic
+//! polynomial of the Gram matrix `G_ij = r_i ⊙ r_j` of three vertices (ball
+//! arithmetic with a big-integer fallback). The inertia picks the shape of the
+//! zero set in the sphere of `W`:
+//!
+//! * inertia (2,1) or (1,2): a proper conic, two antipodal loops. With `W`'s
+//!   orthonormal eigenbasis `e_o` (the eigenvalue of odd sign), `e_1`, `e_2`, a
+//!   loop is `u(θ) = σ e_o/√|λ_o| + cos θ e_1/√|λ_1| + sin θ e_2/√|λ_2|`,
+//!   `σ = ±1` (EEE faces);
+//! * inertia (1,1): a line pair, two great circles (VE faces: the lines through
+//!   the vertex `v` meeting edge `C`, and the lines in `v`'s polygon plane; the
+//!   latter never reach the relative interior of `F` and are dropped by the
+//!   midpoint test below);
+//! * inertia (1,0) or (0,1): one great circle;
+//! * definite, or rank 2 semidefinite: at most one point, no arc;
+//! * rank 0: all of `W` is on the quadric — a two-parameter family (all lines in
+//!   one plane, or all through one point). It is reported as one `degenerate`
+//!   swath whose ends are the extremal lines at `F`'s vertices.
+//!
+//! The curve crosses the boundary of `F` exactly at the extremal lines on `F`'s
+//! edges ([`FaceRef::Edge`]) and at `F`'s vertices on the quadric
+//! ([`FaceRef::Vertex`]); those crossings were decided exactly by
+//! [`crate::stabbing::extremal_lines`]. Each crossing is placed on its curve by
+//! its angle (`θ` or the great-circle angle), the crossings of a curve are sorted
+//! cyclically, and each pair of cyclically consecutive crossings bounds a piece
+//! of the curve that, containing no further boundary crossing, lies entirely
+//! inside or entirely outside `F`; the piece is an arc of the swath when its
+//! midpoint lies strictly inside `F` (every edge half-plane of the spherical
+//! polygon positive with a relative margin of `1e-11`). A face can thus carry
+//! several arcs (a conic crossing it more than once), arcs meeting at a shared
+//! vertex line, or none. A closed loop cannot lie inside a face: its lines would
+//! have to meet every point of a generator edge's line.
+//!
+//! With a lineality line `L` (all polygon planes share one line) the swaths are
+//! the *edges* `[r_1, r_2]` of the pointed part: each `x = λ_1 r_1 + λ_2 r_2`
+//! gives the single real line `x + t L`, `t = −(x ⊙ x)/(2 x ⊙ L)`, so the whole
+//! edge is one arc between the extremal lines at `r_1` and `r_2`. An edge with
+//! `x ⊙ L = 0` at an end has no line there and is skipped.
+//!
+//! # Kind and class
+//!
+//! The generators are the constraints tight on the face ([`swath_kind`]): `VE`
+//! when two are adjacent edges of one polygon `P` (at vertex `v`) and the third
+//! an edge `C` of another polygon `Q`; `EEE` when they are three edges of three
+//! polygons, pairwise skew (exact `orient3d`); otherwise `degenerate`.
+//!
+//! *VE* (paper 5.2), exact: with `S` the plane through `C` and `v`, oriented so
+//! that `Q` is above it, the swath is penumbral iff no vertex of `P` lies
+//! strictly above `S` (`orient3d` on input points). A vertex of `P` *on* `S`
+//! happens when `C` is coplanar with `A` or `B`; the closed test is still
+//! right, since every stabbing line then meets `P` in the closed lower side and
+//! `Q` in the closed upper side.
+//!
+//! *EEE* (paper 5.1), exact and independent of the sample line: at a line `ℓ`
+//! with direction `d` meeting the generators `e_a, e_b, e_c` (polygons
+//! `a < b < c`), the vectors are `N_i = ε_i d × e_i`, and the orientation of the
+//! polygons makes `ε_i = −1` for every edge (`(e_i × w_i) · d < 0` for `w_i`
+//! pointing into the polygon). By `(d × e_i) × (d × e_j) = det(d, e_i, e_j) d`
+//! the three `N_i` positively span the plane — cannot be contained — iff
+//! `det(d, e_a, e_b)`, `det(d, e_b, e_c)` and `det(d, e_c, e_a)` have one sign.
+//! `ℓ` reaches `e_i` before `e_j` when `i < j`, so `d` is a positive multiple of
+//! the vector between the meeting points and
+//! `sign det(d, e_i, e_j) = orient3d(e_i.from, e_i.to, e_j.from, e_j.to)`, a
+//! constant of the generators (this is the paper's observation that containment
+//! is constant along the swath, section 5.3). So the swath is penumbral iff
+//! `S(a,b) = S(b,c) = −S(a,c)` with `S` that exact sign.
+//!
+//! *Degenerate* swaths (coplanar or parallel generators, more than three tight
+//! constraints, two-parameter families), where the containment function is
+//! indeterminate, are classified **numerically**: at three lines along the
+//! swath a point `X` beyond the last hole is displaced by `±10⁻⁶`, `±10⁻⁸` and
+//! `±10⁻¹⁰` of the line's length across the swath surface (normal from a
+//! finite difference along the swath), and each displaced point is tested for
+//! seeing a positive area of the light (the light clipped in `f64` by the
+//! planes through the point and the hole edges). Lit on both sides at some
+//! displacement means internal (the lit side of an internal swath can be very
+//! thin near the holes, hence several sizes); otherwise the swath is on the
+//! boundary of the antipenumbra — lit on one side, or, when only grazing lines
+//! exist, on neither — and penumbral. The majority of the three lines decides
+//! (penumbral on a tie).
+//!
+//! # What is exact
+//!
+//! Exact: which faces, vertices and edges exist and are tight where
+//! ([`crate::polytope`]); which extremal lines exist and where
+//! ([`crate::stabbing`]); the inertia of each face's conic; the kind; the class
+//! of VE and EEE swaths. Approximate: the placement of the crossings on the
+//! curve (angles from rounded coordinates; two crossings closer than rounding
+//! could be ordered wrongly), the midpoint test (margin `1e-11`), the sample
+//! lines, and the class of degenerate swaths.
+
+use rustc_hash::FxHashMap as HashMap;
+
+use num_bigint::BigInt;
+
+use crate::kernel::filter::Ball;
+use crate::kernel::predicates::{orient3d, side_sign};
+use crate::kernel::{exact, Sign};
+use crate::plucker::Plucker;
+use crate::polytope::{FaceLattice, Polytope};
+use crate::scene::Scene;
+use crate::stabbing::{through_points, ExtremalLine, FaceRef};
+
+/// Number of sample lines reported along each swath (both ends included).
+pub const SAMPLES: usize = 9;
+
+/// Relative margin of the strict "inside the face" test of an arc's midpoint.
+const INSIDE_MARGIN: f64 = 1e-11;
+
+/// The kind of a swath, from its generator edges (paper, section 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SwathKind {
+    /// Planar: lines through a vertex of one polygon meeting an edge of another.
+    VE,
+    /// A regulus patch: lines meeting three pairwise skew edges of three
+    /// polygons.
+    EEE,
+    /// Anything else: coplanar or parallel generators, more than three tight
+    /// constraints, a two-parameter family.
+    Degenerate,
+}
+
+impl SwathKind {
+    /// The name used in JSON output: `VE`, `EEE` or `degenerate`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SwathKind::VE => "VE",
+            SwathKind::EEE => "EEE",
+            SwathKind::Degenerate => "degenerate",
+        }
+    }
+}
+
+/// Whether a swath bounds the antipenumbra (paper, section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SwathClass {
+    /// On the boundary: stabbing lines exist on one side only.
+    Penumbral,
+    /// Inside: stabbing lines exist on both sides.
+    Internal,
+}
+
+impl SwathClass {
+    /// The name used in JSON output: `penumbral` or `internal`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SwathClass::Penumbral => "penumbral",
+            SwathClass::Internal => "internal",
+        }
+    }
+}
+
+/// Where on the polytope a swath lies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SwathFace {
+    /// A 2-face: index into `lattice.faces[2]`.
+    Face(usize),
+    /// With a lineality line: an edge of the pointed part, index into
+    /// [`Polytope::edges`] (its span with `L` is a 2-face of the full cone).
+    Edge(usize),
+}
+
+/// One extremal swath.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Swath {
+    /// VE, EEE or degenerate.
+    pub kind: SwathKind,
+    /// Penumbral or internal.
+    pub class: SwathClass,
+    /// Whether `class` was decided exactly (VE and EEE swaths) rather than
+    /// numerically (degenerate ones).
+    pub exact_class: bool,
+    /// The face of the polytope whose trace it is.
+    pub face: SwathFace,
+    /// The generator edges: global ids of the constraints tight on the face,
+    /// ascending (three unless degenerate).
+    pub edges: Vec<usize>,
+    /// Ids of its end lines in [`crate::stabbing::Computation::extremal_lines`]:
+    /// the two ends of the arc, in the order of [`Swath::samples`]; for a
+    /// two-parameter family, the lines at the face's vertices in cyclic order.
+    pub ends: Vec<usize>,
+    /// Whether the whole face lies on the quadric (a two-parameter family).
+    pub family: bool,
+    /// Stabbing lines along the swath, each as its crossings of the first and
+    /// the last polygon planes. For an arc: [`SAMPLES`] lines from `ends[0]` to
+    /// `ends[1]`, both ends included. For a family: its vertex lines, points
+    /// between them on its boundary and points inside.
+    pub samples: Vec<[[f64; 3]; 2]>,
+    /// The same lines as unit Plücker coordinates in scene units.
+    pub lines: Vec<Plucker>,
+}
+
+/// One connected component of the antipenumbra's boundary.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Component {
+    /// Its penumbral swaths (indices into the swath list), in loop order: each
+    /// consecutive pair (and the last with the first) shares an end line.
+    pub swaths: Vec<usize>,
+    /// Whether they form a closed loop in which each end line is shared by
+    /// exactly two consecutive swaths; when `false` (degenerate input) the
+    /// order is breadth-first and only connectivity is meaningful.
+    pub closed: bool,
+}
+
+// ---------------------------------------------------------------------------
+// small vector helpers
+
+type V3 = [f64; 3];
+
+fn dot3(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross3(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn sub3(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add3(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn scale3(a: V3, s: f64) -> V3 {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+fn norm3(a: V3) -> f64 {
+    dot3(a, a).sqrt()
+}
+
+fn unit3(a: V3) -> V3 {
+    let n = norm3(a);
+    if n > 0.0 {
+        scale3(a, 1.0 / n)
+    } else {
+        a
+    }
+}
+
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn unit6(a: [f64; 6]) -> [f64; 6] {
+    let n = dot6(&a, &a).sqrt();
+    if n > 0.0 {
+        a.map(|x| x / n)
+    } else {
+        a
+    }
+}
+
+fn side6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    crate::plucker::side(a, b)
+}
+
+/// Direction `q − p` of a Plücker six-tuple.
+fn direction(x: &[f64; 6]) -> V3 {
+    [-x[2], x[5], -x[4]]
+}
+
+/// Moment `p × q` of a Plücker six-tuple.
+fn moment(x: &[f64; 6]) -> V3 {
+    [x[3], -x[1], x[0]]
+}
+
+fn pack(d: V3, m: V3) -> [f64; 6] {
+    [m[2], -m[1], -d[0], m[0], -d[2], d[1]]
+}
+
+// ---------------------------------------------------------------------------
+// a well-conditioned frame
+
+/// Plücker coordinates relative to the scene's centre `c` and half-size `s`:
+/// the line through `c + s p̂` with direction `d̂` has `d̂ = d/s`,
+/// `m̂ = (m − c × d)/s²`. The map is linear, keeps orientation and multiplies
+/// every side product by `1/s³`.
+struct Frame {
+    c: V3,
+    s: f64,
+}
+
+impl Frame {
+    fn new(scene: &Scene) -> Frame {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for poly in scene.polygons() {
+            for v in poly {
+                for j in 0..3 {
+                    lo[j] = lo[j].min(v[j]);
+                    hi[j] = hi[j].max(v[j]);
+                }
+            }
+        }
+        let c: V3 = std::array::from_fn(|j| 0.5 * (lo[j] + hi[j]));
+        let s = (0..3).map(|j| 0.5 * (hi[j] - lo[j])).fold(0.0, f64::max);
+        Frame {
+            c,
+            s: if s > 0.0 && s.is_finite() { s } else { 1.0 },
+        }
+    }
+
+    fn to_local(&self, x: &[f64; 6]) -> [f64; 6] {
+        let d = direction(x);
+        let m = sub3(moment(x), cross3(self.c, d));
+        pack(scale3(d, 1.0 / self.s), scale3(m, 1.0 / (self.s * self.s)))
+    }
+
+    /// The scene line of local coordinates `x`: a point and a direction.
+    fn line(&self, x: &[f64; 6]) -> Option<(V3, V3)> {
+        let (p, d) = Plucker(*x).to_line()?;
+        Some((add3(self.c, scale3(p, self.s)), d))
+    }
+
+    /// The scene line of local coordinates `x` as unit Plücker coordinates and
+    /// its crossings of the first and last polygon planes.
+    fn sample(&self, scene: &Scene, x: &[f64; 6]) -> Option<(Plucker, [[f64; 3]; 2])> {
+        let (p, d) = self.line(x)?;
+        let q = add3(p, scale3(unit3(d), self.s));
+        let pl = Plucker::from_points(p, q).normalized();
+        let through = through_points(scene, &pl);
+        if through.iter().flatten().all(|v| v.is_finite()) {
+            Some((pl, through))
+        } else {
+            None
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// exact inertia of the quadric on a face
+
+fn side_ball(a: &[Ball; 6], b: &[Ball; 6]) -> Ball {
+    a[0].times(b[4])
+        .plus(a[1].times(b[5]))
+        .plus(a[2].times(b[3]))
+        .plus(a[4].times(b[0]))
+        .plus(a[5].times(b[1]))
+        .plus(a[3].times(b[2]))
+}
+
+fn side_big(a: &[BigInt; 6], b: &[BigInt; 6]) -> BigInt {
+    &a[0] * &b[4] + &a[1] * &b[5] + &a[2] * &b[3] + &a[4] * &b[0] + &a[5] * &b[1] + &a[3] * &b[2]
+}
+
+/// Signs of the invariants `c1 = tr G`, `c2` (sum of principal 2-minors) and
+/// `c3 = det G` of a symmetric 3×3 matrix, generic over the number type.
+macro_rules! invariants {
+    ($g:expr, $add:expr, $sub:expr, $mul:expr) => {{
+        let g = $g;
+        let c1 = $add($add(g[0][0].clone(), g[1][1].clone()), g[2][2].clone());
+        let m01 = $sub(
+            $mul(g[0][0].clone(), g[1][1].clone()),
+            $mul(g[0][1].clone(), g[0][1].clone()),
+        );
+        let m02 = $sub(
+            $mul(g[0][0].clone(), g[2][2].clone()),
+            $mul(g[0][2].clone(), g[0][2].clone()),
+        );
+        let m12 = $sub(
+            $mul(g[1][1].clone(), g[2][2].clone()),
+            $mul(g[1][2].clone(), g[1][2].clone()),
+        );
+        let c2 = $add($add(m01, m02), m12.clone());
+        let t1 = $mul(g[0][0].clone(), m12);
+        let t2 = $mul(
+            g[0][1].clone(),
+            $sub(
+                $mul(g[0][1].clone(), g[2][2].clone()),
+                $mul(g[1][2].clone(), g[0][2].clone()),
+            ),
+        );
+        let t3 = $mul(
+            g[0][2].clone(),
+            $sub(
+                $mul(g[0][1].clone(), g[1][2].clone()),
+                $mul(g[1][1].clone(), g[0][2].clone()),
+            ),
+        );
+        let c3 = $add($sub(t1, t2), t3);
+        (c1, c2, c3)
+    }};
+}
+
+/// The exact inertia `(positive, negative)` of `x ⊙ x` on the span of three
+/// independent vertices (Sylvester: the Gram matrix in any basis has it).
+fn inertia(polytope: &Polytope, vs: [usize; 3]) -> (usize, usize) {
+    let b = vs.map(|v| polytope.balls(v));
+    let g: [[Ball; 3]; 3] =
+        std::array::from_fn(|i| std::array::from_fn(|j| side_ball(&b[i], &b[j])));
+    let (c1, c2, c3) = invariants!(
+        g,
+        |x: Ball, y| x.plus(y),
+        |x: Ball, y| x.minus(y),
+        |x: Ball, y| x.times(y)
+    );
+    let signs = match (c1.sign(), c2.sign(), c3.sign()) {
+        (Some(a), Some(b), Some(c)) => [a, b, c],
+        _ => {
+            let e = vs.map(|v| polytope.exact_full(v));
+            let g: [[BigInt; 3]; 3] =
+                std::array::from_fn(|i| std::array::from_fn(|j| side_big(&e[i], &e[j])));
+            let (c1, c2, c3) = invariants!(
+                g,
+                |x: BigInt, y: BigInt| x + y,
+                |x: BigInt, y: BigInt| x - y,
+                |x: BigInt, y: BigInt| x * y
+            );
+            [exact::sign(&c1), exact::sign(&c2), exact::sign(&c3)]
+        }
+    };
+    // Characteristic polynomial t³ − c1 t² + c2 t − c3 has real roots only:
+    // Descartes' rule counts them exactly.
+    let changes = |seq: [i8; 4]| -> usize {
+        let nz: Vec<i8> = seq.into_iter().filter(|&s| s != 0).collect();
+        nz.windows(2).filter(|w| w[0] != w[1]).count()
+    };
+    let s = signs.map(|x| x as i8);
+    let pos = changes([1, -s[0], s[1], -s[2]]);
+    let neg = changes([1, s[0], s[1], s[2]]);
+    (pos, neg)
+}
+
+/// The inertia of `x ⊙ x` on the face of three pairwise skew generators
+/// `a, b, c`, exactly from their side signs. The face spans the
+/// `⊙`-orthogonal complement `W` of `U = span(a, b, c)`; the Gram matrix of
+/// `U` has zero diagonal and determinant `2 (a⊙b)(b⊙c)(a⊙c) ≠ 0`, so the form is
+/// non-degenerate on `U` with inertia (1,2) when that is positive and (2,1)
+/// when negative (zero trace), and `W` has the complement in (3,3).
+fn eee_inertia(scene: &Scene, generators: &[usize]) -> (usize, usize) {
+    let e = scene.edges();
+    let s = |i: usize, j: usize| {
+        let (a, b) = (&e[generators[i]], &e[generators[j]]);
+        side_sign(a.from, a.to, b.from, b.to) as i8
+    };
+    if s(0, 1) * s(1, 2) * s(0, 2) > 0 {
+        (2, 1)
+    } else {
+        (1, 2)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// symmetric 3×3 eigen-decomposition (cyclic Jacobi)
+
+/// Eigenvalues (descending) and unit eigenvectors of a symmetric 3×3 matrix.
+fn eigen_sym3(m: [[f64; 3]; 3]) -> ([f64; 3], [V3; 3]) {
+    let mut a = m;
+    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let scale: f64 = m.iter().flatten().map(|x| x * x).sum::<f64>();
+    for _ in 0..64 {
+        let off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+        if off <= 1e-36 * scale || off == 0.0 {
+            break;
+        }
+        for (p, q) in [(0usize, 1usize), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = if theta.is_finite() {
+                theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+            } else {
+                0.0
+            };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            // rotation R = I with R[p][p] = R[q][q] = c, R[p][q] = s, R[q][p] = −s;
+            // a ← Rᵀ a R, v ← v R
+            let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            r[p][p] = c;
+            r[q][q] = c;
+            r[p][q] = s;
+            r[q][p] = -s;
+            let ar = matmul(&a, &r);
+            a = matmul(&transpose(&r), &ar);
+            v = matmul(&v, &r);
+        }
+    }
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&i, &j| a[j][j].total_cmp(&a[i][i]));
+    let vals = idx.map(|i| a[i][i]);
+    let vecs = idx.map(|i| [v[0][i], v[1][i], v[2][i]]);
+    (vals, vecs)
+}
+
+fn matmul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+}
+
+// ---------------------------------------------------------------------------
+// curves in the sphere of a face's span
+
+/// A closed curve of the quadric's zero set in the unit sphere of a face's
+/// 3-dimensional span (coordinates in its orthonormal basis).
+#[derive(Debug, Clone, Copy)]
+enum Curve {
+    /// `σ o + cos θ a + sin θ b`; a point `u` is on it when `u · ô` has the sign
+    /// `σ`, at `θ = atan2(u · b̂ …, u · â …)`.
+    Conic {
+        o: V3,
+        a: V3,
+        b: V3,
+        /// unit eigenvectors and `√|λ|` for the parameter.
+        eo: V3,
+        ea: V3,
+        eb: V3,
+        ro: f64,
+        ra: f64,
+        rb: f64,
+        sigma: f64,
+    },
+    /// The great circle `cos φ g1 + sin φ g2` (unit normal `n`).
+    Circle { g1: V3, g2: V3, n: V3 },
+}
+
+impl Curve {
+    fn point(&self, t: f64) -> V3 {
+        match *self {
+            Curve::Conic { o, a, b, sigma, .. } => add3(
+                scale3(o, sigma),
+                add3(scale3(a, t.cos()), scale3(b, t.sin())),
+            ),
+            Curve::Circle { g1, g2, .. } => add3(scale3(g1, t.cos()), scale3(g2, t.sin())),
+        }
+    }
+
+    /// The parameter of a unit vector `u` assumed on (or next to) the curve,
+    /// and how far off the curve it is (0 on it).
+    fn locate(&self, u: V3) -> (f64, f64) {
+        match *self {
+            Curve::Conic {
+                eo,
+                ea,
+                eb,
+                ro,
+                ra,
+                rb,
+                sigma,
+                ..
+            } => {
+                let al = dot3(u, eo) * ro;
+                let be = dot3(u, ea) * ra;
+                let ga = dot3(u, eb) * rb;
+                let off = if al * sigma > 0.0 { 0.0 } else { 1.0 };
+                (ga.atan2(be), off)
+            }
+            Curve::Circle { g1, g2, n } => (dot3(u, g2).atan2(dot3(u, g1)), dot3(u, n).abs()),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// the swaths
+
+/// Extremal lines by vertex and by polytope edge.
+struct Incidence {
+    by_vertex: HashMap<usize, Vec<usize>>,
+    by_edge: HashMap<usize, Vec<usize>>,
+}
+
+impl Incidence {
+    fn new(lines: &[ExtremalLine]) -> Incidence {
+        let mut by_vertex: HashMap<usize, Vec<usize>> = HashMap::default();
+        let mut by_edge: HashMap<usize, Vec<usize>> = HashMap::default();
+        for (i, l) in lines.iter().enumerate() {
+            match l.face {
+                FaceRef::Vertex(v) => by_vertex.entry(v).or_default().push(i),
+                FaceRef::Edge(e) => by_edge.entry(e).or_default().push(i),
+            }
+        }
+        Incidence { by_vertex, by_edge }
+    }
+}
+
+/// Every extremal swath of a computed polytope, classified; see the
+/// [module documentation](self). `lines` must be
+/// [`crate::stabbing::extremal_lines`]`(scene, polytope)` and `lattice`
+/// `polytope.face_lattice()`.
+pub fn swaths(
+    scene: &Scene,
+    polytope: &Polytope,
+    lattice: &FaceLattice,
+    lines: &[ExtremalLine],
+) -> Vec<Swath> {
+    if lines.is_empty() || polytope.is_empty() {
+        return Vec::new();
+    }
+    let frame = Frame::new(scene);
+    let inc = Incidence::new(lines);
+    if let Some(l) = polytope.lineality() {
+        return lineality_swaths(scene, polytope, lines, &inc, &frame, l);
+    }
+    let Some(faces2) = lattice.faces.get(2) else {
+        return Vec::new();
+    };
+    let edge_index: HashMap<(usize, usize), usize> = polytope
+        .edges()
+        .iter()
+        .enumerate()
+        .map(|(i, &(u, w))| ((u.min(w), u.max(w)), i))
+        .collect();
+    let lattice_edges: Vec<Option<usize>> = lattice.faces[1]
+        .iter()
+        .map(|f| {
+            let (u, w) = (f.vertices[0], f.vertices[1]);
+            edge_index.get(&(u.min(w), u.max(w))).copied()
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (fi, face) in faces2.iter().enumerate() {
+        // most faces miss the quadric: count their crossings before allocating
+        let crossings: usize = face
+            .vertices
+            .iter()
+            .map(|v| inc.by_vertex.get(v).map_or(0, |l| l.len()))
+            .chain(face.subfaces.iter().map(|&s| {
+                lattice_edges[s]
+                    .and_then(|e| inc.by_edge.get(&e))
+                    .map_or(0, |l| l.len())
+            }))
+            .sum();
+        if crossings < 2 || face.vertices.len() < 3 {
+            continue;
+        }
+        let mut ends: Vec<usize> = Vec::with_capacity(crossings);
+        for v in &face.vertices {
+            if let Some(ls) = inc.by_vertex.get(v) {
+                ends.extend_from_slice(ls);
+            }
+        }
+        let edges: Vec<(usize, usize)> = face
+            .subfaces
+            .iter()
+            .filter_map(|&s| Some((s, lattice_edges[s]?)))
+            .collect();
+        for &(_, e) in &edges {
+            if let Some(ls) = inc.by_edge.get(&e) {
+                ends.extend_from_slice(ls);
+            }
+        }
+        face_swaths(
+            scene, polytope, lattice, lines, &frame, fi, &edges, &ends, &mut out,
+        );
+    }
+    out
+}
+
+/// The polygon of a 2-face in its span's orthonormal basis.
+struct FaceGeom {
+    basis: [[f64; 6]; 3],
+    /// Unit vertex vectors (basis coordinates), in the face's vertex order.
+    verts: Vec<V3>,
+    /// Inward unit normals of its edges.
+    halfplanes: Vec<V3>,
+}
+
+impl FaceGeom {
+    fn coords(&self, x: &[f64; 6]) -> V3 {
+        self.basis.map(|b| dot6(&b, x))
+    }
+
+    fn embed(&self, u: V3) -> [f64; 6] {
+        std::array::from_fn(|j| (0..3).map(|k| u[k] * self.basis[k][j]).sum())
+    }
+
+    /// The smallest edge-half-plane value at the unit vector `u`.
+    fn inside(&self, u: V3) -> f64 {
+        self.halfplanes
+            .iter()
+            .map(|n| dot3(*n, u))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn face_swaths(
+    scene: &Scene,
+    polytope: &Polytope,
+    lattice: &FaceLattice,
+    lines: &[ExtremalLine],
+    frame: &Frame,
+    fi: usize,
+    edges: &[(usize, usize)],
+    ends: &[usize],
+    out: &mut Vec<Swath>,
+) {
+    let face = &lattice.faces[2][fi];
+    let pv = polytope.vertices();
+    let local: Vec<[f64; 6]> = face
+        .vertices
+        .iter()
+        .map(|&v| unit6(frame.to_local(&pv[v].approx)))
+        .collect();
+    // three well-spread vertices and an orthonormal basis
+    let i0 = 0;
+    let b0 = local[i0]; // already unit
+    let resid = |x: &[f64; 6], bs: &[[f64; 6]]| -> [f64; 6] {
+        let mut r = *x;
+        for b in bs {
+            let d = dot6(&r, b);
+            for j in 0..6 {
+                r[j] -= d * b[j];
+            }
+        }
+        r
+    };
+    let (i1, _) = (0..local.len())
+        .map(|i| {
+            let r = resid(&local[i], &[b0]);
+            (i, dot6(&r, &r))
+        })
+        .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+    let b1 = unit6(resid(&local[i1], &[b0]));
+    let (i2, _) = (0..local.len())
+        .map(|i| {
+            let r = resid(&local[i], &[b0, b1]);
+            (i, dot6(&r, &r))
+        })
+        .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+    let b2 = unit6(resid(&local[i2], &[b0, b1]));
+    if i1 == i0 || i2 == i0 || i2 == i1 {
+        return;
+    }
+    let basis = [b0, b1, b2];
+    let verts: Vec<V3> = local
+        .iter()
+        .map(|x| unit3(basis.map(|b| dot6(&b, x))))
+        .collect();
+    let centre = unit3(verts.iter().fold([0.0; 3], |a, &v| add3(a, v)));
+    let pos = |v: usize| face.vertices.binary_search(&v).ok();
+    let mut halfplanes = Vec::new();
+    for &(s, _) in edges {
+        let ev = &lattice.faces[1][s].vertices;
+        let (Some(a), Some(b)) = (pos(ev[0]), pos(ev[1])) else {
+            continue;
+        };
+        let mut n = unit3(cross3(verts[a], verts[b]));
+        if dot3(n, centre) < 0.0 {
+            n = scale3(n, -1.0);
+        }
+        halfplanes.push(n);
+    }
+    let geom = FaceGeom {
+        basis,
+        verts,
+        halfplanes,
+    };
+    let generators = face.tight.clone();
+    let kind = swath_kind(scene, &generators);
+    let (p, q) = match kind {
+        SwathKind::VE => (1, 1),
+        SwathKind::EEE => eee_inertia(scene, &generators),
+        SwathKind::Degenerate => inertia(
+            polytope,
+            [face.vertices[i0], face.vertices[i1], face.vertices[i2]],
+        ),
+    };
+    if p + q == 0 {
+        family_swath(
+            scene,
+            lines,
+            frame,
+            fi,
+            &geom,
+            &face.vertices,
+            ends,
+            kind,
+            generators,
+            out,
+        );
+        return;
+    }
+    let m: [[f64; 3]; 3] =
+        std::array::from_fn(|i| std::array::from_fn(|j| side6(&basis[i], &basis[j])));
+    let (mut vals, vecs) = eigen_sym3(m);
+    // impose the exact inertia: the p largest positive, the q smallest negative
+    for (k, val) in vals.iter_mut().enumerate() {
+        if k >= p && k < 3 - q {
+            *val = 0.0;
+        }
+    }
+    let curves: Vec<Curve> = match (p, q) {
+        (2, 1) | (1, 2) => {
+            let (o, a, b) = if q == 1 { (2, 0, 1) } else { (0, 1, 2) };
+            if vals[o] == 0.0 || vals[a] == 0.0 || vals[b] == 0.0 {
+                return;
+            }
+            let r = |k: usize| vals[k].abs().sqrt();
+            [1.0, -1.0]
+                .iter()
+                .map(|&sigma| Curve::Conic {
+                    o: scale3(vecs[o], 1.0 / r(o)),
+                    a: scale3(vecs[a], 1.0 / r(a)),
+                    b: scale3(vecs[b], 1.0 / r(b)),
+                    eo: vecs[o],
+                    ea: vecs[a],
+                    eb: vecs[b],
+                    ro: r(o),
+                    ra: r(a),
+                    rb: r(b),
+                    sigma,
+                })
+                .collect()
+        }
+        (1, 1) => {
+            let (lp, ln) = (vals[0].sqrt(), (-vals[2]).sqrt());
+            let (ep, e0, en) = (vecs[0], vecs[1], vecs[2]);
+            [1.0, -1.0]
+                .iter()
+                .map(|&k| {
+                    let n = unit3(sub3(scale3(ep, lp), scale3(en, k * ln)));
+                    let g2 = unit3(add3(scale3(ep, ln), scale3(en, k * lp)));
+                    Curve::Circle { g1: e0, g2, n }
+                })
+                .collect()
+        }
+        (1, 0) | (0, 1) => {
+            let k = if p == 1 { 0 } else { 2 };
+            let others: Vec<usize> = (0..3).filter(|&j| j != k).collect();
+            vec![Curve::Circle {
+                g1: vecs[others[0]],
+                g2: vecs[others[1]],
+                n: vecs[k],
+            }]
+        }
+        _ => return, // definite or semidefinite of rank 2: no arc
+    };
+    // place the crossings on the curves
+    let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::new(); curves.len()];
+    for &l in ends {
+        let u = unit3(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0))));
+        let located: Vec<(f64, f64)> = curves.iter().map(|c| c.locate(u)).collect();
+        let best = located.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+        for (ci, &(t, off)) in located.iter().enumerate() {
+            if off <= best || off < 1e-7 {
+                on[ci].push((t, l));
+            }
+        }
+    }
+    for (ci, pts) in on.iter_mut().enumerate() {
+        if pts.len() < 2 {
+            continue;
+        }
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let k = pts.len();
+        for i in 0..k {
+            let (ta, la) = pts[i];
+            let (mut tb, lb) = pts[(i + 1) % k];
+            if la == lb {
+                continue;
+            }
+            if i + 1 == k {
+                tb += 2.0 * std::f64::consts::PI;
+            }
+            let mid = unit3(curves[ci].point(0.5 * (ta + tb)));
+            if geom.inside(mid) <= INSIDE_MARGIN {
+                continue;
+            }
+            let curve = curves[ci];
+            let at = |t: f64| -> [f64; 6] { geom.embed(curve.point(ta + (tb - ta) * t)) };
+            if let Some(sw) = arc_swath(
+                scene,
+                lines,
+                frame,
+                SwathFace::Face(fi),
+                kind,
+                generators.clone(),
+                [la, lb],
+                &at,
+            ) {
+                out.push(sw);
+            }
+        }
+    }
+}
+
+/// Builds the swath of an arc `at(t)`, `t ∈ [0, 1]` (local coordinates) from
+/// line `ends[0]` to line `ends[1]`.
+#[allow(clippy::too_many_arguments)]
+fn arc_swath(
+    scene: &Scene,
+    lines: &[ExtremalLine],
+    frame: &Frame,
+    face: SwathFace,
+    kind: SwathKind,
+    generators: Vec<usize>,
+    ends: [usize; 2],
+    at: &dyn Fn(f64) -> [f64; 6],
+) -> Option<Swath> {
+    let mut samples = Vec::with_capacity(SAMPLES);
+    let mut pls = Vec::with_capacity(SAMPLES);
+    samples.push(lines[ends[0]].through);
+    pls.push(lines[ends[0]].plucker);
+    for k in 1..SAMPLES - 1 {
+        let (pl, th) = frame.sample(scene, &at(k as f64 / (SAMPLES - 1) as f64))?;
+        samples.push(th);
+        pls.push(pl);
+    }
+    samples.push(lines[ends[1]].through);
+    pls.push(lines[ends[1]].plucker);
+    let (class, exact_class) = match exact_class(scene, kind, &generators) {
+        Some(c) => (c, true),
+        None => {
+            let line_at = |t: f64| -> Option<(V3, V3)> {
+                let (_, th) = frame.sample(scene, &at(t))?;
+                Some((th[0], th[1]))
+            };
+            (numeric_class(scene, &line_at), false)
+        }
+    };
+    Some(Swath {
+        kind,
+        class,
+        exact_class,
+        face,
+        edges: generators,
+        ends: ends.to_vec(),
+        family: false,
+        samples,
+        lines: pls,
+    })
+}
+
+/// A face entirely on the quadric: one two-parameter swath.
+#[allow(clippy::too_many_arguments)]
+fn family_swath(
+    scene: &Scene,
+    lines: &[ExtremalLine],
+    frame: &Frame,
+    fi: usize,
+    geom: &FaceGeom,
+    face_vertices: &[usize],
+    ends: &[usize],
+    kind: SwathKind,
+    generators: Vec<usize>,
+    out: &mut Vec<Swath>,
+) {
+    // vertices in cyclic order around the centre
+    let centre = unit3(geom.verts.iter().fold([0.0; 3], |a, &v| add3(a, v)));
+    let e1 = unit3(sub3(
+        geom.verts[0],
+        scale3(centre, dot3(geom.verts[0], centre)),
+    ));
+    let e2 = cross3(centre, e1);
+    let mut order: Vec<usize> = (0..geom.verts.len()).collect();
+    let ang = |i: usize| dot3(geom.verts[i], e2).atan2(dot3(geom.verts[i], e1));
+    order.sort_by(|&a, &b| ang(a).total_cmp(&ang(b)));
+    // the vertex line of each vertex (every vertex of such a face is on the quadric)
+    let vertex_line = |v: usize| -> Option<usize> {
+        ends.iter()
+            .copied()
+            .find(|&l| lines[l].face == FaceRef::Vertex(v))
+    };
+    let mut ring: Vec<usize> = Vec::new();
+    let mut samples = Vec::new();
+    let mut pls = Vec::new();
+    let k = order.len();
+    for (j, &i) in order.iter().enumerate() {
+        let next = order[(j + 1) % k];
+        if let Some(l) = vertex_line(face_vertices[i]) {
+            ring.push(l);
+            samples.push(lines[l].through);
+            pls.push(lines[l].plucker);
+        }
+        let mid = geom.embed(unit3(add3(geom.verts[i], geom.verts[next])));
+        if let Some((pl, th)) = frame.sample(scene, &mid) {
+            samples.push(th);
+            pls.push(pl);
+        }
+        let inner = geom.embed(unit3(add3(geom.verts[i], centre)));
+        if let Some((pl, th)) = frame.sample(scene, &inner) {
+            samples.push(th);
+            pls.push(pl);
+        }
+    }
+    if let Some((pl, th)) = frame.sample(scene, &geom.embed(centre)) {
+        samples.push(th);
+        pls.push(pl);
+    }
+    if ring.len() < 2 {
+        return;
+    }
+    // classify across the sub-family through the centre (a pencil sweeping the
+    // family's plane when its lines are coplanar)
+    let a = unit3(add3(geom.verts[order[0]], centre));
+    let b = unit3(add3(geom.verts[order[k / 2]], centre));
+    let line_at = |t: f64| -> Option<(V3, V3)> {
+        let u = unit3(add3(scale3(a, 1.0 - t), scale3(b, t)));
+        let (_, th) = frame.sample(scene, &geom.embed(u))?;
+        Some((th[0], th[1]))
+    };
+    let class = numeric_class(scene, &line_at);
+    out.push(Swath {
+        kind,
+        class,
+        exact_class: false,
+        face: SwathFace::Face(fi),
+        edges: generators,
+        ends: ring,
+        family: true,
+        samples,
+        lines: pls,
+    });
+}
+
+/// With a lineality line: every edge of the pointed part is one swath.
+fn lineality_swaths(
+    scene: &Scene,
+    polytope: &Polytope,
+    lines: &[ExtremalLine],
+    inc: &Incidence,
+    frame: &Frame,
+    l: [f64; 6],
+) -> Vec<Swath> {
+    let pv = polytope.vertices();
+    let ll = frame.to_local(&l);
+    let mut out = Vec::new();
+    for (ei, &(u, w)) in polytope.edges().iter().enumerate() {
+        let (Some(lu), Some(lw)) = (inc.by_vertex.get(&u), inc.by_vertex.get(&w)) else {
+            continue;
+        };
+        let (ru, rw) = (
+            unit6(frame.to_local(&pv[u].approx)),
+            unit6(frame.to_local(&pv[w].approx)),
+        );
+        let at = |t: f64| -> [f64; 6] {
+            let x: [f64; 6] = std::array::from_fn(|j| (1.0 - t) * ru[j] + t * rw[j]);
+            let s = -side6(&x, &x) / (2.0 * side6(&x, &ll));
+            std::array::from_fn(|j| x[j] + s * ll[j])
+        };
+        let generators: Vec<usize> = pv[u]
+            .tight
+            .iter()
+            .copied()
+            .filter(|c| pv[w].tight.binary_search(c).is_ok())
+            .collect();
+        let kind = swath_kind(scene, &generators);
+        if let Some(sw) = arc_swath(
+            scene,
+            lines,
+            frame,
+            SwathFace::Edge(ei),
+            kind,
+            generators,
+            [lu[0], lw[0]],
+            &at,
+        ) {
+            out.push(sw);
+        }
+    }
+    out
+}
+
+// ---------------------------------------------------------------------------
+// kind and class
+
+/// The kind of a swath from its generator edges (the constraints tight on its
+/// face): VE, EEE (three pairwise skew edges of three polygons, decided with
+/// exact `orient3d`) or degenerate.
+pub fn swath_kind(scene: &Scene, generators: &[usize]) -> SwathKind {
+    if generators.len() != 3 {
+        return SwathKind::Degenerate;
+    }
+    let edges = scene.edges();
+    let g: Vec<&crate::scene::Edge> = generators.iter().map(|&i| &edges[i]).collect();
+    let polys = [g[0].polygon, g[1].polygon, g[2].polygon];
+    if polys[0] != polys[1] && polys[1] != polys[2] && polys[0] != polys[2] {
+        let skew = (0..3).all(|i| {
+            let (a, b) = (g[i], g[(i + 1) % 3]);
+            side_sign(a.from, a.to, b.from, b.to) != Sign::Zero
+        });
+        return if skew {
+            SwathKind::EEE
+        } else {
+            SwathKind::Degenerate
+        };
+    }
+    match ve_parts(scene, generators) {
+        Some(_) => SwathKind::VE,
+        None => SwathKind::Degenerate,
+    }
+}
+
+/// For VE generators: (the vertex `v`, polygon `P` of the two edges, the edge
+/// `C`).
+fn ve_parts(scene: &Scene, generators: &[usize]) -> Option<(V3, usize, usize)> {
+    let edges = scene.edges();
+    for k in 0..3 {
+        let (a, b, c) = (
+            &edges[generators[(k + 1) % 3]],
+            &edges[generators[(k + 2) % 3]],
+            &edges[generators[k]],
+        );
+        if a.polygon != b.polygon || c.polygon == a.polygon {
+            continue;
+        }
+        let v = if a.to == b.from {
+            a.to
+        } else if b.to == a.from {
+            b.to
+        } else {
+            return None;
+        };
+        return Some((v, a.polygon, c.id));
+    }
+    None
+}
+
+/// The exact class of a VE or EEE swath (see the module documentation);
+/// `None` for a degenerate one.
+fn exact_class(scene: &Scene, kind: SwathKind, generators: &[usize]) -> Option<SwathClass> {
+    let edges = scene.edges();
+    match kind {
+        SwathKind::VE => {
+            let (v, p, c) = ve_parts(scene, generators)?;
+            let c = &edges[c];
+            let q = c.polygon;
+            let sq = scene.polygons()[q]
+                .iter()
+                .map(|&x| orient3d(c.from, c.to, v, x))
+                .find(|&s| s != Sign::Zero)?;
+            let above = scene.polygons()[p]
+                .iter()
+                .any(|&x| orient3d(c.from, c.to, v, x) == sq);
+            Some(if above {
+                SwathClass::Internal
+            } else {
+                SwathClass::Penumbral
+            })
+        }
+        SwathKind::EEE => {
+            let mut g: Vec<&crate::scene::Edge> = generators.iter().map(|&i| &edges[i]).collect();
+            g.sort_by_key(|e| e.polygon);
+            let s = |i: usize, j: usize| side_sign(g[i].from, g[i].to, g[j].from, g[j].to) as i8;
+            let (ab, bc, ac) = (s(0, 1), s(1, 2), s(0, 2));
+            Some(if ab == bc && bc == -ac && ab != 0 {
+                SwathClass::Penumbral
+            } else {
+                SwathClass::Internal
+            })
+        }
+        SwathKind::Degenerate => None,
+    }
+}
+
+/// Numerical class of a swath given as scene lines `line_at(t)`, `t ∈ [0, 1]`
+/// (each by its crossings of the first and last polygon planes): displaced
+/// points beyond the last hole on both sides of the swath surface, tested for
+/// seeing the light (see the module documentation).
+fn numeric_class(scene: &Scene, line_at: &dyn Fn(f64) -> Option<(V3, V3)>) -> SwathClass {
+    let (mut pen, mut int) = (0, 0);
+    for &t in &[0.3, 0.5, 0.7] {
+        let h = 1e-3;
+        let (Some(l0), Some(lm), Some(l1)) = (line_at(t - h), line_at(t), line_at(t + h)) else {
+            continue;
+        };
+        let beyond = |(p0, p1): (V3, V3)| add3(p1, scale3(sub3(p1, p0), 0.25));
+        let d = sub3(lm.1, lm.0);
+        let n = cross3(d, sub3(beyond(l1), beyond(l0)));
+        let len = norm3(n);
+        if len.is_nan() || len <= 0.0 {
+            continue;
+        }
+        let n = scale3(n, 1.0 / len);
+        let x = beyond(lm);
+        // Both sides lit at some displacement: internal; otherwise (one side
+        // or neither side lit: on the boundary) penumbral. Several sizes,
+        // because the lit side of an internal swath can be very thin near the
+        // holes.
+        let both = [1e-6, 1e-8, 1e-10].iter().any(|rel| {
+            let delta = rel * norm3(d);
+            lit_fraction(scene, add3(x, scale3(n, delta))) > 0.0
+                && lit_fraction(scene, sub3(x, scale3(n, delta))) > 0.0
+        });
+        if both {
+            int += 1;
+        } else {
+            pen += 1;
+        }
+    }
+    if pen >= int {
+        SwathClass::Penumbral
+    } else {
+        SwathClass::Internal
+    }
+}
+
+/// The fraction of the light seen from `x` (beyond the last hole), in `f64`:
+/// the light clipped by the half-spaces `((a − x) × (b − x)) · (ℓ − x) ≥ 0` of
+/// every directed hole edge `a → b`.
+fn lit_fraction(scene: &Scene, x: V3) -> f64 {
+    let light = scene.oriented_vertices(0);
+    // relative to the first vertex, so that tiny slivers keep their area
+    let area = |poly: &[V3]| -> f64 {
+        let mut s = [0.0; 3];
+        for i in 1..poly.len().saturating_sub(1) {
+            s = add3(
+                s,
+                cross3(sub3(poly[i], poly[0]), sub3(poly[i + 1], poly[0])),
+            );
+        }
+        0.5 * norm3(s)
+    };
+    let total = area(&light);
+    let mut poly = light;
+    for e in &scene.edges()[scene.polygon_edges(1).start..] {
+        let n = cross3(sub3(e.from, x), sub3(e.to, x));
+        let f = |p: V3| dot3(n, sub3(p, x));
+        let mut next = Vec::with_capacity(poly.len() + 1);
+        for i in 0..poly.len() {
+            let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+            let (fp, fq) = (f(p), f(q));
+            if fp >= 0.0 {
+                next.push(p);
+            }
+            if (fp >= 0.0) != (fq >= 0.0) {
+                let t = fp / (fp - fq);
+                next.push(add3(p, scale3(sub3(q, p), t)));
+            }
+        }
+        poly = next;
+        if poly.len() < 3 {
+            return 0.0;
+        }
+    }
+    area(&poly) / total
+}
+
+// ---------------------------------------------------------------------------
+// components
+
+/// Links the penumbral swaths into the connected components of the
+/// antipenumbra's boundary: two penumbral swaths are joined when they share an
+/// end line. Each component is listed in loop order when it is a closed loop
+/// (every end line shared by exactly two of its swaths, every swath with two
+/// ends), otherwise breadth-first. A scene without stabbing lines has none.
+pub fn components(swaths: &[Swath]) -> Vec<Component> {
+    let pen: Vec<usize> = (0..swaths.len())
+        .filter(|&s| swaths[s].class == SwathClass::Penumbral)
+        .collect();
+    let mut at: HashMap<usize, Vec<usize>> = HashMap::default();
+    for &s in &pen {
+        let mut ends = swaths[s].ends.clone();
+        ends.sort_unstable();
+        ends.dedup();
+        for l in ends {
+            at.entry(l).or_default().push(s);
+        }
+    }
+    let mut seen = vec![false; swaths.len()];
+    let mut out = Vec::new();
+    for &s0 in &pen {
+        if seen[s0] {
+            continue;
+        }
+        // breadth-first over shared ends
+        let mut comp = vec![s0];
+        seen[s0] = true;
+        let mut i = 0;
+        while i < comp.len() {
+            let s = comp[i];
+            i += 1;
+            for l in &swaths[s].ends {
+                for &t in &at[l] {
+                    if !seen[t] {
+                        seen[t] = true;
+                        comp.push(t);
+                    }
+                }
+            }
+        }
+        let looped = loop_order(swaths, &at, &comp);
+        out.push(match looped {
+            Some(order) => Component {
+                swaths: order,
+                closed: true,
+            },
+            None => Component {
+                swaths: comp,
+                closed: false,
+            },
+        });
+    }
+    out
+}
+
+/// The loop order of a component, if it is a simple closed loop.
+fn loop_order(
+    swaths: &[Swath],
+    at: &HashMap<usize, Vec<usize>>,
+    comp: &[usize],
+) -> Option<Vec<usize>> {
+    for &s in comp {
+        let e = &swaths[s].ends;
+        if e.len() != 2 || e[0] == e[1] || e.iter().any(|l| at[l].len() != 2) {
+            return None;
+        }
+    }
+    let s0 = comp[0];
+    let mut order = vec![s0];
+    let mut cur = s0;
+    let mut from = swaths[s0].ends[0];
+    loop {
+        let e = &swaths[cur].ends;
+        let to = if e[0] == from { e[1] } else { e[0] };
+        let pair = &at[&to];
+        let next = if pair[0] == cur { pair[1] } else { pair[0] };
+        if next == s0 {
+            break;
+        }
+        if order.len() > comp.len() {
+            return None;
+        }
+        order.push(next);
+        cur = next;
+        from = to;
+    }
+    (order.len() == comp.len()).then_some(order)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobi_diagonalises() {
+        let m = [[2.0, 1.0, 0.5], [1.0, -1.0, 0.25], [0.5, 0.25, 0.0]];
+        let (vals, vecs) = eigen_sym3(m);
+        for k in 0..3 {
+            let mv: V3 = std::array::from_fn(|i| (0..3).map(|j| m[i][j] * vecs[k][j]).sum());
+            for i in 0..3 {
+                assert!((mv[i] - vals[k] * vecs[k][i]).abs() < 1e-12);
+            }
+        }
+        assert!(vals[0] >= vals[1] && vals[1] >= vals[2]);
+    }
+
+    #[test]
+    fn frame_keeps_side_products() {
+        let f = Frame {
+            c: [3.0, -2.0, 5.0],
+            s: 4.0,
+        };
+        let a = Plucker::from_points([1.0, 2.0, 3.0], [0.5, -1.0, 7.0]);
+        let b = Plucker::from_points([-1.0, 0.0, 2.0], [2.0, 1.0, -3.0]);
+        let (la, lb) = (f.to_local(&a.0), f.to_local(&b.0));
+        assert!((side6(&la, &lb) * 64.0 - a.side(&b)).abs() < 1e-9);
+        let (p, d) = f.line(&la).unwrap();
+        let back = Plucker::from_points(p, add3(p, d));
+        assert!(back.side(&a).abs() < 1e-9);
+        assert!(dot3(d, a.direction()) > 0.0);
+    }
+}

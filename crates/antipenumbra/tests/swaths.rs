@@ -1,0 +1,493 @@
+//! Extremal swaths and the loops of penumbral swaths (paper, sections 4–6),
+//! checked on random and hand-made scenes: every sample is a stabbing line
+//! tight on the generators, ends agree with the face lattice, every extremal
+//! line ends some swath, loops close, and the class agrees with what points
+//! beyond the last hole see on either side of the swath.
+
+use antipenumbra::stabbing::FaceRef;
+use antipenumbra::swath::SwathFace;
+use antipenumbra::view::{view_from, Region};
+use antipenumbra::{compute, generate, Computation, Plucker, Scene, SwathClass, SwathKind};
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn mul(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+/// How strictly to check a scene.
+#[derive(Clone, Copy, PartialEq)]
+enum Mode {
+    /// Generic input: also closed loops, four swaths at every extremal line,
+    /// no degenerate swath.
+    Generic,
+    /// Degenerate input: the sample, incidence, coverage and view checks.
+    Degenerate,
+}
+
+/// Statistics of the view test.
+#[derive(Default, Debug)]
+struct ViewStats {
+    checked: usize,
+    skipped: usize,
+}
+
+/// The structural checks shared by every scene.
+fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
+    let c = compute(scene);
+    let tol = 1e-7;
+    let lines = &c.extremal_lines;
+    let f = c.lattice.f_vector();
+    assert_eq!(
+        c.lattice.euler_characteristic(),
+        1 - (-1i64).pow(f.len() as u32),
+        "Euler's relation fails for {f:?}"
+    );
+    let edge_lines: Vec<Plucker> = scene
+        .edges()
+        .iter()
+        .map(|e| Plucker::from_points(e.from, e.to).normalized())
+        .collect();
+    // polytope edge index of each lattice 1-face
+    let edge_of = |s: usize| -> usize {
+        let v = &c.lattice.faces[1][s].vertices;
+        let key = (v[0].min(v[1]), v[0].max(v[1]));
+        c.polytope
+            .edges()
+            .iter()
+            .position(|&(a, b)| (a.min(b), a.max(b)) == key)
+            .expect("lattice edge is a polytope edge")
+    };
+    let mut ends_at = vec![0usize; lines.len()];
+    for (si, s) in c.swaths.iter().enumerate() {
+        assert!(
+            s.samples.len() >= 8,
+            "swath {si} has {} samples",
+            s.samples.len()
+        );
+        assert_eq!(s.samples.len(), s.lines.len());
+        for (k, [p, q]) in s.samples.iter().enumerate() {
+            assert!(
+                scene.stabs_closed(*p, sub(*q, *p), tol),
+                "sample {k} of swath {si} ({:?}) does not stab",
+                s.kind
+            );
+            let pl = Plucker::from_points(*p, *q).normalized();
+            for &e in &s.edges {
+                let side = pl.side(&edge_lines[e]);
+                assert!(
+                    side.abs() < tol,
+                    "sample {k} of swath {si} misses generator {e}: {side}"
+                );
+            }
+        }
+        if !s.family {
+            assert_eq!(s.ends.len(), 2);
+            assert_eq!(s.samples[0], lines[s.ends[0]].through);
+            assert_eq!(s.samples[s.samples.len() - 1], lines[s.ends[1]].through);
+        }
+        for &l in &s.ends {
+            ends_at[l] += 1;
+            match s.face {
+                SwathFace::Face(fi) => {
+                    let face = &c.lattice.faces[2][fi];
+                    match lines[l].face {
+                        FaceRef::Vertex(v) => assert!(face.vertices.contains(&v)),
+                        FaceRef::Edge(e) => assert!(
+                            face.subfaces.iter().any(|&sf| edge_of(sf) == e),
+                            "end {l} of swath {si} is on an edge outside its face"
+                        ),
+                    }
+                    // the generators are tight on the end line
+                    for g in &s.edges {
+                        assert!(lines[l].edges.contains(g));
+                    }
+                }
+                SwathFace::Edge(e) => {
+                    let (a, b) = c.polytope.edges()[e];
+                    assert!(
+                        lines[l].face == FaceRef::Vertex(a) || lines[l].face == FaceRef::Vertex(b)
+                    );
+                }
+            }
+        }
+        assert_eq!(
+            s.exact_class,
+            s.kind != SwathKind::Degenerate,
+            "VE and EEE swaths are classified exactly"
+        );
+    }
+    for (l, line) in lines.iter().enumerate() {
+        assert!(
+            ends_at[l] > 0 || line.bounds_family,
+            "extremal line {l} ({:?}) ends no swath",
+            line.kind
+        );
+    }
+    // components
+    let penumbral: Vec<usize> = (0..c.swaths.len())
+        .filter(|&s| c.swaths[s].class == SwathClass::Penumbral)
+        .collect();
+    let mut listed: Vec<usize> = c.components.iter().flat_map(|k| k.swaths.clone()).collect();
+    listed.sort_unstable();
+    assert_eq!(
+        listed, penumbral,
+        "every penumbral swath in exactly one component"
+    );
+    if lines.is_empty() {
+        assert!(c.swaths.is_empty() && c.components.is_empty());
+    }
+    if mode == Mode::Generic {
+        assert!(lines.iter().all(|l| !l.bounds_family));
+        for (l, &n) in ends_at.iter().enumerate() {
+            assert_eq!(n, 4, "extremal line {l} ends {n} swaths, not 4");
+        }
+        assert_eq!(c.swaths.len(), 2 * lines.len());
+        for k in &c.components {
+            assert!(k.closed);
+            check_loop(&c, &k.swaths);
+        }
+        for (si, s) in c.swaths.iter().enumerate() {
+            assert_ne!(s.kind, SwathKind::Degenerate, "generic scene, swath {si}");
+        }
+    }
+    for (si, s) in c.swaths.iter().enumerate() {
+        if !s.family {
+            view_check(scene, &c, si, stats);
+        }
+    }
+    c
+}
+
+/// Each end of a loop's swath is shared with exactly the neighbouring swath of
+/// the loop, and with no other penumbral swath.
+fn check_loop(c: &Computation, order: &[usize]) {
+    let k = order.len();
+    let shared = |a: usize, b: usize| -> Vec<usize> {
+        c.swaths[a]
+            .ends
+            .iter()
+            .copied()
+            .filter(|l| c.swaths[b].ends.contains(l))
+            .collect()
+    };
+    for i in 0..k {
+        let (s, t) = (order[i], order[(i + 1) % k]);
+        if k > 2 {
+            assert_eq!(shared(s, t).len(), 1, "loop {order:?} broken at {s}, {t}");
+        }
+        for &l in &c.swaths[s].ends {
+            let n = c
+                .swaths
+                .iter()
+                .filter(|w| w.class == SwathClass::Penumbral && w.ends.contains(&l))
+                .count();
+            assert_eq!(n, 2, "line {l} is shared by {n} penumbral swaths");
+        }
+    }
+}
+
+/// The class against what points just beyond the last hole see: a point on
+/// a middle sample line, beyond the last hole, displaced across the swath
+/// surface both ways. Penumbral: one side in the umbra, the other lit; internal:
+/// both lit.
+///
+/// The lit side of an internal swath can be extremely thin when the whole
+/// stabbing set is (in crowded random scenes the visible fraction can be
+/// 1e-11): close to the last hole, reaching it means pivoting about a nearby
+/// generator, which soon violates the other constraints. So the displacement
+/// is tried at 1e-7, 1e-9 and 1e-11 of the line's length: both sides lit at
+/// some size means internal, one side dark (exactly, `Region::Umbra`) and the
+/// other lit at every size means penumbral.
+fn view_check(scene: &Scene, c: &Computation, si: usize, stats: &mut ViewStats) {
+    let s = &c.swaths[si];
+    let n = s.samples.len();
+    let mut verdicts = Vec::new();
+    for k in [n / 2 - 1, n / 2, n / 2 + 1] {
+        let beyond = |j: usize, kappa: f64| {
+            let [p, q] = s.samples[j];
+            add(q, mul(sub(q, p), kappa))
+        };
+        for kappa in [0.1, 0.5] {
+            let d = sub(s.samples[k][1], s.samples[k][0]);
+            let normal = cross(d, sub(beyond(k + 1, kappa), beyond(k - 1, kappa)));
+            let len = norm(normal);
+            assert!(len > 0.0);
+            let normal = mul(normal, 1.0 / len);
+            let x = beyond(k, kappa);
+            let (mut both, mut one) = (false, true);
+            for rel in [1e-7, 1e-9, 1e-11] {
+                let delta = rel * norm(d);
+                let va = view_from(scene, add(x, mul(normal, delta))).unwrap();
+                let vb = view_from(scene, sub(x, mul(normal, delta))).unwrap();
+                let (la, lb) = (va.region != Region::Umbra, vb.region != Region::Umbra);
+                both |= la && lb;
+                one &= la != lb;
+            }
+            verdicts.push(if both {
+                Some(SwathClass::Internal)
+            } else if one {
+                Some(SwathClass::Penumbral)
+            } else {
+                None
+            });
+        }
+    }
+    // A point can sit where another swath crosses this one; demand that most
+    // points agree and none contradicts.
+    let agree = verdicts.iter().filter(|v| **v == Some(s.class)).count();
+    let against = verdicts
+        .iter()
+        .filter(|v| v.is_some() && **v != Some(s.class))
+        .count();
+    if agree * 2 > verdicts.len() && against == 0 {
+        stats.checked += 1;
+    } else if against == 0 {
+        stats.skipped += 1;
+    } else {
+        panic!(
+            "swath {si} ({:?}, {:?}, edges {:?}) is classified {:?} but the views say {verdicts:?}",
+            s.kind, s.face, s.edges, s.class
+        );
+    }
+}
+
+#[test]
+fn random_scenes() {
+    let start = std::time::Instant::now();
+    let mut stats = ViewStats::default();
+    let (mut with_lines, mut swaths, mut loops) = (0, 0, 0);
+    for seed in 0..300u64 {
+        let polygons = 2 + (seed % 5) as usize;
+        let max_vertices = 3 + (seed / 5 % 4) as usize;
+        let scene = generate::random_scene(seed, polygons, max_vertices);
+        let c = check(&scene, Mode::Generic, &mut stats);
+        if !c.extremal_lines.is_empty() {
+            with_lines += 1;
+            assert!(!c.components.is_empty(), "seed {seed}: lines but no loop");
+        }
+        swaths += c.swaths.len();
+        loops += c.components.len();
+    }
+    println!(
+        "300 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, view test {stats:?}, {:?}",
+        start.elapsed()
+    );
+    assert!(stats.skipped * 20 <= stats.checked, "{stats:?}");
+}
+
+#[test]
+fn fig16_has_one_loop() {
+    let mut stats = ViewStats::default();
+    let c = check(&generate::teller_fig16(), Mode::Generic, &mut stats);
+    assert_eq!(c.components.len(), 1);
+    let pen: Vec<_> = c
+        .swaths
+        .iter()
+        .filter(|s| s.class == SwathClass::Penumbral)
+        .collect();
+    assert!(pen.iter().any(|s| s.kind == SwathKind::VE));
+    assert!(pen.iter().any(|s| s.kind == SwathKind::EEE));
+    assert!(c.swaths.iter().any(|s| s.class == SwathClass::Internal));
+    println!("fig16: {stats:?}");
+}
+
+#[test]
+fn nine_polygons_have_one_loop() {
+    let mut stats = ViewStats::default();
+    let c = check(&generate::nine_polygons(), Mode::Generic, &mut stats);
+    assert_eq!(c.components.len(), 1);
+    println!("nine polygons: {stats:?}");
+}
+
+fn example(name: &str) -> Scene {
+    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scene::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+/// Connected pieces of the lit region on the plane `z = z0` beyond the last
+/// hole of the three-slit scene, over a grid of points aligned with the last
+/// slit (`du` along it, `dv` across), each tested with `view_from`. The lit
+/// set tapers to thin slivers at its tips, which a grid can cut apart, so the
+/// lit grid points are first dilated by two cells (the genuine pieces are
+/// units apart) and then flood-filled with 8-connectivity. Returns the number
+/// of pieces and of lit grid points.
+fn receiver_components(scene: &Scene, z0: f64, du: f64, dv: f64) -> (usize, usize) {
+    let last = &scene.polygons()[scene.polygon_count() - 1];
+    let (a, b) = (last[0], last[1]);
+    let len = norm(sub(b, a));
+    let u = mul(sub(b, a), 1.0 / len);
+    let v = [-u[1], u[0], 0.0];
+    let (nu, nv) = (((len + 4.0) / du) as usize, (3.0 / dv) as usize);
+    let at = |i: usize, j: usize| {
+        let p = add(
+            add(a, mul(u, i as f64 * du - 2.0)),
+            mul(v, j as f64 * dv - 1.5),
+        );
+        [p[0], p[1], z0]
+    };
+    let lit: Vec<Vec<bool>> = (0..nu)
+        .map(|i| {
+            (0..nv)
+                .map(|j| view_from(scene, at(i, j)).unwrap().region != Region::Umbra)
+                .collect()
+        })
+        .collect();
+    let cells = lit.iter().flatten().filter(|&&x| x).count();
+    // the grid must not cut the lit region off at its border
+    for row in &lit {
+        assert!(!row[0] && !row[nv - 1]);
+    }
+    assert!(lit[0].iter().chain(&lit[nu - 1]).all(|&x| !x));
+    let r = 2i64;
+    let near = |i: usize, j: usize| -> bool {
+        (-r..=r).any(|di| {
+            (-r..=r).any(|dj| {
+                let (p, q) = (i as i64 + di, j as i64 + dj);
+                p >= 0 && q >= 0 && p < nu as i64 && q < nv as i64 && lit[p as usize][q as usize]
+            })
+        })
+    };
+    let grown: Vec<Vec<bool>> = (0..nu)
+        .map(|i| (0..nv).map(|j| near(i, j)).collect())
+        .collect();
+    let mut seen = vec![vec![false; nv]; nu];
+    let mut pieces = 0;
+    for i in 0..nu {
+        for j in 0..nv {
+            if !grown[i][j] || seen[i][j] {
+                continue;
+            }
+            pieces += 1;
+            let mut stack = vec![(i, j)];
+            seen[i][j] = true;
+            while let Some((x, y)) = stack.pop() {
+                for dx in -1i64..=1 {
+                    for dy in -1i64..=1 {
+                        let (p, q) = (x as i64 + dx, y as i64 + dy);
+                        if p < 0 || q < 0 || p >= nu as i64 || q >= nv as i64 {
+                            continue;
+                        }
+                        let (p, q) = (p as usize, q as usize);
+                        if grown[p][q] && !seen[p][q] {
+                            seen[p][q] = true;
+                            stack.push((p, q));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (pieces, cells)
+}
+
+#[test]
+fn three_slits_have_two_loops() {
+    // Paper, figure 20: a light and two thin skew slits admit a fattened
+    // regulus (one loop); a third slit cuts it in two (two loops).
+    let scene = example("three-slits.json");
+    let mut stats = ViewStats::default();
+    let c = check(&scene, Mode::Generic, &mut stats);
+    assert_eq!(c.components.len(), 2, "{:?}", c.components);
+    let two = Scene::from_polygons(scene.polygons()[..3].to_vec()).unwrap();
+    let c2 = check(&two, Mode::Generic, &mut stats);
+    assert_eq!(c2.components.len(), 1, "{:?}", c2.components);
+    // Independently of the swaths: the lit region on receiver planes beyond
+    // the last slit has two pieces.
+    for (z, du, dv) in [(3.75, 0.02, 0.01), (4.0, 0.02, 0.01), (4.5, 0.05, 0.02)] {
+        let (pieces, cells) = receiver_components(&scene, z, du, dv);
+        assert_eq!(
+            pieces, 2,
+            "z = {z}: {pieces} lit pieces ({cells} lit grid points)"
+        );
+    }
+    // Moved towards the middle of the band, the third slit no longer cuts it
+    // in two: one loop, one lit piece.
+    let mut polys = scene.polygons().to_vec();
+    polys[3] = vec![
+        [5.171875, -3.703125, 3.5],
+        [-6.5, 4.140625, 3.5],
+        [-6.5, 4.203125, 3.5],
+        [5.171875, -3.640625, 3.5],
+    ];
+    let shifted = Scene::from_polygons(polys).unwrap();
+    let c3 = check(&shifted, Mode::Generic, &mut stats);
+    assert_eq!(c3.components.len(), 1, "{:?}", c3.components);
+    assert_eq!(receiver_components(&shifted, 4.0, 0.02, 0.01).0, 1);
+    println!("three slits: {stats:?}");
+}
+
+#[test]
+fn doorways() {
+    let mut stats = ViewStats::default();
+    for scene in [
+        generate::doorways_parallel(1, 0.0),
+        generate::doorways_parallel(3, 0.5),
+        generate::doorways_parallel(4, 1.0),
+        generate::doorways_parallel(2, 2.0),
+        generate::doorways_perpendicular(0.0),
+        generate::doorways_perpendicular(0.5),
+        generate::doorways_perpendicular(2.0),
+    ] {
+        let c = check(&scene, Mode::Degenerate, &mut stats);
+        if !c.extremal_lines.is_empty() {
+            assert!(!c.components.is_empty());
+        }
+    }
+    println!("doorways: {stats:?}");
+    assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
+}
+
+#[test]
+fn no_stabbing_line_no_swath() {
+    let scene = generate::doorways_parallel(2, 2.0);
+    let c = compute(&scene);
+    assert!(c.extremal_lines.is_empty());
+    assert!(c.swaths.is_empty() && c.components.is_empty());
+}
+/// The generic checks on 3000 more random scenes (2 to 10 polygons, up to 8
+/// vertices) and 60 `scene_with_edges` scenes; about a minute in release:
+/// `cargo test --release --test swaths -- --ignored`.
+#[test]
+#[ignore]
+fn stress() {
+    let mut stats = ViewStats::default();
+    for seed in 1000..4000u64 {
+        let polygons = 2 + (seed % 9) as usize;
+        let max_vertices = 3 + (seed / 9 % 6) as usize;
+        check(
+            &generate::random_scene(seed, polygons, max_vertices),
+            Mode::Generic,
+            &mut stats,
+        );
+    }
+    for seed in 0..20u64 {
+        for n in [15usize, 40, 80] {
+            check(
+                &generate::scene_with_edges(seed, n),
+                Mode::Generic,
+                &mut stats,
+            );
+        }
+    }
+    println!("stress: {stats:?}");
+    assert_eq!(stats.skipped, 0);
+}
