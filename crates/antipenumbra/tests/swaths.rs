@@ -275,7 +275,7 @@ fn random_scenes() {
     let start = std::time::Instant::now();
     let mut stats = ViewStats::default();
     let (mut with_lines, mut swaths, mut loops) = (0, 0, 0);
-    for seed in 0..300u64 {
+    for seed in 0..600u64 {
         let polygons = 2 + (seed % 5) as usize;
         let max_vertices = 3 + (seed / 5 % 4) as usize;
         let scene = generate::random_scene(seed, polygons, max_vertices);
@@ -288,7 +288,7 @@ fn random_scenes() {
         loops += c.components.len();
     }
     println!(
-        "300 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, view test {stats:?}, {:?}",
+        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, view test {stats:?}, {:?}",
         start.elapsed()
     );
     assert!(stats.skipped * 20 <= stats.checked, "{stats:?}");
