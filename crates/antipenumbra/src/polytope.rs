@@ -742,13 +742,8 @@ fn ray_balls(space: &Space, r: &Ray) -> [Ball; 6] {
 fn insertion_order(n: usize) -> Vec<usize> {
     let mut order: Vec<usize> = (0..n).collect();
     // Fisher–Yates with a fixed splitmix64 stream.
-    let mut z: u64 = 0x9E37_79B9_7F4A_7C15;
     for i in (1..n).rev() {
-        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut x = z;
-        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        x ^= x >> 31;
+        let x = mix64(i as u64 ^ 0x5EED);
         order.swap(i, (x % (i as u64 + 1)) as usize);
     }
     order
