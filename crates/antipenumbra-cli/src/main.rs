@@ -4,6 +4,8 @@
 //! antipenumbra compute SCENE.json [--format text|json]
 //! antipenumbra stab    SCENE.json [--format text|json]
 //! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
+//! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
+//! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -24,6 +26,7 @@
 //!   the file and, where one is at fault, the polygon and vertex);
 //! * 1: any other failure (for example, standard output cannot be written).
 
+mod cells_cmd;
 mod json;
 mod text;
 mod view_cmd;
@@ -58,6 +61,13 @@ enum Command {
     /// polygon, the generator edges bounding it, the visible fraction, and
     /// whether the point is in the umbra, antipenumbra or antiumbra.
     View(view_cmd::ViewArgs),
+    /// Generate a cell/portal model ([`cells_cmd`]).
+    Generate {
+        #[command(subcommand)]
+        what: cells_cmd::GenerateCommand,
+    },
+    /// Potentially visible sets of a cell/portal model ([`cells_cmd`]).
+    Pvs(cells_cmd::PvsArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -169,6 +179,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             }
         }
         Command::View(args) => view_cmd::run(&args)?,
+        Command::Generate { what } => cells_cmd::generate(what)?,
+        Command::Pvs(args) => cells_cmd::pvs(args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout
