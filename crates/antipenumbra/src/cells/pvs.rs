@@ -28,9 +28,10 @@
 //!   the state's pass and source being boxes that hold everything any path
 //!   brings there (separators verified against a box hold for all it
 //!   contains);
-//! * the floods then run in order of increasing `might`, in waves of a fixed
-//!   size (16) run in parallel; a flood bounds what the subtree below a
-//!   portal `e` can reach by `vis(e)` if `e` finished in an earlier wave, by
+//! * the floods then run in parallel in order of increasing `might`; the
+//!   flood at position `i` waits for the floods at positions below `i − 16`
+//!   and may use their results, never others'. It bounds what the subtree
+//!   below a portal `e` can reach by `vis(e)` if `e` is one of those, by
 //!   `might(e)` otherwise, intersected along the path (a line through a chain
 //!   passes through every suffix of it, so the subtree below `e` sees only
 //!   cells of `vis(e)`), and skips portals and subtrees that can add nothing.
@@ -78,9 +79,11 @@
 //! drops a cell that a line sees, grazing lines through exactly aligned
 //! doorways included.
 
+use std::sync::{Condvar, Mutex, OnceLock};
 use std::time::Instant;
 
 use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 
 use super::clip::{Separation, Winding};
 use super::Model;
@@ -178,9 +181,18 @@ pub fn pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     }
 }
 
-/// Directed portals flooded per wave (fixed, so that results do not depend
-/// on the number of threads).
-const WAVE: usize = 16;
+/// How far behind the floods whose results a flood may use are (fixed, so
+/// that results do not depend on the number of threads).
+const WINDOW: usize = 16;
+
+/// The scheduling state of the floods.
+struct Progress {
+    /// The next position to claim.
+    next: usize,
+    /// Every position below it is finished.
+    prefix: usize,
+    finished: Vec<bool>,
+}
 
 /// The conservative baseline PVS (see the [module documentation](self));
 /// `opts.method` is ignored.
@@ -233,22 +245,69 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64) {
         .into_par_iter()
         .map(|d| might_flood(model, &windings, directed[d]))
         .collect();
-    // vis of each directed portal (index 2 i: cells[0] → cells[1]), sorted.
-    let mut vis: Vec<Option<Vec<u32>>> = vec![None; directed.len()];
-    let mut sequences = 0u64;
     // Small floods first, so that big ones can prune with finished sets.
     let mut order: Vec<usize> = (0..directed.len()).collect();
     order.sort_by_key(|&d| (might[d].len(), d));
-    for wave in order.chunks(WAVE) {
-        let done = &vis;
-        let results: Vec<(Vec<u32>, u64)> = wave
-            .par_iter()
-            .map(|&d| flood(model, &windings, done, &might, directed[d]))
-            .collect();
-        for (&d, (v, s)) in wave.iter().zip(results) {
-            vis[d] = Some(v);
-            sequences += s;
+    let mut position = vec![0usize; directed.len()];
+    for (i, &d) in order.iter().enumerate() {
+        position[d] = i;
+    }
+    // The flood at position i may use exactly the results at positions
+    // below i − WINDOW: it waits for them, and ignores any later ones.
+    let n = order.len();
+    let results: Vec<OnceLock<(Vec<u32>, u64)>> = (0..n).map(|_| OnceLock::new()).collect();
+    let progress = Mutex::new(Progress {
+        next: 0,
+        prefix: 0,
+        finished: vec![false; n],
+    });
+    let changed = Condvar::new();
+    let worker = || loop {
+        let i = {
+            let mut g = progress.lock().expect("no worker panics");
+            let i = g.next;
+            g.next += 1;
+            i
+        };
+        if i >= n {
+            return;
         }
+        let need = i.saturating_sub(WINDOW);
+        {
+            let mut g = progress.lock().expect("no worker panics");
+            while g.prefix < need {
+                g = changed.wait(g).expect("no worker panics");
+            }
+        }
+        let done = |e: usize| -> Option<&[u32]> {
+            let p = position[e];
+            if p < need {
+                results[p].get().map(|r| r.0.as_slice())
+            } else {
+                None
+            }
+        };
+        let r = flood(model, &windings, &done, &might, directed[order[i]]);
+        let _ = results[i].set(r);
+        let mut g = progress.lock().expect("no worker panics");
+        g.finished[i] = true;
+        while g.prefix < n && g.finished[g.prefix] {
+            g.prefix += 1;
+        }
+        changed.notify_all();
+    };
+    let workers = rayon::current_num_threads().max(1);
+    rayon::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|_| worker());
+        }
+    });
+    let mut sequences = 0u64;
+    let mut vis: Vec<Option<Vec<u32>>> = vec![None; directed.len()];
+    for (i, r) in results.into_iter().enumerate() {
+        let (v, s) = r.into_inner().expect("every flood ran");
+        vis[order[i]] = Some(v);
+        sequences += s;
     }
     let visible: Vec<Vec<usize>> = (0..model.cells)
         .into_par_iter()
@@ -301,10 +360,10 @@ struct Frame {
 
 /// `vis(d)`: the cells reached through directed portal `d` (its far cell
 /// included), and the number of sequences followed.
-fn flood(
+fn flood<'a>(
     model: &Model,
     windings: &[Winding],
-    done: &[Option<Vec<u32>>],
+    done: &dyn Fn(usize) -> Option<&'a [u32]>,
     might_sets: &[Vec<u32>],
     d: Directed,
 ) -> (Vec<u32>, u64) {
@@ -344,7 +403,7 @@ fn flood(
         // What the subtree beyond `next` may reach: the frame's bound and
         // that of portal `e` (its finished vis, or its cheap superset).
         let e = directed_index(model, p, next);
-        let bound: &[u32] = done[e].as_deref().unwrap_or(&might_sets[e]);
+        let bound: &[u32] = done(e).unwrap_or(&might_sets[e]);
         let base = arena.len();
         let (mut i, end) = top.might;
         let mut j = 0;
@@ -477,29 +536,26 @@ fn box_union(a: [[f64; 3]; 2], b: [[f64; 3]; 2]) -> [[f64; 3]; 2] {
 /// whole portal and the whole source, and stops growing). Returns the cells
 /// of the states reached (not necessarily sorted).
 fn merged_flood(model: &Model, windings: &[Winding], d: Directed, seeds: &[Seed]) -> Vec<u32> {
-    let n = 2 * model.portals.len();
     let original = &windings[d.portal];
     let original_box = original.bbox();
     let mut st = MergedState {
-        source: vec![None; n],
-        pass: vec![None; n],
-        growth: vec![0; n],
-        queued: vec![false; n],
+        states: FxHashMap::default(),
         queue: std::collections::VecDeque::new(),
     };
     for s in seeds {
         st.grow(s.state, s.source, s.pass, windings, original_box);
     }
     while let Some(e) = st.queue.pop_front() {
-        st.queued[e] = false;
+        let entry = st.states.get_mut(&e).expect("queued states exist");
+        entry.queued = false;
+        let (src, pass_box) = (entry.source, entry.pass);
         let p = e / 2;
         let x = far_cell(model, e);
-        let source = match st.source[e].expect("queued states have regions") {
+        let source = match src {
             SourceRegion::Original => original.clone(),
             SourceRegion::Box(b) => Winding::of_box(b),
         };
-        let src = st.source[e].expect("queued states have regions");
-        let pass = Winding::of_box(st.pass[e].expect("queued states have regions"));
+        let pass = Winding::of_box(pass_box);
         let sep = Separation::new(&source, &pass);
         for &(q, y) in model.neighbors(x) {
             if q == p || y == d.from || y == d.to {
@@ -516,11 +572,9 @@ fn merged_flood(model: &Model, windings: &[Winding], d: Directed, seeds: &[Seed]
             }
         }
     }
-    st.pass
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.is_some())
-        .map(|(e, _)| far_cell(model, e) as u32)
+    st.states
+        .keys()
+        .map(|&e| far_cell(model, e) as u32)
         .collect()
 }
 
@@ -530,11 +584,15 @@ fn far_cell(model: &Model, e: usize) -> usize {
 }
 
 struct MergedState {
-    source: Vec<Option<SourceRegion>>,
-    pass: Vec<Option<[[f64; 3]; 2]>>,
-    growth: Vec<u8>,
-    queued: Vec<bool>,
+    states: FxHashMap<usize, MergedEntry>,
     queue: std::collections::VecDeque<usize>,
+}
+
+struct MergedEntry {
+    source: SourceRegion,
+    pass: [[f64; 3]; 2],
+    growth: u8,
+    queued: bool,
 }
 
 impl MergedState {
@@ -547,37 +605,44 @@ impl MergedState {
         windings: &[Winding],
         original_box: [[f64; 3]; 2],
     ) {
-        if self.growth[e] > MAX_GROWTH {
+        let entry = match self.states.entry(e) {
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert(MergedEntry {
+                    source: src,
+                    pass: b,
+                    growth: 0,
+                    queued: true,
+                });
+                self.queue.push_back(e);
+                return;
+            }
+            std::collections::hash_map::Entry::Occupied(o) => o.into_mut(),
+        };
+        if entry.growth > MAX_GROWTH {
             return;
         }
-        let new_pass = match self.pass[e] {
-            None => b,
-            Some(r) => box_union(r, b),
-        };
-        let new_src = match (self.source[e], src) {
-            (None, s) => s,
-            (Some(SourceRegion::Original), SourceRegion::Original) => SourceRegion::Original,
-            (Some(SourceRegion::Box(a)), SourceRegion::Box(b)) => {
-                SourceRegion::Box(box_union(a, b))
-            }
-            (Some(SourceRegion::Box(a)), SourceRegion::Original)
-            | (Some(SourceRegion::Original), SourceRegion::Box(a)) => {
+        let new_pass = box_union(entry.pass, b);
+        let new_src = match (entry.source, src) {
+            (SourceRegion::Original, SourceRegion::Original) => SourceRegion::Original,
+            (SourceRegion::Box(a), SourceRegion::Box(b)) => SourceRegion::Box(box_union(a, b)),
+            (SourceRegion::Box(a), SourceRegion::Original)
+            | (SourceRegion::Original, SourceRegion::Box(a)) => {
                 SourceRegion::Box(box_union(a, original_box))
             }
         };
-        if self.pass[e] == Some(new_pass) && self.source[e] == Some(new_src) {
+        if entry.pass == new_pass && entry.source == new_src {
             return;
         }
-        self.growth[e] += 1;
-        if self.growth[e] > MAX_GROWTH {
-            self.pass[e] = Some(windings[e / 2].bbox());
-            self.source[e] = Some(SourceRegion::Original);
+        entry.growth += 1;
+        if entry.growth > MAX_GROWTH {
+            entry.pass = windings[e / 2].bbox();
+            entry.source = SourceRegion::Original;
         } else {
-            self.pass[e] = Some(new_pass);
-            self.source[e] = Some(new_src);
+            entry.pass = new_pass;
+            entry.source = new_src;
         }
-        if !self.queued[e] {
-            self.queued[e] = true;
+        if !entry.queued {
+            entry.queued = true;
             self.queue.push_back(e);
         }
     }
