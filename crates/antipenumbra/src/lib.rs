@@ -33,6 +33,7 @@
 pub mod antiumbra;
 pub mod brute;
 pub mod cells;
+mod containment;
 pub mod error;
 pub mod generate;
 pub mod kernel;

@@ -83,34 +83,45 @@
 //! is constant along the swath, section 5.3). So the swath is penumbral iff
 //! `S(a,b) = S(b,c) = −S(a,c)` with `S` that exact sign.
 //!
-//! *Degenerate* swaths (coplanar or parallel generators, more than three tight
-//! constraints, two-parameter families), where the containment function is
-//! indeterminate, are classified **numerically**: at three lines along the
+//! *Degenerate* swaths (coplanar, parallel or concurrent generators, more
+//! than three tight constraints), where the containment function is
+//! indeterminate, are classified **exactly** by the probe-line criterion of
+//! the `containment` module: with `W` the face's span and `X` a point beyond
+//! the last hole on a line of the swath, the line `y` through `X` meeting every
+//! line of `W` (the other ruling) measures to first order on which side of the
+//! swath surface a motion of the line passes, and the swath is penumbral iff
+//! `±y` lies in the cone spanned by the generators' Plücker points (Farkas).
+//! It reduces to the paper's test for three skew edges and stays determinate
+//! for any generators. The probe `(ℓ, X)` is built in exact rational
+//! arithmetic (the degenerate faces met have a rank-2 form: two pencils with
+//! rational centre and plane) and *certified* (`ℓ` strictly positive on every
+//! non-generator constraint, `X` strictly beyond the last hole); the test
+//! cross-checks it against the separating-plane test on every VE swath.
+//! Only when no sample line certifies — a rank-3 face with four or more skew
+//! generators, a rank-1 face, or a face too thin for any sample — and for
+//! two-parameter families is the class still numerical: at three lines along the
 //! swath a point `X` beyond the last hole is displaced by `±10⁻⁶`, `±10⁻⁸` and
-//! `±10⁻¹⁰` of the line's length across the swath surface (normal from a
-//! finite difference along the swath), and each displaced point is tested for
-//! seeing a positive area of the light (the light clipped in `f64` by the
-//! planes through the point and the hole edges). Lit on both sides at some
-//! displacement means internal (the lit side of an internal swath can be very
-//! thin near the holes, hence several sizes); otherwise the swath is on the
-//! boundary of the antipenumbra — lit on one side, or, when only grazing lines
-//! exist, on neither — and penumbral. The majority of the three lines decides
-//! (penumbral on a tie).
+//! `±10⁻¹⁰` of the line's length across the swath surface, each displaced point
+//! is tested for seeing a positive area of the light, lit on both sides at some
+//! displacement means internal, and the majority of the three lines decides
+//! (penumbral on a tie); [`Swath::exact_class`] is then `false`.
 //!
 //! # What is exact
 //!
 //! Exact: which faces, vertices and edges exist and are tight where
 //! ([`crate::polytope`]); which extremal lines exist and where
 //! ([`crate::stabbing`]); the inertia of each face's conic; the kind; the class
-//! of VE and EEE swaths. Approximate: the placement of the crossings on the
+//! of VE, EEE and degenerate swaths. Approximate: the placement of the crossings on the
 //! curve (angles from rounded coordinates; two crossings closer than rounding
 //! could be ordered wrongly), the midpoint test (margin `1e-11`), the sample
-//! lines, and the class of degenerate swaths.
+//! lines, and the class of two-parameter families (and of the rare degenerate
+//! swath no probe certifies, flagged by [`Swath::exact_class`]).
 
 use rustc_hash::FxHashMap as HashMap;
 
 use num_bigint::BigInt;
 
+use crate::containment::{probe_class, ExactScene};
 use crate::kernel::filter::Ball;
 use crate::kernel::predicates::{orient3d, side_sign};
 use crate::kernel::{exact, Sign};
@@ -185,8 +196,10 @@ pub struct Swath {
     pub kind: SwathKind,
     /// Penumbral or internal.
     pub class: SwathClass,
-    /// Whether `class` was decided exactly (VE and EEE swaths) rather than
-    /// numerically (degenerate ones).
+    /// Whether `class` was decided exactly (VE and EEE swaths by the paper's
+    /// tests, degenerate ones by a certified probe line) rather than
+    /// numerically (two-parameter families, and degenerate swaths no probe
+    /// certifies).
     pub exact_class: bool,
     /// The face of the polytope whose trace it is.
     pub face: SwathFace,
@@ -303,6 +316,8 @@ fn pack(d: V3, m: V3) -> [f64; 6] {
 struct Frame {
     c: V3,
     s: f64,
+    /// The input in exact integers, built on first use (degenerate swaths).
+    exact: std::cell::OnceCell<ExactScene>,
 }
 
 impl Frame {
@@ -322,7 +337,12 @@ impl Frame {
         Frame {
             c,
             s: if s > 0.0 && s.is_finite() { s } else { 1.0 },
+            exact: std::cell::OnceCell::new(),
         }
+    }
+
+    fn exact(&self, scene: &Scene) -> &ExactScene {
+        self.exact.get_or_init(|| ExactScene::new(scene))
     }
 
     fn to_local(&self, x: &[f64; 6]) -> [f64; 6] {
@@ -928,7 +948,8 @@ fn arc_swath(
     }
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
-    let (class, exact_class) = match exact_class(scene, kind, &generators) {
+    let probed = || probe_class(scene, frame.exact(scene), &generators, &samples);
+    let (class, exact_class) = match exact_class(scene, kind, &generators).or_else(probed) {
         Some(c) => (c, true),
         None => {
             let line_at = |t: f64| -> Option<(V3, V3)> {
@@ -1348,6 +1369,16 @@ fn loop_order(
     (order.len() == comp.len()).then_some(order)
 }
 
+/// The class of a swath by the exact probe-line criterion of the
+/// `containment` module (its documentation is in ARCHITECTURE.md): `None`
+/// when no sample line of the swath certifies an exact probe (faces of rank
+/// other than 2, slivers). For VE swaths it must agree with the separating
+/// plane test; tests use it as a second, independent exact classifier.
+pub fn probe_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
+    let ex = ExactScene::new(scene);
+    probe_class(scene, &ex, &swath.edges, &swath.samples)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1370,6 +1401,7 @@ mod tests {
         let f = Frame {
             c: [3.0, -2.0, 5.0],
             s: 4.0,
+            exact: std::cell::OnceCell::new(),
         };
         let a = Plucker::from_points([1.0, 2.0, 3.0], [0.5, -1.0, 7.0]);
         let b = Plucker::from_points([-1.0, 0.0, 2.0], [2.0, 1.0, -3.0]);

@@ -5,7 +5,7 @@
 //! beyond the last hole see on either side of the swath.
 
 use antipenumbra::stabbing::FaceRef;
-use antipenumbra::swath::SwathFace;
+use antipenumbra::swath::{probe_class_of, SwathFace};
 use antipenumbra::view::{view_from, Region};
 use antipenumbra::{compute, generate, Computation, Plucker, Scene, SwathClass, SwathKind};
 
@@ -129,10 +129,20 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
                 }
             }
         }
-        assert_eq!(
-            s.exact_class,
-            s.kind != SwathKind::Degenerate,
-            "VE and EEE swaths are classified exactly"
+        if s.kind == SwathKind::VE {
+            // two independent exact classifiers: the separating plane and the
+            // certified probe line
+            assert_eq!(
+                probe_class_of(scene, s),
+                Some(s.class),
+                "VE swath {si}: the probe line disagrees with the separating plane"
+            );
+        }
+        assert!(
+            s.exact_class || s.family,
+            "swath {si} ({:?}, edges {:?}) is not classified exactly",
+            s.kind,
+            s.edges
         );
     }
     for (l, line) in lines.iter().enumerate() {

@@ -1,0 +1,494 @@
+//! The exact class of a swath by its *probe line* (paper, section 5,
+//! generalised to degenerate generators).
+//!
+//! # The criterion
+//!
+//! Let `F` be the face of the polytope whose trace is the swath, `W` its
+//! linear span (3-dimensional), `G` the generator edges (the constraints tight
+//! on `F`, perhaps more than three), and `ℓ` a line of the swath in the
+//! relative interior of `F`. Near `ℓ` only the generators are tight, so the
+//! stabbing lines near `ℓ`, to first order, are the motions `u` of `ℓ` in the
+//! tangent cone `K = {u : u ⊙ Π(e_g) ≥ 0, g ∈ G}` (`W` adds the motions along
+//! the swath, which do not leave its surface). Take a point `X` on `ℓ` beyond
+//! the last hole. To first order a motion `u` moves the line at `X` across the
+//! swath surface by an amount of the sign of `u ⊙ y`, where `y` is the line
+//! through `X` that meets every line of `W`: the unique line of `Π_X ∩ W^⊥`
+//! (`Π_X` the lines through `X`, `W^⊥ = span{Π(e_g)}` the `⊙`-complement;
+//! for a regulus, `y` is the ruling of the other family through `X`). The swath
+//! is *internal* iff stabbing lines pass on both sides, that is iff `u ⊙ y`
+//! takes both signs on `K`; by Farkas' lemma (the pairing `⊙` is
+//! non-degenerate) it is *penumbral* iff
+//!
+//! ```text
+//!     y ∈ cone{Π(e_g)}  or  −y ∈ cone{Π(e_g)}.
+//! ```
+//!
+//! For three skew generators this is the paper's containment function (the
+//! `N_i` of section 5.1 are the motions pivoting about the meeting points);
+//! unlike it, it stays determinate for coplanar, parallel and concurrent
+//! generators and for more than three of them. It does not depend on the
+//! choice of `ℓ` and `X`: `y` crosses the boundary of the cone only where it
+//! equals a generator line, which needs `X` on a generator, before the last
+//! hole.
+//!
+//! # Exactness
+//!
+//! The test needs an *exact* pair `(ℓ, X)`. For the degenerate swaths met in
+//! practice the quadratic form on `W` has rank 2: `W ∩ Q` is two pencils of
+//! lines, and the swath lies in one of them — the lines through a point `p` in
+//! a plane `σ`. Both are rational: the radical of `W^⊥` is a line `r` with
+//! rational Plücker coordinates (the kernel of the exact Gram matrix of three
+//! independent generators), and `σ` is the plane spanned by `r` and a
+//! generator of the other pencil (there are exactly two such planes; the one
+//! containing the numerical probe sample is tried first). We then
+//!
+//! 1. take a sample line's point beyond the last hole and project it, in exact
+//!    rational arithmetic, onto `σ`: `X`;
+//! 2. solve exactly for the line `ℓ` through `X` tight on every generator (the
+//!    kernel of `|G|` linear equations in its direction);
+//! 3. *certify* `ℓ`: every non-generator side product is strictly positive
+//!    (then `ℓ` is a stabbing line in the relative interior of `F`, on the
+//!    quadric by construction) and `X` is strictly beyond the last hole's plane;
+//! 4. solve exactly for `y ∈ Π_X ∩ W^⊥` and decide `±y ∈ cone{Π(e_g)}` in
+//!    coordinates of `W^⊥` by Cramer's rule on every independent triple of
+//!    generators (Carathéodory).
+//!
+//! Everything is done with big integers on the input scaled by one power of
+//! two. When no sample certifies (a sliver of a face, a rank-3 face with more
+//! than three generators, a rank 0 or 1 face) the function returns `None`.
+
+use num_bigint::BigInt;
+use num_traits::{One, Signed, Zero};
+
+use crate::kernel::exact::decompose;
+use crate::scene::Scene;
+use crate::swath::SwathClass;
+
+type I = BigInt;
+type V = [BigInt; 3];
+
+/// A line by direction `d` and moment `m` (`m = p × d` for a point `p` of it).
+#[derive(Clone, Debug)]
+struct Line {
+    d: V,
+    m: V,
+}
+
+/// A homogeneous point `x / w`.
+#[derive(Clone, Debug)]
+struct Point {
+    x: V,
+    w: I,
+}
+
+fn zero3() -> V {
+    [I::zero(), I::zero(), I::zero()]
+}
+
+fn dot(a: &V, b: &V) -> I {
+    &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2]
+}
+
+fn cross(a: &V, b: &V) -> V {
+    [
+        &a[1] * &b[2] - &a[2] * &b[1],
+        &a[2] * &b[0] - &a[0] * &b[2],
+        &a[0] * &b[1] - &a[1] * &b[0],
+    ]
+}
+
+fn sub(a: &V, b: &V) -> V {
+    [&a[0] - &b[0], &a[1] - &b[1], &a[2] - &b[2]]
+}
+
+fn add(a: &V, b: &V) -> V {
+    [&a[0] + &b[0], &a[1] + &b[1], &a[2] + &b[2]]
+}
+
+fn scale(a: &V, s: &I) -> V {
+    [&a[0] * s, &a[1] * s, &a[2] * s]
+}
+
+fn is_zero3(a: &V) -> bool {
+    a.iter().all(|x| x.is_zero())
+}
+
+fn det3(a: &V, b: &V, c: &V) -> I {
+    dot(a, &cross(b, c))
+}
+
+/// The side product in the crate's convention (`plucker::side`):
+/// `a ⊙ b = −(d_a · m_b + m_a · d_b)`.
+fn side(a: &Line, b: &Line) -> I {
+    -(dot(&a.d, &b.m) + dot(&a.m, &b.d))
+}
+
+fn as6(l: &Line) -> [I; 6] {
+    [
+        l.d[0].clone(),
+        l.d[1].clone(),
+        l.d[2].clone(),
+        l.m[0].clone(),
+        l.m[1].clone(),
+        l.m[2].clone(),
+    ]
+}
+
+fn combine(ls: &[&Line], c: &[I]) -> Line {
+    let mut d = zero3();
+    let mut m = zero3();
+    for (l, k) in ls.iter().zip(c) {
+        d = add(&d, &scale(&l.d, k));
+        m = add(&m, &scale(&l.m, k));
+    }
+    Line { d, m }
+}
+
+/// Two vectors proportional (including either being zero).
+fn proportional6(a: &[I; 6], b: &[I; 6]) -> bool {
+    (0..6).all(|i| (0..6).all(|j| (&a[i] * &b[j] - &a[j] * &b[i]).is_zero()))
+}
+
+/// A non-zero kernel vector of a 3-column matrix given by rows, if its rank
+/// is exactly 2.
+fn kernel_rank2(rows: &[V]) -> Option<V> {
+    let mut k = None;
+    'outer: for i in 0..rows.len() {
+        for j in i + 1..rows.len() {
+            let c = cross(&rows[i], &rows[j]);
+            if !is_zero3(&c) {
+                k = Some(c);
+                break 'outer;
+            }
+        }
+    }
+    let k = k?;
+    rows.iter().all(|r| dot(r, &k).is_zero()).then_some(k)
+}
+
+/// The input, exactly, as integers in units of `2^e`.
+pub(crate) struct ExactScene {
+    e: i32,
+    lines: Vec<Line>,
+    /// The last hole's plane `(n, n0)`, `n · x + n0 w` positive forward.
+    last: ([I; 3], I),
+}
+
+impl ExactScene {
+    /// Converts the scene (all coordinates share the smallest exponent).
+    pub(crate) fn new(scene: &Scene) -> ExactScene {
+        let e = scene
+            .polygons()
+            .iter()
+            .flatten()
+            .flatten()
+            .filter(|&&x| x != 0.0)
+            .map(|&x| decompose(x).1)
+            .min()
+            .unwrap_or(0);
+        let int = |p: [f64; 3]| -> V {
+            p.map(|x| {
+                let (m, ex) = decompose(x);
+                if m == 0 {
+                    I::zero()
+                } else {
+                    I::from(m) << (ex - e) as usize
+                }
+            })
+        };
+        let lines = scene
+            .edges()
+            .iter()
+            .map(|ed| {
+                let (a, b) = (int(ed.from), int(ed.to));
+                Line {
+                    d: sub(&b, &a),
+                    m: cross(&a, &b),
+                }
+            })
+            .collect();
+        let last = scene.polygon_count() - 1;
+        let t = scene.plane_points(last).map(int);
+        // plane through three affine points: n = (b − a) × (c − a), n0 = −n · a
+        let n = cross(&sub(&t[1], &t[0]), &sub(&t[2], &t[0]));
+        let n0 = -dot(&n, &t[0]);
+        let light = int(scene.polygons()[0][0]);
+        // the light is strictly behind the last hole
+        let (n, n0) = if (dot(&n, &light) + &n0).is_positive() {
+            (n.map(|x| -x), -n0)
+        } else {
+            (n, n0)
+        };
+        ExactScene {
+            e,
+            lines,
+            last: (n, n0),
+        }
+    }
+
+    /// A finite `f64` point as a homogeneous point in the scene's units.
+    fn point(&self, p: [f64; 3]) -> Option<Point> {
+        if !p.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let parts = p.map(decompose);
+        let e0 = parts
+            .iter()
+            .filter(|(m, _)| *m != 0)
+            .map(|&(_, ex)| ex)
+            .chain(std::iter::once(self.e))
+            .min()
+            .unwrap_or(self.e);
+        let x = parts.map(|(m, ex)| {
+            if m == 0 {
+                I::zero()
+            } else {
+                I::from(m) << (ex - e0) as usize
+            }
+        });
+        Some(Point {
+            x,
+            w: I::one() << (self.e - e0) as usize,
+        })
+    }
+
+    fn beyond_last(&self, x: &Point) -> bool {
+        let (n, n0) = &self.last;
+        (dot(n, &x.x) + n0 * &x.w).is_positive()
+    }
+}
+
+/// Two homogeneous points of a line (both may be at infinity).
+fn points_of(l: &Line) -> Vec<Point> {
+    let dd = dot(&l.d, &l.d);
+    if dd.is_zero() {
+        (0..3)
+            .map(|k| {
+                let mut e = zero3();
+                e[k] = I::one();
+                Point {
+                    x: cross(&l.m, &e),
+                    w: I::zero(),
+                }
+            })
+            .filter(|p| !is_zero3(&p.x))
+            .collect()
+    } else {
+        vec![
+            Point {
+                x: cross(&l.d, &l.m),
+                w: dd,
+            },
+            Point {
+                x: l.d.clone(),
+                w: I::zero(),
+            },
+        ]
+    }
+}
+
+/// The plane `(n, n0)` through three homogeneous points, or `None` when they
+/// are collinear.
+fn plane3(a: &Point, b: &Point, c: &Point) -> Option<(V, I)> {
+    let rows = [
+        [&a.x[0], &a.x[1], &a.x[2], &a.w],
+        [&b.x[0], &b.x[1], &b.x[2], &b.w],
+        [&c.x[0], &c.x[1], &c.x[2], &c.w],
+    ];
+    let minor = |skip: usize| -> I {
+        let cols: Vec<usize> = (0..4).filter(|&j| j != skip).collect();
+        let v = |r: usize| -> V {
+            cols.iter()
+                .map(|&j| rows[r][j].clone())
+                .collect::<Vec<_>>()
+                .try_into()
+                .unwrap()
+        };
+        det3(&v(0), &v(1), &v(2))
+    };
+    let p: [I; 4] = std::array::from_fn(|j| if j % 2 == 0 { minor(j) } else { -minor(j) });
+    if p.iter().all(|x| x.is_zero()) {
+        return None;
+    }
+    let [a0, a1, a2, a3] = p;
+    Some(([a0, a1, a2], a3))
+}
+
+fn same_plane(a: &(V, I), b: &(V, I)) -> bool {
+    let va = [&a.0[0], &a.0[1], &a.0[2], &a.1];
+    let vb = [&b.0[0], &b.0[1], &b.0[2], &b.1];
+    (0..4).all(|i| (0..4).all(|j| (va[i] * vb[j] - va[j] * vb[i]).is_zero()))
+}
+
+/// Whether `y` is a non-negative combination of `gens` (3-vectors spanning
+/// `R³`): some independent triple has Cramer coefficients all `≥ 0`.
+fn in_cone(y: &V, gens: &[V]) -> bool {
+    let k = gens.len();
+    for a in 0..k {
+        for b in a + 1..k {
+            for c in b + 1..k {
+                let d = det3(&gens[a], &gens[b], &gens[c]);
+                if d.is_zero() {
+                    continue;
+                }
+                let s = d.signum();
+                let la = det3(y, &gens[b], &gens[c]) * &s;
+                let lb = det3(&gens[a], y, &gens[c]) * &s;
+                let lc = det3(&gens[a], &gens[b], y) * &s;
+                if !la.is_negative() && !lb.is_negative() && !lc.is_negative() {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
+/// The exact class of the swath with generator edges `generators` by the
+/// probe-line criterion (module documentation), using the sample lines
+/// `samples` (each by two points, from the light towards the last hole) as
+/// approximate guides. `None` when no sample certifies.
+pub(crate) fn probe_class(
+    scene: &Scene,
+    ex: &ExactScene,
+    generators: &[usize],
+    samples: &[[[f64; 3]; 2]],
+) -> Option<SwathClass> {
+    if generators.len() < 3 {
+        return None;
+    }
+    let gens: Vec<&Line> = generators.iter().map(|&g| &ex.lines[g]).collect();
+    let g6: Vec<[I; 6]> = gens.iter().map(|l| as6(l)).collect();
+    // three independent generators and three coordinates on which they are
+    // independent
+    let mut basis = None;
+    'search: for a in 0..gens.len() {
+        for b in a + 1..gens.len() {
+            for c in b + 1..gens.len() {
+                for i in 0..6 {
+                    for j in i + 1..6 {
+                        for k in j + 1..6 {
+                            let v =
+                                |x: &[I; 6]| -> V { [x[i].clone(), x[j].clone(), x[k].clone()] };
+                            if !det3(&v(&g6[a]), &v(&g6[b]), &v(&g6[c])).is_zero() {
+                                basis = Some(([a, b, c], [i, j, k]));
+                                break 'search;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let (bi, coords) = basis?;
+    let b: [&Line; 3] = bi.map(|i| gens[i]);
+    // Gram matrix of the basis: rank 2 is the case handled here
+    let gram: [V; 3] = std::array::from_fn(|i| std::array::from_fn(|j| side(b[i], b[j])));
+    if !det3(&gram[0], &gram[1], &gram[2]).is_zero() {
+        return None;
+    }
+    let k = kernel_rank2(&gram)?;
+    let r = combine(&b, &k);
+    let r6 = as6(&r);
+    // the two planes spanned by r and a generator
+    let mut planes: Vec<(V, I)> = Vec::new();
+    let rp = points_of(&r);
+    for (gi, g) in generators.iter().enumerate() {
+        if proportional6(&g6[gi], &r6) {
+            continue;
+        }
+        let e = &scene.edges()[*g];
+        let (Some(pa), Some(pb)) = (ex.point(e.from), ex.point(e.to)) else {
+            continue;
+        };
+        if let Some(pl) = rp.iter().find_map(|p| plane3(&pa, &pb, p)) {
+            if !planes.iter().any(|q| same_plane(q, &pl)) {
+                planes.push(pl);
+            }
+        }
+    }
+    let proj = |pt: &[I; 6]| -> V { coords.map(|i| pt[i].clone()) };
+    let gcoords: Vec<V> = g6.iter().map(proj).collect();
+    // samples from the middle outwards
+    let mid = samples.len() / 2;
+    let mut order: Vec<usize> = (1..samples.len().saturating_sub(1)).collect();
+    order.sort_by_key(|&i| i.abs_diff(mid));
+    for si in order {
+        let [p, q] = samples[si];
+        let x0f = [
+            q[0] + 0.25 * (q[0] - p[0]),
+            q[1] + 0.25 * (q[1] - p[1]),
+            q[2] + 0.25 * (q[2] - p[2]),
+        ];
+        let Some(x0) = ex.point(x0f) else { continue };
+        let Some(pp) = ex.point(p) else { continue };
+        // the plane nearest to the sample line first
+        let dist = |pl: &(V, I), pt: &Point| -> f64 {
+            let v = dot(&pl.0, &pt.x) + &pl.1 * &pt.w;
+            let n = dot(&pl.0, &pl.0);
+            let f = |x: &I| -> f64 { num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::INFINITY) };
+            let w = f(&pt.w);
+            (f(&v) / w).abs() / f(&n).sqrt()
+        };
+        let mut pls: Vec<&(V, I)> = planes.iter().collect();
+        pls.sort_by(|a, c| (dist(a, &x0) + dist(a, &pp)).total_cmp(&(dist(c, &x0) + dist(c, &pp))));
+        for (n, n0) in pls {
+            // 1. project onto the plane
+            let nn = dot(n, n);
+            let off = dot(n, &x0.x) + n0 * &x0.w;
+            let x = Point {
+                x: sub(&scale(&x0.x, &nn), &scale(n, &off)),
+                w: &x0.w * &nn,
+            };
+            if !x.w.is_positive() || !ex.beyond_last(&x) {
+                continue;
+            }
+            // 2. the line through x tight on every generator: w m_g + d_g × x
+            let rows: Vec<V> = gens
+                .iter()
+                .map(|g| add(&scale(&g.m, &x.w), &cross(&g.d, &x.x)))
+                .collect();
+            let Some(mut d) = kernel_rank2(&rows) else {
+                continue;
+            };
+            let dir = sub(&scale(&x0.x, &pp.w), &scale(&pp.x, &x0.w));
+            if dot(&d, &dir).is_negative() {
+                d = d.map(|v| -v);
+            }
+            let ell = Line {
+                d: scale(&d, &x.w),
+                m: cross(&x.x, &d),
+            };
+            // 3. certify: strictly positive on every other constraint
+            let certified = ex.lines.iter().enumerate().all(|(h, lh)| {
+                let s = side(&ell, lh);
+                if generators.contains(&h) {
+                    s.is_zero()
+                } else {
+                    s.is_positive()
+                }
+            });
+            if !certified {
+                continue;
+            }
+            // 4. y: the line through x in span(b): Σ c_i (w m_i − x × d_i) = 0
+            let cols: [V; 3] = b.map(|l| sub(&scale(&l.m, &x.w), &cross(&x.x, &l.d)));
+            let rows_y: Vec<V> = (0..3)
+                .map(|t| [cols[0][t].clone(), cols[1][t].clone(), cols[2][t].clone()])
+                .collect();
+            let Some(c) = kernel_rank2(&rows_y) else {
+                continue;
+            };
+            let y = combine(&b, &c);
+            let yc = proj(&as6(&y));
+            let neg = yc.clone().map(|v| -v);
+            let penumbral = in_cone(&yc, &gcoords) || in_cone(&neg, &gcoords);
+            return Some(if penumbral {
+                SwathClass::Penumbral
+            } else {
+                SwathClass::Internal
+            });
+        }
+    }
+    None
+}
