@@ -77,7 +77,7 @@ pub struct Computation {
     /// Its extremal swaths, classified ([`crate::swath::swaths`]).
     pub swaths: Vec<crate::swath::Swath>,
     /// The connected components of the antipenumbra's boundary: loops of
-    /// penumbral swaths ([`crate::swath::components`]).
+    /// penumbral swaths ([`crate::swath::components_in`]).
     pub components: Vec<crate::swath::Component>,
 }
 
@@ -88,7 +88,7 @@ pub fn compute(scene: &Scene) -> Computation {
     let lattice = polytope.face_lattice();
     let extremal_lines = extremal_lines(scene, &polytope);
     let swaths = crate::swath::swaths(scene, &polytope, &lattice, &extremal_lines);
-    let components = crate::swath::components(&swaths);
+    let components = crate::swath::components_in(scene, &swaths);
     Computation {
         polytope,
         lattice,

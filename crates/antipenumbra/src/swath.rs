@@ -1281,11 +1281,35 @@ fn lit_fraction(scene: &Scene, x: V3) -> f64 {
 // components
 
 /// Links the penumbral swaths into the connected components of the
-/// antipenumbra's boundary: two penumbral swaths are joined when they share an
-/// end line. Each component is listed in loop order when it is a closed loop
-/// (every end line shared by exactly two of its swaths, every swath with two
-/// ends), otherwise breadth-first. A scene without stabbing lines has none.
+/// antipenumbra's boundary, without the scene: as [`components_in`], but an
+/// end line shared by more than two penumbral swaths leaves its component
+/// open (`closed: false`, breadth-first order).
 pub fn components(swaths: &[Swath]) -> Vec<Component> {
+    link(None, swaths)
+}
+
+/// Links the penumbral swaths into the connected components of the
+/// antipenumbra's boundary: two penumbral swaths are joined when they share an
+/// end line. A component is listed as one closed walk (each consecutive pair,
+/// and the last with the first, sharing an end line, every swath once) when
+/// every end line in it is shared by an even number of its swaths and, where
+/// more than two meet (degenerate input: lit lobes touching along a line),
+/// they can be paired by their cyclic order around the line: seen in the
+/// plane through a point `X` of the line beyond the last hole, normal to it,
+/// the swaths leave `X` in distinct directions whose sectors alternate between
+/// lit and dark (each sector decided exactly by [`crate::view::view_from`] at a
+/// point on its bisector), and the two swaths bounding each dark sector are
+/// paired, so that the walk follows the outline of the lit set. Closed walks
+/// of one component that meet at a line are spliced there. Otherwise (an odd
+/// number, for instance two coplanar penumbral pencils overlapping along a
+/// line, or directions that cannot be told apart) the component is
+/// `closed: false` and listed breadth-first. A scene without stabbing lines
+/// has none.
+pub fn components_in(scene: &Scene, swaths: &[Swath]) -> Vec<Component> {
+    link(Some(scene), swaths)
+}
+
+fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
     let pen: Vec<usize> = (0..swaths.len())
         .filter(|&s| swaths[s].class == SwathClass::Penumbral)
         .collect();
@@ -1320,7 +1344,7 @@ pub fn components(swaths: &[Swath]) -> Vec<Component> {
                 }
             }
         }
-        let looped = loop_order(swaths, &at, &comp);
+        let looped = loop_order(scene, swaths, &at, &comp);
         out.push(match looped {
             Some(order) => Component {
                 swaths: order,
@@ -1335,37 +1359,200 @@ pub fn components(swaths: &[Swath]) -> Vec<Component> {
     out
 }
 
-/// The loop order of a component, if it is a simple closed loop.
+/// The partner of each swath at each end line of a component: `(line, swath)
+/// → swath`.
+fn transitions(
+    scene: Option<&Scene>,
+    swaths: &[Swath],
+    at: &HashMap<usize, Vec<usize>>,
+    comp: &[usize],
+) -> Option<HashMap<(usize, usize), usize>> {
+    let mut lines: Vec<usize> = comp.iter().flat_map(|&s| swaths[s].ends.clone()).collect();
+    lines.sort_unstable();
+    lines.dedup();
+    let mut next: HashMap<(usize, usize), usize> = HashMap::default();
+    for l in lines {
+        let here = &at[&l];
+        let pairs = match here.len() {
+            2 => vec![(here[0], here[1])],
+            n if n % 2 == 0 && n > 2 => cyclic_pairs(scene?, swaths, l, here)?,
+            _ => return None,
+        };
+        for (a, b) in pairs {
+            next.insert((l, a), b);
+            next.insert((l, b), a);
+        }
+    }
+    Some(next)
+}
+
+/// Pairs the `ss` (an even number, more than two) meeting at end line `l`
+/// across the dark sectors of their cyclic order around `l` (see
+/// [`components_in`]); `None` when the order or the sectors are ambiguous.
+fn cyclic_pairs(
+    scene: &Scene,
+    swaths: &[Swath],
+    l: usize,
+    ss: &[usize],
+) -> Option<Vec<(usize, usize)>> {
+    // the end sample of a swath at l and its neighbour along the swath
+    let near = |s: usize| -> ([[f64; 3]; 2], [[f64; 3]; 2]) {
+        let sw = &swaths[s];
+        let n = sw.samples.len();
+        if sw.ends[0] == l {
+            (sw.samples[0], sw.samples[1])
+        } else {
+            (sw.samples[n - 1], sw.samples[n - 2])
+        }
+    };
+    let ([p, q], _) = near(ss[0]);
+    let d = unit3(sub3(q, p));
+    let x = add3(q, scale3(sub3(q, p), 0.25));
+    let helper = if d[0].abs() < 0.6 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let e1 = unit3(cross3(d, helper));
+    let e2 = cross3(d, e1);
+    let mut dirs: Vec<(f64, f64, usize)> = Vec::with_capacity(ss.len());
+    for &s in ss {
+        let (_, [a, b]) = near(s);
+        let dir = sub3(b, a);
+        let den = dot3(dir, d);
+        if den.abs() <= 0.0 || !den.is_finite() {
+            return None;
+        }
+        let y = add3(a, scale3(dir, dot3(sub3(x, a), d) / den));
+        let v = sub3(y, x);
+        let r = norm3(v);
+        if !(r > 0.0 && r.is_finite()) {
+            return None;
+        }
+        dirs.push((dot3(v, e2).atan2(dot3(v, e1)), r, s));
+    }
+    dirs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    // bundles of swaths leaving in the same direction (coplanar pencils that
+    // overlap near the line), each sorted by how far its neighbour sample is
+    let mut bundles: Vec<Vec<(f64, f64, usize)>> = Vec::new();
+    for dv in dirs {
+        match bundles.last_mut() {
+            Some(b) if dv.0 - b[0].0 < 1e-9 => b.push(dv),
+            _ => bundles.push(vec![dv]),
+        }
+    }
+    if bundles.len() > 1 {
+        let first = bundles[0][0].0 + 2.0 * std::f64::consts::PI;
+        if first - bundles[bundles.len() - 1][0].0 < 1e-9 {
+            let last = bundles.pop()?;
+            bundles[0].extend(last);
+        }
+    }
+    for b in &mut bundles {
+        b.sort_by(|x, y| x.1.total_cmp(&y.1));
+    }
+    let k = bundles.len();
+    if k < 2 {
+        return None;
+    }
+    let mut dark = Vec::with_capacity(k);
+    for i in 0..k {
+        let (a0, r0) = (bundles[i][0].0, bundles[i][0].1);
+        let (mut a1, r1) = (bundles[(i + 1) % k][0].0, bundles[(i + 1) % k][0].1);
+        if a1 <= a0 {
+            a1 += 2.0 * std::f64::consts::PI;
+        }
+        let mid = 0.5 * (a0 + a1);
+        let rho = 0.1 * r0.min(r1);
+        let z = add3(
+            x,
+            add3(scale3(e1, rho * mid.cos()), scale3(e2, rho * mid.sin())),
+        );
+        let v = crate::view::view_from(scene, z).ok()?;
+        dark.push(v.region == crate::view::Region::Umbra);
+    }
+    if (0..k).any(|i| dark[i] == dark[(i + 1) % k]) {
+        return None;
+    }
+    let mut pairs = Vec::with_capacity(ss.len() / 2);
+    for i in (0..k).filter(|&i| dark[i]) {
+        let (b0, b1) = (&bundles[i], &bundles[(i + 1) % k]);
+        if b0.len() != b1.len() {
+            return None;
+        }
+        pairs.extend(b0.iter().zip(b1).map(|(p, q)| (p.2, q.2)));
+    }
+    Some(pairs)
+}
+
+/// The closed walk of a component, if its swaths can be paired at every end
+/// line (see [`components_in`]).
 fn loop_order(
+    scene: Option<&Scene>,
     swaths: &[Swath],
     at: &HashMap<usize, Vec<usize>>,
     comp: &[usize],
 ) -> Option<Vec<usize>> {
     for &s in comp {
         let e = &swaths[s].ends;
-        if e.len() != 2 || e[0] == e[1] || e.iter().any(|l| at[l].len() != 2) {
+        if e.len() != 2 || e[0] == e[1] {
             return None;
         }
     }
-    let s0 = comp[0];
-    let mut order = vec![s0];
-    let mut cur = s0;
-    let mut from = swaths[s0].ends[0];
-    loop {
-        let e = &swaths[cur].ends;
-        let to = if e[0] == from { e[1] } else { e[0] };
-        let pair = &at[&to];
-        let next = if pair[0] == cur { pair[1] } else { pair[0] };
-        if next == s0 {
-            break;
+    let next = transitions(scene, swaths, at, comp)?;
+    // closed walks of (swath, the line it is left by)
+    let mut used: HashMap<usize, bool> = comp.iter().map(|&s| (s, false)).collect();
+    let mut walks: Vec<Vec<(usize, usize)>> = Vec::new();
+    for &s0 in comp {
+        if used[&s0] {
+            continue;
         }
-        if order.len() > comp.len() {
+        let mut walk = Vec::new();
+        let (mut cur, mut from) = (s0, swaths[s0].ends[0]);
+        loop {
+            if used[&cur] {
+                return None;
+            }
+            used.insert(cur, true);
+            let e = &swaths[cur].ends;
+            let to = if e[0] == from { e[1] } else { e[0] };
+            walk.push((cur, to));
+            let nxt = *next.get(&(to, cur))?;
+            if nxt == s0 {
+                if to != swaths[s0].ends[0] {
+                    return None;
+                }
+                break;
+            }
+            cur = nxt;
+            from = to;
+        }
+        walks.push(walk);
+    }
+    // splice walks that meet at a line into one
+    while walks.len() > 1 {
+        let b = walks.pop()?;
+        let mut spliced = false;
+        for a in walks.iter_mut() {
+            let hit = a
+                .iter()
+                .enumerate()
+                .find_map(|(i, &(_, la))| b.iter().position(|&(_, lb)| lb == la).map(|j| (i, j)));
+            if let Some((i, j)) = hit {
+                let mut merged: Vec<(usize, usize)> = a[..=i].to_vec();
+                merged.extend_from_slice(&b[j + 1..]);
+                merged.extend_from_slice(&b[..=j]);
+                merged.extend_from_slice(&a[i + 1..]);
+                *a = merged;
+                spliced = true;
+                break;
+            }
+        }
+        if !spliced {
             return None;
         }
-        order.push(next);
-        cur = next;
-        from = to;
     }
+    let order: Vec<usize> = walks.pop()?.into_iter().map(|(s, _)| s).collect();
     (order.len() == comp.len()).then_some(order)
 }
 

@@ -7,7 +7,9 @@
 use antipenumbra::stabbing::FaceRef;
 use antipenumbra::swath::{probe_class_of, SwathFace};
 use antipenumbra::view::{view_from, Region};
-use antipenumbra::{compute, generate, Computation, Plucker, Scene, SwathClass, SwathKind};
+use antipenumbra::{
+    compute, generate, Component, Computation, Plucker, Scene, SwathClass, SwathKind,
+};
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -165,6 +167,9 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
     if lines.is_empty() {
         assert!(c.swaths.is_empty() && c.components.is_empty());
     }
+    for k in &c.components {
+        check_walk(&c, k);
+    }
     if mode == Mode::Generic {
         assert!(lines.iter().all(|l| !l.bounds_family));
         for (l, &n) in ends_at.iter().enumerate() {
@@ -185,6 +190,55 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
         }
     }
     c
+}
+
+/// A closed component is a closed walk: consecutive swaths (and the last
+/// with the first) share an end line, the walk passes each line of the
+/// component as often as half the number of its penumbral swaths. An open one
+/// has an end line shared by an odd number of penumbral swaths.
+fn check_walk(c: &Computation, k: &Component) {
+    let degree = |l: usize| {
+        c.swaths
+            .iter()
+            .filter(|w| w.class == SwathClass::Penumbral && w.ends.contains(&l))
+            .count()
+    };
+    let mut lines: Vec<usize> = k
+        .swaths
+        .iter()
+        .flat_map(|&s| c.swaths[s].ends.clone())
+        .collect();
+    lines.sort_unstable();
+    lines.dedup();
+    if !k.closed {
+        assert!(
+            lines.iter().any(|&l| degree(l) % 2 == 1),
+            "component {:?} is open although every line has even degree",
+            k.swaths
+        );
+        return;
+    }
+    let n = k.swaths.len();
+    // the lines passed: from the first swath's entry onwards
+    let mut passed: Vec<usize> = Vec::new();
+    let first = &c.swaths[k.swaths[0]].ends;
+    let last = &c.swaths[k.swaths[n - 1]].ends;
+    let mut from = *first
+        .iter()
+        .find(|l| last.contains(l))
+        .expect("the walk closes");
+    for i in 0..n {
+        let e = &c.swaths[k.swaths[i]].ends;
+        assert!(e.contains(&from), "walk {:?} broken at {i}", k.swaths);
+        let to = if e[0] == from { e[1] } else { e[0] };
+        passed.push(to);
+        from = to;
+    }
+    assert!(first.contains(&from), "walk {:?} does not close", k.swaths);
+    for l in lines {
+        let times = passed.iter().filter(|&&x| x == l).count();
+        assert_eq!(times * 2, degree(l), "line {l} in walk {:?}", k.swaths);
+    }
 }
 
 /// Each end of a loop's swath is shared with exactly the neighbouring swath of
@@ -460,6 +514,11 @@ fn doorways() {
         let c = check(&scene, Mode::Degenerate, &mut stats);
         if !c.extremal_lines.is_empty() {
             assert!(!c.components.is_empty());
+        }
+        // parallel walls: four VE swaths meet at VV lines (two coplanar pairs),
+        // paired by their cyclic order into one closed walk
+        if c.polytope.lineality().is_some() {
+            assert!(c.components.iter().all(|k| k.closed), "{:?}", c.components);
         }
     }
     println!("doorways: {stats:?}");
