@@ -36,6 +36,7 @@ pub mod cells;
 pub mod error;
 pub mod generate;
 pub mod kernel;
+mod lattice;
 pub mod plucker;
 pub mod polytope;
 pub mod scene;

@@ -24,10 +24,12 @@
 //!    are adjacent iff no third ray is tight on everything both are tight on), so
 //!    degenerate vertices (tight on more than five constraints) are handled
 //!    exactly.
-//! 3. **Face lattice** ([`Polytope::face_lattice`]), from the vertex–constraint
-//!    incidences, top down: the facets of a face `H` are the maximal sets
-//!    `H ∩ V(c)`; a candidate `G` is maximal exactly when every constraint tight
-//!    on `G` but not on `H` produces `G` itself.
+//! 3. **Face lattice** ([`Polytope::face_lattice_full`], the reference), from
+//!    the vertex–constraint incidences, top down: the facets of a face `H` are
+//!    the maximal sets `H ∩ V(c)`; a candidate `G` is maximal exactly when every
+//!    constraint tight on `G` but not on `H` produces `G` itself.
+//!    [`Polytope::face_lattice`] gives the same lattice faster, building the
+//!    vertices, edges and 2-faces bottom up from the edge graph.
 //!
 //! Dimensions are projective: vertices are 0-faces, the edges meeting the
 //! quadric give the extremal stabbing lines, 2-faces give the swaths.
@@ -55,7 +57,7 @@ pub struct Vertex {
 }
 
 /// One face of the face lattice.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Face {
     /// Its vertices (indices into [`Polytope::vertices`]), ascending.
     pub vertices: Vec<usize>,
@@ -66,7 +68,7 @@ pub struct Face {
 }
 
 /// The face lattice: `faces[j]` are the faces of projective dimension `j`.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct FaceLattice {
     /// Faces by dimension, from vertices (`faces[0]`, in the order of
     /// [`Polytope::vertices`]) to the polytope itself (the last level).
@@ -399,6 +401,13 @@ impl Space {
         exact::sign(&exact::dot(&self.exact_rows()[k], e, self.d))
     }
 
+    /// The rank of `rows`, exactly.
+    fn rank(&self, rows: &[u32]) -> usize {
+        let ex = self.exact_rows();
+        let r: Vec<&[BigInt; 6]> = rows.iter().map(|&i| &ex[i as usize]).collect();
+        exact::rank(&r, self.d)
+    }
+
     /// Whether `rows` (fewer than `d`) are linearly independent, exactly.
     fn independent(&self, rows: &[u32]) -> bool {
         let ex = self.exact_rows();
@@ -719,8 +728,33 @@ impl Polytope {
         })
     }
 
-    /// Its face lattice, from the vertex–constraint incidences.
+    /// Its face lattice, from the vertex–constraint incidences and the edge
+    /// graph: vertices, edges and 2-faces bottom up, the few higher faces top
+    /// down (see the `lattice` module's docs in the source). Equal to
+    /// [`Polytope::face_lattice_full`], only faster.
     pub fn face_lattice(&self) -> FaceLattice {
+        if self.vertices.is_empty() {
+            return FaceLattice::default();
+        }
+        let all: Vec<usize> = (0..self.vertices.len()).collect();
+        let top_tight = closure(&self.vertices, &all);
+        let rank = if top_tight.is_empty() {
+            0
+        } else {
+            let rows: Vec<u32> = top_tight.iter().map(|&c| c as u32).collect();
+            self.space.rank(&rows)
+        };
+        let dim = self.space.d - 1 - rank;
+        if dim < 3 {
+            return face_lattice(&self.vertices);
+        }
+        crate::lattice::bottom_up(&self.vertices, &self.edges, self.space.n(), dim, top_tight)
+    }
+
+    /// The face lattice computed top down through every level from the
+    /// vertex–constraint incidences alone: the facets of a face `H` are the
+    /// maximal sets `H ∩ V(c)`. The reference for [`Polytope::face_lattice`].
+    pub fn face_lattice_full(&self) -> FaceLattice {
         face_lattice(&self.vertices)
     }
 }
@@ -1229,6 +1263,16 @@ fn mix64(x: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+/// The constraints tight at every vertex of `vs`.
+fn closure(vertices: &[Vertex], vs: &[usize]) -> Vec<usize> {
+    let mut t = vertices[vs[0]].tight.clone();
+    for &v in &vs[1..] {
+        let zv = &vertices[v].tight;
+        t.retain(|c| zv.binary_search(c).is_ok());
+    }
+    t
 }
 
 /// The face lattice from vertex tight sets (see the module docs).

@@ -1,0 +1,430 @@
+//! The face lattice built bottom-up where `compute` needs speed.
+//!
+//! The reference construction ([`crate::polytope::Polytope::face_lattice_full`])
+//! goes top down through every level. This one builds the levels that the
+//! extremal swaths walk (vertices, edges, 2-faces) from the vertices and the
+//! edge graph of the double description, and only the few faces of dimension
+//! three and more top down:
+//!
+//! * **1-faces** are the double description's edges; the tight set of `[u, w]`
+//!   is `Z(u) ∩ Z(w)`.
+//! * **2-faces.** Every 2-face is a polygon, so at each of its vertices `u` it
+//!   contains exactly two edges `[u, w]`, `[u, x]`. Conversely, for two edges at
+//!   `u`, `T = Z(u) ∩ Z(w) ∩ Z(x)` is the tight set of the smallest face `G`
+//!   containing both, whose vertices are those tight on all of `T`. `G` contains
+//!   every polytope edge between its vertices, and every vertex of a face of
+//!   dimension three or more has at least three edges in it; so `G` is a 2-face
+//!   exactly when no third neighbour `y` of `u` is tight on all of `T`. Each
+//!   vertex of a 2-face finds it exactly once, from the pair of its two edges
+//!   there. For a simple vertex (tight on `d − 1` constraints, of degree
+//!   `d − 1`) these are just the `(d − 3)`-subsets of its tight set.
+//! * **Faces of dimension ≥ 3** (facets, and the ridges of a 5-polytope): top
+//!   down, the facets of a face `H` are the inclusion-maximal sets `H ∩ V(c)`
+//!   over the constraints `c` not tight on `H`, found with dense buckets per
+//!   constraint. A 2-face `F` lies in a 3-face `G` exactly when `T(G) ⊆ T(F)`.
+//!
+//! Every level is put in the reference's canonical order (by vertex list), so
+//! both constructions give equal lattices; the tests compare them.
+
+use rustc_hash::FxHashMap as HashMap;
+use smallvec::SmallVec;
+
+use crate::polytope::{Face, FaceLattice, Vertex};
+
+/// The face lattice of a polytope of projective dimension `dim ≥ 3` with these
+/// vertices, graph edges (`(a, b)`, `a < b`, ascending: the 1-faces) and `n`
+/// constraints, tight on all vertices exactly on `top_tight`.
+pub(crate) fn bottom_up(
+    vertices: &[Vertex],
+    edges: &[(usize, usize)],
+    n: usize,
+    dim: usize,
+    top_tight: Vec<usize>,
+) -> FaceLattice {
+    debug_assert!(dim >= 3);
+    let z: Vec<&[usize]> = vertices.iter().map(|v| v.tight.as_slice()).collect();
+    let nv = vertices.len();
+    let level0: Vec<Face> = (0..nv)
+        .map(|v| Face {
+            vertices: vec![v],
+            tight: z[v].to_vec(),
+            subfaces: Vec::new(),
+        })
+        .collect();
+    let level1: Vec<Face> = edges
+        .iter()
+        .map(|&(a, b)| Face {
+            vertices: vec![a, b],
+            tight: intersect(z[a], z[b]),
+            subfaces: vec![a, b],
+        })
+        .collect();
+    let level2 = two_faces(&z, edges, &level1);
+    let mut faces = vec![level0, level1, level2];
+    // Levels dim − 1 down to 3, top down.
+    let top = Face {
+        vertices: (0..nv).collect(),
+        tight: top_tight,
+        subfaces: Vec::new(),
+    };
+    let mut high: Vec<Vec<Face>> = vec![vec![top]];
+    let mut tops = TopDown::new(n, nv);
+    for _ in 3..dim {
+        let parents = high.last_mut().expect("non-empty");
+        let next = tops.facets(&z, parents);
+        high.push(next);
+    }
+    // Canonical order of the levels made top down (parents renumbered).
+    for l in (1..high.len()).rev() {
+        let (up, down) = high.split_at_mut(l);
+        canonical_order(&mut down[0], &mut up[l - 1]);
+    }
+    high.reverse(); // now levels 3 ..= dim
+    {
+        let twos = &faces[2];
+        let threes = &mut high[0];
+        if dim == 3 {
+            threes[0].subfaces = (0..twos.len()).collect();
+        } else {
+            // which 3-faces contain each vertex
+            let mut at: Vec<SmallVec<[u32; 12]>> = vec![SmallVec::new(); nv];
+            for (g, face) in threes.iter().enumerate() {
+                for &v in &face.vertices {
+                    at[v].push(g as u32);
+                }
+            }
+            for (fi, f) in twos.iter().enumerate() {
+                for &g in &at[f.vertices[0]] {
+                    let g = &mut threes[g as usize];
+                    if is_subset(&g.tight, &f.tight) {
+                        g.subfaces.push(fi);
+                    }
+                }
+            }
+            // (2-faces are visited in order, so the lists come out ascending)
+        }
+    }
+    faces.extend(high);
+    FaceLattice { faces }
+}
+
+/// The 2-faces (see the module docs), in canonical order, with their edges as
+/// subfaces.
+#[inline(never)]
+fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face]) -> Vec<Face> {
+    let nv = z.len();
+    // adjacency (neighbour, edge index) in compressed rows
+    let mut start = vec![0usize; nv + 1];
+    for &(a, b) in edges {
+        start[a + 1] += 1;
+        start[b + 1] += 1;
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut adj = vec![0usize; 2 * edges.len()];
+    for (e, &(a, b)) in edges.iter().enumerate() {
+        adj[fill[a]] = e;
+        fill[a] += 1;
+        adj[fill[b]] = e;
+        fill[b] += 1;
+    }
+    let key = |c: usize| mix64(c as u64 ^ 0x2FACE);
+    // tight sets of the 2-faces found so far, and one record (face, vertex,
+    // its two edges) per vertex of each
+    let mut tights: Vec<Vec<usize>> = Vec::new();
+    let mut recs: Vec<[u32; 4]> = Vec::with_capacity(10 * nv);
+    let mut index: HashMap<u64, SmallVec<[u32; 1]>> =
+        HashMap::with_capacity_and_hasher(3 * nv, Default::default());
+    let mut t: Vec<usize> = Vec::new();
+    for u in 0..nv {
+        let inc = &adj[start[u]..start[u + 1]];
+        for i in 0..inc.len() {
+            let ei = inc[i];
+            for j in i + 1..inc.len() {
+                let ej = inc[j];
+                let (a, b) = edges[ej];
+                let x = if a == u { b } else { a };
+                t.clear();
+                intersect_into(&level1[ei].tight, z[x], &mut t);
+                let third = inc
+                    .iter()
+                    .enumerate()
+                    .any(|(k, &ek)| k != i && k != j && is_subset(&t, &level1[ek].tight));
+                if third {
+                    continue;
+                }
+                let h = t.iter().fold(0u64, |s, &c| s.wrapping_add(key(c)));
+                let slot = index.entry(h).or_default();
+                let id = match slot.iter().find(|&&k| tights[k as usize] == t) {
+                    Some(&k) => k,
+                    None => {
+                        let k = tights.len() as u32;
+                        slot.push(k);
+                        tights.push(t.clone());
+                        k
+                    }
+                };
+                recs.push([id, u as u32, ei as u32, ej as u32]);
+            }
+        }
+    }
+    // group the records by face (stable: each face's vertices stay ascending)
+    let nf = tights.len();
+    let mut first = vec![0usize; nf + 1];
+    for r in &recs {
+        first[r[0] as usize + 1] += 1;
+    }
+    for f in 0..nf {
+        first[f + 1] += first[f];
+    }
+    let mut put = first.clone();
+    let mut sorted = vec![[0u32; 4]; recs.len()];
+    for r in &recs {
+        let p = &mut put[r[0] as usize];
+        sorted[*p] = *r;
+        *p += 1;
+    }
+    // Canonical order by vertex list. Two distinct 2-faces share at most an
+    // edge, so their first three vertices already tell them apart.
+    let mut order: Vec<(u32, u32, u32, u32)> = (0..nf)
+        .map(|f| {
+            let rs = &sorted[first[f]..first[f + 1]];
+            (rs[0][1], rs[1][1], rs[2][1], f as u32)
+        })
+        .collect();
+    order.sort_unstable();
+    let mut tights: Vec<Option<Vec<usize>>> = tights.into_iter().map(Some).collect();
+    let mut buf: Vec<usize> = Vec::new();
+    let faces: Vec<Face> = order
+        .iter()
+        .map(|&(_, _, _, f)| {
+            let f = f as usize;
+            let rs = &sorted[first[f]..first[f + 1]];
+            buf.clear();
+            for r in rs {
+                buf.push(r[2] as usize);
+                buf.push(r[3] as usize);
+            }
+            buf.sort_unstable();
+            buf.dedup();
+            Face {
+                vertices: rs.iter().map(|r| r[1] as usize).collect(),
+                tight: tights[f].take().expect("each face once"),
+                subfaces: buf.clone(),
+            }
+        })
+        .collect();
+    faces
+}
+
+/// Sorts `level` by vertex list and renumbers the subface references of the
+/// level above.
+fn canonical_order(level: &mut Vec<Face>, above: &mut [Face]) {
+    let mut order: Vec<usize> = (0..level.len()).collect();
+    order.sort_unstable_by(|&a, &b| level[a].vertices.cmp(&level[b].vertices));
+    let mut rank = vec![0; order.len()];
+    for (r, &i) in order.iter().enumerate() {
+        rank[i] = r;
+    }
+    let mut old: Vec<Option<Face>> = std::mem::take(level).into_iter().map(Some).collect();
+    *level = order
+        .iter()
+        .map(|&i| old[i].take().expect("a permutation"))
+        .collect();
+    for f in above.iter_mut() {
+        for s in f.subfaces.iter_mut() {
+            *s = rank[*s];
+        }
+        f.subfaces.sort_unstable();
+    }
+}
+
+/// Scratch space for the top-down steps: a bucket of vertices per constraint.
+struct TopDown {
+    bucket: Vec<Vec<usize>>,
+    fp: Vec<u64>,
+    mark: Vec<u32>,
+    stamp: u32,
+    key: Vec<u64>,
+}
+
+impl TopDown {
+    fn new(n: usize, nv: usize) -> TopDown {
+        TopDown {
+            bucket: vec![Vec::new(); n],
+            fp: vec![0; n],
+            mark: vec![0; n],
+            stamp: 0,
+            key: (0..nv as u64).map(mix64).collect(),
+        }
+    }
+
+    /// The facets of every face of `parents` (one level down), filling in the
+    /// parents' subfaces (indices into the returned level, not yet in
+    /// canonical order).
+    #[inline(never)]
+    fn facets(&mut self, z: &[&[usize]], parents: &mut [Face]) -> Vec<Face> {
+        let mut next: Vec<Face> = Vec::new();
+        let mut index: HashMap<u64, SmallVec<[u32; 1]>> = HashMap::default();
+        let mut touched: Vec<usize> = Vec::new();
+        for h in parents.iter_mut() {
+            self.stamp += 1;
+            let stamp = self.stamp;
+            for &c in &h.tight {
+                self.mark[c] = stamp;
+            }
+            touched.clear();
+            for &v in &h.vertices {
+                let kv = self.key[v];
+                for &c in z[v] {
+                    if self.mark[c] == stamp {
+                        continue;
+                    }
+                    let b = &mut self.bucket[c];
+                    if b.is_empty() {
+                        touched.push(c);
+                        self.fp[c] = 0;
+                    }
+                    b.push(v);
+                    self.fp[c] = self.fp[c].wrapping_add(kv);
+                }
+            }
+            // group constraints with equal vertex sets
+            {
+                let (bucket, fp) = (&self.bucket, &self.fp);
+                touched.sort_unstable_by(|&a, &b| {
+                    fp[a]
+                        .cmp(&fp[b])
+                        .then_with(|| bucket[a].cmp(&bucket[b]))
+                        .then(a.cmp(&b))
+                });
+            }
+            let mut subs: Vec<usize> = Vec::new();
+            let mut i = 0;
+            while i < touched.len() {
+                let c0 = touched[i];
+                let mut j = i + 1;
+                while j < touched.len()
+                    && self.fp[touched[j]] == self.fp[c0]
+                    && self.bucket[touched[j]] == self.bucket[c0]
+                {
+                    j += 1;
+                }
+                let g = &self.bucket[c0];
+                // maximal: no bucket strictly contains g (such a bucket is one
+                // of a constraint tight at any vertex of g)
+                let v0 = *g
+                    .iter()
+                    .min_by_key(|&&v| z[v].len())
+                    .expect("buckets are non-empty");
+                let maximal = z[v0].iter().all(|&c| {
+                    self.mark[c] == stamp
+                        || self.bucket[c].len() <= g.len()
+                        || !is_subset(g, &self.bucket[c])
+                });
+                if maximal {
+                    let mut extra: Vec<usize> = touched[i..j].to_vec();
+                    extra.sort_unstable();
+                    let tight = merge(&h.tight, &extra);
+                    let fpv = self.fp[c0];
+                    let slot = index.entry(fpv).or_default();
+                    let id = match slot.iter().find(|&&k| next[k as usize].vertices == *g) {
+                        Some(&k) => k as usize,
+                        None => {
+                            slot.push(next.len() as u32);
+                            next.push(Face {
+                                vertices: g.clone(),
+                                tight,
+                                subfaces: Vec::new(),
+                            });
+                            next.len() - 1
+                        }
+                    };
+                    subs.push(id);
+                }
+                i = j;
+            }
+            for &c in &touched {
+                self.bucket[c].clear();
+            }
+            subs.sort_unstable();
+            h.subfaces = subs;
+        }
+        next
+    }
+}
+
+pub(crate) fn mix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn intersect(a: &[usize], b: &[usize]) -> Vec<usize> {
+    let mut out = Vec::with_capacity(a.len().min(b.len()));
+    intersect_into(a, b, &mut out);
+    out
+}
+
+fn intersect_into(a: &[usize], b: &[usize], out: &mut Vec<usize>) {
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                out.push(a[i]);
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+}
+
+fn merge(a: &[usize], b: &[usize]) -> Vec<usize> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() || j < b.len() {
+        if j == b.len() || (i < a.len() && a[i] < b[j]) {
+            out.push(a[i]);
+            i += 1;
+        } else {
+            out.push(b[j]);
+            j += 1;
+        }
+    }
+    out
+}
+
+fn is_subset(small: &[usize], big: &[usize]) -> bool {
+    if small.len() > big.len() {
+        return false;
+    }
+    let mut j = 0;
+    for &x in small {
+        while j < big.len() && big[j] < x {
+            j += 1;
+        }
+        if j == big.len() || big[j] != x {
+            return false;
+        }
+        j += 1;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn merge_and_subsets() {
+        assert_eq!(merge(&[1, 4, 9], &[2, 3, 10]), vec![1, 2, 3, 4, 9, 10]);
+        assert!(is_subset(&[2, 9], &[1, 2, 5, 9]));
+        assert!(!is_subset(&[2, 8], &[1, 2, 5, 9]));
+        assert_eq!(intersect(&[1, 2, 5, 9], &[2, 3, 9]), vec![2, 9]);
+    }
+}
