@@ -37,6 +37,7 @@ mod containment;
 pub mod error;
 pub mod generate;
 pub mod kernel;
+mod lattice;
 pub mod plucker;
 pub mod polytope;
 pub mod scene;
