@@ -6,6 +6,7 @@
 //! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
 //! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
+//! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1] [--format text|json]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -28,6 +29,7 @@
 
 mod cells_cmd;
 mod json;
+mod receiver_cmd;
 mod text;
 mod view_cmd;
 
@@ -68,6 +70,9 @@ enum Command {
     },
     /// Potentially visible sets of a cell/portal model ([`cells_cmd`]).
     Pvs(cells_cmd::PvsArgs),
+    /// The traces of every extremal swath on a receiver plane beyond the last
+    /// hole: segments (VE) and conic arcs (EEE), penumbral and internal.
+    Receiver(receiver_cmd::ReceiverArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -181,6 +186,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::View(args) => view_cmd::run(&args)?,
         Command::Generate { what } => cells_cmd::generate(what)?,
         Command::Pvs(args) => cells_cmd::pvs(args)?,
+        Command::Receiver(args) => receiver_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout

@@ -38,6 +38,7 @@ pub mod generate;
 pub mod kernel;
 pub mod plucker;
 pub mod polytope;
+pub mod receiver;
 pub mod scene;
 pub mod stabbing;
 pub mod swath;
@@ -47,10 +48,11 @@ pub use antiumbra::{antiumbra, Antiumbra, Halfspace, Polyhedron};
 pub use error::{Error, ErrorKind};
 pub use plucker::Plucker;
 pub use polytope::Polytope;
+pub use receiver::{traces, ReceiverError, ReceiverPlane, Trace, TraceCurve, TraceOptions, Traces};
 pub use scene::{Edge, Scene};
 pub use stabbing::{
     compute, extremal_lines, stab, stab_query, Computation, ExtremalLine, LineKind, NoStab,
     StabAnswer, Witness,
 };
-pub use swath::{Component, Swath, SwathClass, SwathKind};
+pub use swath::{Component, Swath, SwathArc, SwathClass, SwathKind};
 pub use view::{view_from, AspectEdge, Corner, Region, View, ViewError};

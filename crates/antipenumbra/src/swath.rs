@@ -206,6 +206,56 @@ pub struct Swath {
     pub samples: Vec<[[f64; 3]; 2]>,
     /// The same lines as unit Plücker coordinates in scene units.
     pub lines: Vec<Plucker>,
+    /// The swath's lines as a one-parameter family (see [`SwathArc`]); `None`
+    /// for a two-parameter family.
+    pub arc: Option<SwathArc>,
+}
+
+/// The lines of an arc swath as a closed-form family in scene Plücker
+/// coordinates (not normalised; orientation may flip along the family), from
+/// the end line `ends[0]` (parameter 0) to `ends[1]` (parameter 1). The
+/// coordinates are `f64` constructions of the exact curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SwathArc {
+    /// `c[0] + cos θ c[1] + sin θ c[2]` for `θ` from `from` to `to`: a conic
+    /// of the face's span when `c[0] ≠ 0`, a great circle (a pencil of lines
+    /// through a point in a plane) when `c[0] = 0`.
+    Trig {
+        /// The three coefficient six-tuples.
+        c: [[f64; 6]; 3],
+        /// `θ` at parameter 0.
+        from: f64,
+        /// `θ` at parameter 1.
+        to: f64,
+    },
+    /// `c[0] + t c[1] + t² c[2]` for `t ∈ [0, 1]` (swaths on the edges of
+    /// the pointed part when all polygon planes share a line).
+    Quadratic {
+        /// The three coefficient six-tuples.
+        c: [[f64; 6]; 3],
+    },
+}
+
+impl SwathArc {
+    /// The homogeneous line at parameter `t ∈ [0, 1]`.
+    pub fn line_at(&self, t: f64) -> Plucker {
+        let (c, w) = self.basis_weights(t);
+        Plucker(std::array::from_fn(|j| {
+            w[0] * c[0][j] + w[1] * c[1][j] + w[2] * c[2][j]
+        }))
+    }
+
+    /// The coefficients and the weights `w(t)` with `line_at(t) = Σ w_k c_k`:
+    /// `(1, cos θ, sin θ)` or `(1, t, t²)`.
+    pub fn basis_weights(&self, t: f64) -> ([[f64; 6]; 3], [f64; 3]) {
+        match *self {
+            SwathArc::Trig { c, from, to } => {
+                let th = from + (to - from) * t;
+                (c, [1.0, th.cos(), th.sin()])
+            }
+            SwathArc::Quadratic { c } => (c, [1.0, t, t * t]),
+        }
+    }
 }
 
 /// One connected component of the antipenumbra's boundary.
@@ -329,6 +379,13 @@ impl Frame {
         let d = direction(x);
         let m = sub3(moment(x), cross3(self.c, d));
         pack(scale3(d, 1.0 / self.s), scale3(m, 1.0 / (self.s * self.s)))
+    }
+
+    /// The inverse of [`Frame::to_local`] (linear).
+    fn to_scene(&self, x: &[f64; 6]) -> [f64; 6] {
+        let d = scale3(direction(x), self.s);
+        let m = add3(scale3(moment(x), self.s * self.s), cross3(self.c, d));
+        pack(d, m)
     }
 
     /// The scene line of local coordinates `x`: a point and a direction.
@@ -544,6 +601,14 @@ enum Curve {
 }
 
 impl Curve {
+    /// `point(θ) = k[0] + cos θ k[1] + sin θ k[2]`.
+    fn coefficients(&self) -> [V3; 3] {
+        match *self {
+            Curve::Conic { o, a, b, sigma, .. } => [scale3(o, sigma), a, b],
+            Curve::Circle { g1, g2, .. } => [[0.0; 3], g1, g2],
+        }
+    }
+
     fn point(&self, t: f64) -> V3 {
         match *self {
             Curve::Conic { o, a, b, sigma, .. } => add3(
@@ -888,6 +953,11 @@ fn face_swaths(
             }
             let curve = curves[ci];
             let at = |t: f64| -> [f64; 6] { geom.embed(curve.point(ta + (tb - ta) * t)) };
+            let arc = SwathArc::Trig {
+                c: curve.coefficients().map(|k| frame.to_scene(&geom.embed(k))),
+                from: ta,
+                to: tb,
+            };
             if let Some(sw) = arc_swath(
                 scene,
                 lines,
@@ -897,6 +967,7 @@ fn face_swaths(
                 generators.clone(),
                 [la, lb],
                 &at,
+                arc,
             ) {
                 out.push(sw);
             }
@@ -916,6 +987,7 @@ fn arc_swath(
     generators: Vec<usize>,
     ends: [usize; 2],
     at: &dyn Fn(f64) -> [f64; 6],
+    arc: SwathArc,
 ) -> Option<Swath> {
     let mut samples = Vec::with_capacity(SAMPLES);
     let mut pls = Vec::with_capacity(SAMPLES);
@@ -948,6 +1020,7 @@ fn arc_swath(
         family: false,
         samples,
         lines: pls,
+        arc: Some(arc),
     })
 }
 
@@ -1030,6 +1103,7 @@ fn family_swath(
         family: true,
         samples,
         lines: pls,
+        arc: None,
     });
 }
 
@@ -1065,6 +1139,18 @@ fn lineality_swaths(
             .filter(|c| pv[w].tight.binary_search(c).is_ok())
             .collect();
         let kind = swath_kind(scene, &generators);
+        // at(t) ∝ 2 (x⊙L) x − (x⊙x) L with x = ru + t (rw − ru): quadratic in t
+        let x1: [f64; 6] = std::array::from_fn(|j| rw[j] - ru[j]);
+        let (a0, a1) = (side6(&ru, &ll), side6(&x1, &ll));
+        let (b0, b01, b11) = (side6(&ru, &ru), side6(&ru, &x1), side6(&x1, &x1));
+        let c: [[f64; 6]; 3] = [
+            std::array::from_fn(|j| 2.0 * a0 * ru[j] - b0 * ll[j]),
+            std::array::from_fn(|j| 2.0 * a0 * x1[j] + 2.0 * a1 * ru[j] - 2.0 * b01 * ll[j]),
+            std::array::from_fn(|j| 2.0 * a1 * x1[j] - b11 * ll[j]),
+        ];
+        let arc = SwathArc::Quadratic {
+            c: c.map(|k| frame.to_scene(&k)),
+        };
         if let Some(sw) = arc_swath(
             scene,
             lines,
@@ -1074,6 +1160,7 @@ fn lineality_swaths(
             generators,
             [lu[0], lw[0]],
             &at,
+            arc,
         ) {
             out.push(sw);
         }
