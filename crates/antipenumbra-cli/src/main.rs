@@ -6,6 +6,7 @@
 //! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
 //! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
+//! antipenumbra export  SCENE.json -o OUT.glb|OUT.gltf|OUT.obj [--depth D]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -27,6 +28,7 @@
 //! * 1: any other failure (for example, standard output cannot be written).
 
 mod cells_cmd;
+mod export_cmd;
 mod json;
 mod text;
 mod view_cmd;
@@ -68,6 +70,10 @@ enum Command {
     },
     /// Potentially visible sets of a cell/portal model ([`cells_cmd`]).
     Pvs(cells_cmd::PvsArgs),
+    /// Write the polygons, extremal stabbing lines and swaths as a 3D model:
+    /// glTF 2.0 (.glb, .gltf) or Wavefront OBJ (.obj + .mtl)
+    /// ([`export_cmd`]).
+    Export(export_cmd::ExportArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -181,6 +187,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::View(args) => view_cmd::run(&args)?,
         Command::Generate { what } => cells_cmd::generate(what)?,
         Command::Pvs(args) => cells_cmd::pvs(args)?,
+        Command::Export(args) => export_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout

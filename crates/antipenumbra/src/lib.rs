@@ -34,6 +34,7 @@ pub mod antiumbra;
 pub mod brute;
 pub mod cells;
 pub mod error;
+pub mod export;
 pub mod generate;
 pub mod kernel;
 pub mod plucker;
@@ -52,5 +53,5 @@ pub use stabbing::{
     compute, extremal_lines, stab, stab_query, Computation, ExtremalLine, LineKind, NoStab,
     StabAnswer, Witness,
 };
-pub use swath::{Component, Swath, SwathClass, SwathKind};
+pub use swath::{Component, Swath, SwathArc, SwathClass, SwathKind};
 pub use view::{view_from, AspectEdge, Corner, Region, View, ViewError};

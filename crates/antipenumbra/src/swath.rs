@@ -206,6 +206,83 @@ pub struct Swath {
     pub samples: Vec<[[f64; 3]; 2]>,
     /// The same lines as unit Plücker coordinates in scene units.
     pub lines: Vec<Plucker>,
+    /// The arc's parametrisation, for stabbing lines at any parameter
+    /// ([`Swath::line_at`]); `None` for a two-parameter family.
+    pub arc: Option<SwathArc>,
+}
+
+/// The parametrisation of a swath's arc on the Plücker quadric: `t ∈ [0, 1]`
+/// runs from the end line `ends[0]` (`t = 0`) to `ends[1]` (`t = 1`), with
+/// [`Swath::samples`]`[k]` at `t = k / (SAMPLES − 1)`. The parameter is the
+/// conic's (or great circle's) angle, scaled: uniform in that angle, not in
+/// 3D distance. An `f64` construction, like the samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwathArc {
+    /// Centre and half-size of the scene's well-conditioned frame.
+    frame_c: V3,
+    frame_s: f64,
+    rep: ArcRep,
+}
+
+/// How local Plücker coordinates depend on the parameter.
+#[derive(Debug, Clone, PartialEq)]
+enum ArcRep {
+    /// `embed(curve(ta + (tb − ta) t))` in the span `basis` of a 2-face.
+    Curve {
+        basis: [[f64; 6]; 3],
+        curve: Curve,
+        ta: f64,
+        tb: f64,
+    },
+    /// With a lineality line `ll`: `x + s ll` for `x` on the segment
+    /// `[ru, rw]`, `s = −(x ⊙ x)/(2 x ⊙ ll)`.
+    Lineality {
+        ru: [f64; 6],
+        rw: [f64; 6],
+        ll: [f64; 6],
+    },
+}
+
+impl ArcRep {
+    /// Local Plücker coordinates at parameter `t`.
+    fn at(&self, t: f64) -> [f64; 6] {
+        match self {
+            ArcRep::Curve {
+                basis,
+                curve,
+                ta,
+                tb,
+            } => {
+                let u = curve.point(ta + (tb - ta) * t);
+                std::array::from_fn(|j| (0..3).map(|k| u[k] * basis[k][j]).sum())
+            }
+            ArcRep::Lineality { ru, rw, ll } => {
+                let x: [f64; 6] = std::array::from_fn(|j| (1.0 - t) * ru[j] + t * rw[j]);
+                let s = -side6(&x, &x) / (2.0 * side6(&x, ll));
+                std::array::from_fn(|j| x[j] + s * ll[j])
+            }
+        }
+    }
+}
+
+impl Swath {
+    /// The stabbing line of the swath at parameter `t ∈ [0, 1]` (see
+    /// [`SwathArc`]): its unit Plücker coordinates and its crossings of the
+    /// first and last polygon planes. `None` for a two-parameter family, for
+    /// `t` outside `[0, 1]`, or where the construction fails (a line
+    /// parallel to the first or last polygon plane). An `f64` construction:
+    /// use it for dense drawing, not for decisions.
+    pub fn line_at(&self, scene: &Scene, t: f64) -> Option<(Plucker, [[f64; 3]; 2])> {
+        if !(0.0..=1.0).contains(&t) {
+            return None;
+        }
+        let arc = self.arc.as_ref()?;
+        let frame = Frame {
+            c: arc.frame_c,
+            s: arc.frame_s,
+        };
+        frame.sample(scene, &arc.rep.at(t))
+    }
 }
 
 /// One connected component of the antipenumbra's boundary.
@@ -522,7 +599,7 @@ fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 
 /// A closed curve of the quadric's zero set in the unit sphere of a face's
 /// 3-dimensional span (coordinates in its orthonormal basis).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Curve {
     /// `σ o + cos θ a + sin θ b`; a point `u` is on it when `u · ô` has the sign
     /// `σ`, at `θ = atan2(u · b̂ …, u · â …)`.
@@ -886,8 +963,12 @@ fn face_swaths(
             if geom.inside(mid) <= INSIDE_MARGIN {
                 continue;
             }
-            let curve = curves[ci];
-            let at = |t: f64| -> [f64; 6] { geom.embed(curve.point(ta + (tb - ta) * t)) };
+            let rep = ArcRep::Curve {
+                basis: geom.basis,
+                curve: curves[ci],
+                ta,
+                tb,
+            };
             if let Some(sw) = arc_swath(
                 scene,
                 lines,
@@ -896,7 +977,7 @@ fn face_swaths(
                 kind,
                 generators.clone(),
                 [la, lb],
-                &at,
+                rep,
             ) {
                 out.push(sw);
             }
@@ -904,8 +985,8 @@ fn face_swaths(
     }
 }
 
-/// Builds the swath of an arc `at(t)`, `t ∈ [0, 1]` (local coordinates) from
-/// line `ends[0]` to line `ends[1]`.
+/// Builds the swath of an arc `rep.at(t)`, `t ∈ [0, 1]` (local coordinates)
+/// from line `ends[0]` to line `ends[1]`.
 #[allow(clippy::too_many_arguments)]
 fn arc_swath(
     scene: &Scene,
@@ -915,8 +996,9 @@ fn arc_swath(
     kind: SwathKind,
     generators: Vec<usize>,
     ends: [usize; 2],
-    at: &dyn Fn(f64) -> [f64; 6],
+    rep: ArcRep,
 ) -> Option<Swath> {
+    let at = |t: f64| rep.at(t);
     let mut samples = Vec::with_capacity(SAMPLES);
     let mut pls = Vec::with_capacity(SAMPLES);
     samples.push(lines[ends[0]].through);
@@ -948,6 +1030,11 @@ fn arc_swath(
         family: false,
         samples,
         lines: pls,
+        arc: Some(SwathArc {
+            frame_c: frame.c,
+            frame_s: frame.s,
+            rep,
+        }),
     })
 }
 
@@ -1030,6 +1117,7 @@ fn family_swath(
         family: true,
         samples,
         lines: pls,
+        arc: None,
     });
 }
 
@@ -1053,11 +1141,7 @@ fn lineality_swaths(
             unit6(frame.to_local(&pv[u].approx)),
             unit6(frame.to_local(&pv[w].approx)),
         );
-        let at = |t: f64| -> [f64; 6] {
-            let x: [f64; 6] = std::array::from_fn(|j| (1.0 - t) * ru[j] + t * rw[j]);
-            let s = -side6(&x, &x) / (2.0 * side6(&x, &ll));
-            std::array::from_fn(|j| x[j] + s * ll[j])
-        };
+        let rep = ArcRep::Lineality { ru, rw, ll };
         let generators: Vec<usize> = pv[u]
             .tight
             .iter()
@@ -1073,7 +1157,7 @@ fn lineality_swaths(
             kind,
             generators,
             [lu[0], lw[0]],
-            &at,
+            rep,
         ) {
             out.push(sw);
         }
