@@ -7,6 +7,7 @@
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
 //! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
 //! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1] [--format text|json]
+//! antipenumbra export  SCENE.json -o OUT.glb|OUT.gltf|OUT.obj [--depth D]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -28,6 +29,7 @@
 //! * 1: any other failure (for example, standard output cannot be written).
 
 mod cells_cmd;
+mod export_cmd;
 mod json;
 mod receiver_cmd;
 mod text;
@@ -73,6 +75,10 @@ enum Command {
     /// The traces of every extremal swath on a receiver plane beyond the last
     /// hole: segments (VE) and conic arcs (EEE), penumbral and internal.
     Receiver(receiver_cmd::ReceiverArgs),
+    /// Write the polygons, extremal stabbing lines and swaths as a 3D model:
+    /// glTF 2.0 (.glb, .gltf) or Wavefront OBJ (.obj + .mtl)
+    /// ([`export_cmd`]).
+    Export(export_cmd::ExportArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -187,6 +193,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Generate { what } => cells_cmd::generate(what)?,
         Command::Pvs(args) => cells_cmd::pvs(args)?,
         Command::Receiver(args) => receiver_cmd::run(&args)?,
+        Command::Export(args) => export_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout

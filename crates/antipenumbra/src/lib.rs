@@ -35,6 +35,7 @@ pub mod brute;
 pub mod cells;
 mod containment;
 pub mod error;
+pub mod export;
 pub mod generate;
 pub mod kernel;
 mod lattice;

@@ -271,6 +271,30 @@ impl SwathArc {
     }
 }
 
+impl Swath {
+    /// The stabbing line of the swath at parameter `t ∈ [0, 1]` along its arc
+    /// (see [`SwathArc`]; `t = 0` at `ends[0]`, `t = 1` at `ends[1]`): unit
+    /// Plücker coordinates oriented from the light forward, and its crossings
+    /// of the first and last polygon planes. `None` for a two-parameter
+    /// family, for `t` outside `[0, 1]`, or where the construction fails (a
+    /// line parallel to the first or last polygon plane). An `f64`
+    /// construction: use it for dense drawing, not for decisions.
+    pub fn line_at(&self, scene: &Scene, t: f64) -> Option<(Plucker, [[f64; 3]; 2])> {
+        if !(0.0..=1.0).contains(&t) {
+            return None;
+        }
+        let pl = self.arc.as_ref()?.line_at(t);
+        if pl.0.iter().all(|&v| v == 0.0) || pl.0.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let through = through_points(scene, &pl);
+        if !through.iter().flatten().all(|v| v.is_finite()) || through[0] == through[1] {
+            return None;
+        }
+        Some((Plucker::from_points(through[0], through[1]).normalized(), through))
+    }
+}
+
 /// One connected component of the antipenumbra's boundary.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Component {
