@@ -6,6 +6,7 @@
 //! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
 //! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
+//! antipenumbra render   SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent ...] [--size WxH] -o FILE.png|FILE.svg
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -28,6 +29,7 @@
 
 mod cells_cmd;
 mod json;
+mod render_cmd;
 mod text;
 mod view_cmd;
 
@@ -68,6 +70,10 @@ enum Command {
     },
     /// Potentially visible sets of a cell/portal model ([`cells_cmd`]).
     Pvs(cells_cmd::PvsArgs),
+    /// The exact soft shadow on a receiver plane beyond the last hole, with
+    /// the illumination discontinuity curves, as PNG and/or SVG
+    /// ([`render_cmd`]).
+    Render(render_cmd::RenderArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -181,6 +187,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::View(args) => view_cmd::run(&args)?,
         Command::Generate { what } => cells_cmd::generate(what)?,
         Command::Pvs(args) => cells_cmd::pvs(args)?,
+        Command::Render(args) => render_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout

@@ -26,8 +26,7 @@ fn main() {
     let computation = antipenumbra::compute(&scene);
     let receiver = Receiver::new([0.0, 0.0, 6.0], [0.0, 0.0, 1.0]).unwrap();
     let (w, h) = (800, 800);
-    let extent = render::default_extent(&scene, &computation, &receiver, w as f64 / h as f64)
-        .expect("the figure-16 scene lights the receiver");
+    let extent = render::default_extent(&scene, &computation, &receiver, w as f64 / h as f64);
     let settings = RenderSettings {
         receiver,
         extent,

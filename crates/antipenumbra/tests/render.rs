@@ -13,7 +13,7 @@ use antipenumbra::{Scene, SwathClass};
 fn fig16_settings(scene: &Scene, w: usize, h: usize) -> RenderSettings {
     let comp = antipenumbra::compute(scene);
     let receiver = Receiver::new([0.0, 0.0, 6.0], [0.0, 0.0, 1.0]).unwrap();
-    let extent = render::default_extent(scene, &comp, &receiver, w as f64 / h as f64).unwrap();
+    let extent = render::default_extent(scene, &comp, &receiver, w as f64 / h as f64);
     RenderSettings {
         receiver,
         extent,

@@ -57,6 +57,9 @@ use crate::view::{view_from, Region};
 /// The largest width or height accepted by [`render`].
 pub const MAX_SIDE: usize = 16_384;
 
+/// The largest number of pixels accepted by [`render`] (`2²⁶`, 8192 × 8192).
+pub const MAX_PIXELS: usize = 1 << 26;
+
 /// A receiver plane with its `(u, v)` frame (see the [module
 /// documentation](self)).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -192,7 +195,8 @@ impl Extent {
 /// Why an image cannot be rendered.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RenderError {
-    /// Width or height is 0 or above [`MAX_SIDE`].
+    /// Width or height is 0 or above [`MAX_SIDE`], or there are more than
+    /// [`MAX_PIXELS`] pixels.
     BadSize {
         /// Requested width.
         width: usize,
@@ -230,7 +234,8 @@ impl std::fmt::Display for RenderError {
         match self {
             RenderError::BadSize { width, height } => write!(
                 f,
-                "bad image size {width}x{height}: width and height must be between 1 and {MAX_SIDE}"
+                "bad image size {width}x{height}: width and height must be between 1 and \
+                 {MAX_SIDE}, and there may be at most {MAX_PIXELS} pixels"
             ),
             RenderError::BadExtent => f.write_str(
                 "bad extent: expected finite UMIN,VMIN,UMAX,VMAX with UMIN < UMAX and VMIN < VMAX",
@@ -377,7 +382,10 @@ fn pixel_uv(s: &RenderSettings, x: f64, y: f64) -> [f64; 2] {
 /// Checks the settings: sizes, extent, radiance, and that every corner of the
 /// extent is strictly beyond the last hole (exact on the `f64` corners).
 pub fn check_settings(scene: &Scene, s: &RenderSettings) -> Result<(), RenderError> {
-    if !(1..=MAX_SIDE).contains(&s.width) || !(1..=MAX_SIDE).contains(&s.height) {
+    if !(1..=MAX_SIDE).contains(&s.width)
+        || !(1..=MAX_SIDE).contains(&s.height)
+        || s.width * s.height > MAX_PIXELS
+    {
         return Err(RenderError::BadSize {
             width: s.width,
             height: s.height,
@@ -463,32 +471,39 @@ pub fn encode_png(width: usize, height: usize, rgb: &[u8]) -> Result<Vec<u8>, Re
 
 /// A default extent: the bounding box of where the swaths' sample lines and
 /// the extremal stabbing lines cross the receiver beyond the last hole, with
-/// a margin of 10% on each side, widened to the aspect `width / height`.
-/// `None` when no such crossing exists (nothing is lit).
+/// a margin of 10% of its larger side all round, widened to the aspect
+/// `width / height`. When no such line crosses it (nothing is lit), the box
+/// of the last hole's vertices projected orthogonally onto the plane, with
+/// the same margin.
 pub fn default_extent(
     scene: &Scene,
     computation: &crate::stabbing::Computation,
     receiver: &Receiver,
     aspect: f64,
-) -> Option<Extent> {
+) -> Extent {
     let lines = computation.extremal_lines.iter().map(|l| l.through).chain(
         computation
             .swaths
             .iter()
             .flat_map(|s| s.samples.iter().copied()),
     );
+    let mut uvs: Vec<[f64; 2]> = lines
+        .filter_map(|[a, b]| curves::crossing_beyond(scene, receiver, a, b))
+        .collect();
+    if uvs.is_empty() {
+        let last = scene.polygon_count() - 1;
+        uvs = scene.polygons()[last]
+            .iter()
+            .map(|&p| receiver.coords(p))
+            .collect();
+    }
     let mut lo = [f64::INFINITY; 2];
     let mut hi = [f64::NEG_INFINITY; 2];
-    for [a, b] in lines {
-        if let Some(uv) = curves::crossing_beyond(scene, receiver, a, b) {
-            for i in 0..2 {
-                lo[i] = lo[i].min(uv[i]);
-                hi[i] = hi[i].max(uv[i]);
-            }
+    for uv in uvs {
+        for i in 0..2 {
+            lo[i] = lo[i].min(uv[i]);
+            hi[i] = hi[i].max(uv[i]);
         }
-    }
-    if !(lo[0] <= hi[0] && lo[1] <= hi[1]) {
-        return None;
     }
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let pad = if size > 0.0 {
@@ -500,7 +515,7 @@ pub fn default_extent(
         min: [lo[0] - pad, lo[1] - pad],
         max: [hi[0] + pad, hi[1] + pad],
     };
-    Some(e.with_aspect(aspect))
+    e.with_aspect(aspect)
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
