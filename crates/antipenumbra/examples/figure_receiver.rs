@@ -22,6 +22,7 @@ fn main() {
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/figures"));
     std::fs::create_dir_all(&dir).expect("cannot create the output directory");
+    let dir = dir.canonicalize().unwrap_or(dir);
     let scene = antipenumbra::generate::teller_fig16();
     let computation = antipenumbra::compute(&scene);
     let receiver = Receiver::new([0.0, 0.0, 6.0], [0.0, 0.0, 1.0]).unwrap();
