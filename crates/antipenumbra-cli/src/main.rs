@@ -8,6 +8,7 @@
 //! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
 //! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1] [--format text|json]
 //! antipenumbra export  SCENE.json -o OUT.glb|OUT.gltf|OUT.obj [--depth D]
+//! antipenumbra render   SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent ...] [--size WxH] -o FILE.png|FILE.svg
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -32,6 +33,7 @@ mod cells_cmd;
 mod export_cmd;
 mod json;
 mod receiver_cmd;
+mod render_cmd;
 mod text;
 mod view_cmd;
 
@@ -79,6 +81,10 @@ enum Command {
     /// glTF 2.0 (.glb, .gltf) or Wavefront OBJ (.obj + .mtl)
     /// ([`export_cmd`]).
     Export(export_cmd::ExportArgs),
+    /// The exact soft shadow on a receiver plane beyond the last hole, with
+    /// the illumination discontinuity curves, as PNG and/or SVG
+    /// ([`render_cmd`]).
+    Render(render_cmd::RenderArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -194,6 +200,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pvs(args) => cells_cmd::pvs(args)?,
         Command::Receiver(args) => receiver_cmd::run(&args)?,
         Command::Export(args) => export_cmd::run(&args)?,
+        Command::Render(args) => render_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout
