@@ -28,6 +28,24 @@
 //!
 //! Coordinates are the scene's, converted to `f32` (glTF's vertex type); the
 //! geometry is an `f64` construction for viewing, not for decisions.
+//!
+//! ```
+//! use antipenumbra::export::{gltf, obj, ExportOptions, Model};
+//! use antipenumbra::{compute, Scene};
+//! let scene = Scene::from_polygons(vec![
+//!     vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+//!     vec![[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]],
+//! ])
+//! .unwrap();
+//! let computation = compute(&scene);
+//! let options = ExportOptions { depth: Some(2.0), ..ExportOptions::default() };
+//! let model = Model::build(&scene, &computation, &options).unwrap();
+//! assert_eq!(model.parts[0].name, "light");
+//! let glb: Vec<u8> = gltf::to_glb(&model);
+//! assert_eq!(&glb[0..4], b"glTF");
+//! let (obj_text, mtl_text) = obj::to_obj(&model, "scene.mtl");
+//! assert!(obj_text.contains("o hole 1") && mtl_text.contains("newmtl light"));
+//! ```
 
 pub mod gltf;
 pub mod obj;
