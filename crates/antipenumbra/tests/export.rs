@@ -479,7 +479,16 @@ fn line_at_gives_stabbing_lines_on_the_generators() {
             let n = antipenumbra::swath::SAMPLES;
             for k in 1..n - 1 {
                 let (_, th) = s.line_at(scene, k as f64 / (n - 1) as f64).unwrap();
-                assert_eq!(th, s.samples[k], "swath {si} sample {k}");
+                // Same curve, evaluated in scene coordinates: equal up to rounding.
+                for (a, b) in th.iter().zip(&s.samples[k]) {
+                    let d = sub(*a, *b);
+                    let size = 1.0 + a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+                    assert!(
+                        d.iter().all(|v| v.abs() <= 1e-9 * size),
+                        "swath {si} sample {k}: {th:?} vs {:?}",
+                        s.samples[k]
+                    );
+                }
             }
             for k in 0..=64 {
                 let t = k as f64 / 64.0;
