@@ -291,7 +291,10 @@ impl Swath {
         if !through.iter().flatten().all(|v| v.is_finite()) || through[0] == through[1] {
             return None;
         }
-        Some((Plucker::from_points(through[0], through[1]).normalized(), through))
+        Some((
+            Plucker::from_points(through[0], through[1]).normalized(),
+            through,
+        ))
     }
 }
 
