@@ -50,6 +50,8 @@ enum Mode {
 struct ViewStats {
     checked: usize,
     skipped: usize,
+    /// Points beside internal swaths whose two sides were seen to differ in aspect.
+    aspect: usize,
 }
 
 /// The structural checks shared by every scene.
@@ -297,14 +299,34 @@ fn view_check(scene: &Scene, c: &Computation, si: usize, stats: &mut ViewStats) 
             assert!(len > 0.0);
             let normal = mul(normal, 1.0 / len);
             let x = beyond(k, kappa);
-            let (mut both, mut one) = (false, true);
+            let (mut both, mut one, mut differs) = (false, true, false);
             for rel in [1e-7, 1e-9, 1e-11] {
                 let delta = rel * norm(d);
                 let va = view_from(scene, add(x, mul(normal, delta))).unwrap();
                 let vb = view_from(scene, sub(x, mul(normal, delta))).unwrap();
                 let (la, lb) = (va.region != Region::Umbra, vb.region != Region::Umbra);
-                both |= la && lb;
+                // both sides see a positive area of the light
+                let area = |v: &antipenumbra::View| v.visible.len() >= 3 && v.fraction > 0.0;
+                if area(&va) && area(&vb) {
+                    both = true;
+                    let edges = |v: &antipenumbra::View| {
+                        let mut e: Vec<usize> = v.aspect.iter().map(|a| a.edge).collect();
+                        e.sort_unstable();
+                        e.dedup();
+                        e
+                    };
+                    differs |= edges(&va) != edges(&vb);
+                }
                 one &= la != lb;
+            }
+            if both && s.class == SwathClass::Internal {
+                // crossing an internal swath changes which edges bound the view
+                assert!(
+                    differs,
+                    "internal swath {si} ({:?}, edges {:?}): the same aspect on both sides",
+                    s.kind, s.edges
+                );
+                stats.aspect += 1;
             }
             verdicts.push(if both {
                 Some(SwathClass::Internal)
@@ -334,11 +356,101 @@ fn view_check(scene: &Scene, c: &Computation, si: usize, stats: &mut ViewStats) 
     }
 }
 
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Boundary curves of the lit set on a receiver plane parallel to the last
+/// hole, `depth` times the distance from the light's plane beyond it: an
+/// `n × n` grid over the box of the swath samples' crossings (enlarged by
+/// 30%), each point tested exactly with `view_from`; lit points are
+/// flood-filled with 8-connectivity (pieces), unlit ones with 4-connectivity
+/// (holes: unlit pieces not touching the grid's border). Returns `(pieces,
+/// holes, lit points)`; the number of boundary curves is `pieces + holes`.
+fn receiver_curves(scene: &Scene, c: &Computation, depth: f64, n: usize) -> (usize, usize, usize) {
+    let last = scene.polygon_count() - 1;
+    let (o, nrm) = scene.plane(last);
+    let (o0, _) = scene.plane(0);
+    let gap = dot(sub(o, o0), nrm).abs();
+    let origin = add(o, mul(nrm, depth * gap));
+    let helper = if nrm[0].abs() < 0.6 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let u = cross(nrm, helper);
+    let u = mul(u, 1.0 / norm(u));
+    let v = cross(nrm, u);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for [p, q] in c.swaths.iter().flat_map(|s| s.samples.iter()) {
+        let d = sub(*q, *p);
+        let t = dot(sub(origin, *p), nrm) / dot(d, nrm);
+        let x = sub(add(*p, mul(d, t)), origin);
+        let (a, b) = (dot(x, u), dot(x, v));
+        lo = [lo[0].min(a), lo[1].min(b)];
+        hi = [hi[0].max(a), hi[1].max(b)];
+    }
+    assert!(lo[0].is_finite() && hi[0].is_finite());
+    let w = [(hi[0] - lo[0]) * 1.3, (hi[1] - lo[1]) * 1.3];
+    let c0 = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    let lit: Vec<Vec<bool>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let a = c0[0] + w[0] * ((i as f64 + 0.5) / n as f64 - 0.5);
+                    let b = c0[1] + w[1] * ((j as f64 + 0.5) / n as f64 - 0.5);
+                    let x = add(origin, add(mul(u, a), mul(v, b)));
+                    view_from(scene, x).unwrap().region != Region::Umbra
+                })
+                .collect()
+        })
+        .collect();
+    let cells = lit.iter().flatten().filter(|&&x| x).count();
+    let count = |want: bool, eight: bool, border_counts: bool| -> usize {
+        let mut seen = vec![vec![false; n]; n];
+        let mut k = 0;
+        for i in 0..n {
+            for j in 0..n {
+                if lit[i][j] != want || seen[i][j] {
+                    continue;
+                }
+                let mut stack = vec![(i, j)];
+                seen[i][j] = true;
+                let mut border = false;
+                while let Some((x, y)) = stack.pop() {
+                    border |= x == 0 || y == 0 || x == n - 1 || y == n - 1;
+                    for dx in -1i64..=1 {
+                        for dy in -1i64..=1 {
+                            if !eight && dx != 0 && dy != 0 {
+                                continue;
+                            }
+                            let (p, q) = (x as i64 + dx, y as i64 + dy);
+                            if p < 0 || q < 0 || p >= n as i64 || q >= n as i64 {
+                                continue;
+                            }
+                            let (p, q) = (p as usize, q as usize);
+                            if lit[p][q] == want && !seen[p][q] {
+                                seen[p][q] = true;
+                                stack.push((p, q));
+                            }
+                        }
+                    }
+                }
+                if border_counts || !border {
+                    k += 1;
+                }
+            }
+        }
+        k
+    };
+    (count(true, true, true), count(false, false, false), cells)
+}
+
 #[test]
 fn random_scenes() {
     let start = std::time::Instant::now();
     let mut stats = ViewStats::default();
-    let (mut with_lines, mut swaths, mut loops) = (0, 0, 0);
+    let (mut with_lines, mut swaths, mut loops, mut received) = (0, 0, 0, 0);
     for seed in 0..600u64 {
         let polygons = 2 + (seed % 5) as usize;
         let max_vertices = 3 + (seed / 5 % 4) as usize;
@@ -347,13 +459,28 @@ fn random_scenes() {
         if !c.extremal_lines.is_empty() {
             with_lines += 1;
             assert!(!c.components.is_empty(), "seed {seed}: lines but no loop");
+            // independently: the boundary curves of the lit set on a receiver
+            // plane (when the grid resolves it)
+            let (pieces, holes, cells) = receiver_curves(&scene, &c, 0.5, 32);
+            if cells >= 40 {
+                assert_eq!(
+                    pieces + holes,
+                    c.components.len(),
+                    "seed {seed}: {pieces} lit pieces, {holes} holes"
+                );
+                received += 1;
+            }
         }
         swaths += c.swaths.len();
         loops += c.components.len();
     }
     println!(
-        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, view test {stats:?}, {:?}",
+        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, {received} checked on a receiver plane, view test {stats:?}, {:?}",
         start.elapsed()
+    );
+    assert!(
+        received * 10 >= with_lines * 9,
+        "{received} of {with_lines}"
     );
     assert!(stats.skipped * 20 <= stats.checked, "{stats:?}");
 }
@@ -499,6 +626,33 @@ fn three_slits_have_two_loops() {
     println!("three slits: {stats:?}");
 }
 
+/// The third slit moved across the band in steps of 1/32: two components
+/// while it cuts the band, one when it no longer does; the count must match
+/// the lit pieces on two receiver planes wherever both planes agree (near the
+/// transition the pieces can join between the planes).
+#[test]
+fn slit_offsets_match_receivers() {
+    let scene = example("three-slits.json");
+    let mut seen = [0usize; 3];
+    for k in -4i32..=4 {
+        let dy = k as f64 / 32.0;
+        let mut polys = scene.polygons().to_vec();
+        for v in polys[3].iter_mut() {
+            v[1] += dy;
+        }
+        let moved = Scene::from_polygons(polys).unwrap();
+        let mut stats = ViewStats::default();
+        let c = check(&moved, Mode::Generic, &mut stats);
+        let a = receiver_components(&moved, 3.75, 0.05, 0.025).0;
+        let b = receiver_components(&moved, 4.5, 0.05, 0.025).0;
+        if a == b {
+            assert_eq!(c.components.len(), a, "dy = {dy}");
+            seen[a.min(2)] += 1;
+        }
+    }
+    assert!(seen[1] >= 2 && seen[2] >= 2, "{seen:?}");
+}
+
 #[test]
 fn doorways() {
     let mut stats = ViewStats::default();
@@ -514,6 +668,13 @@ fn doorways() {
         let c = check(&scene, Mode::Degenerate, &mut stats);
         if !c.extremal_lines.is_empty() {
             assert!(!c.components.is_empty());
+        }
+        if !c.extremal_lines.is_empty() {
+            for depth in [0.25, 1.0] {
+                let (pieces, holes, cells) = receiver_curves(&scene, &c, depth, 48);
+                assert!(cells >= 100);
+                assert_eq!(pieces + holes, c.components.len(), "depth {depth}");
+            }
         }
         // parallel walls: four VE swaths meet at VV lines (two coplanar pairs),
         // paired by their cyclic order into one closed walk
