@@ -56,6 +56,16 @@
 //! Everything is done with big integers on the input scaled by one power of
 //! two. When no sample certifies (a sliver of a face, a rank-3 face with more
 //! than three generators, a rank 0 or 1 face) the function returns `None`.
+//!
+//! # Exact lines on a face's curve
+//!
+//! The same constructions put an exact rational line on a face's curve next to
+//! a numerical one ([`exact_inside`]), which decides exactly whether a piece of
+//! the curve between two crossings of the face's boundary is inside the face:
+//! the regulus of three skew generators `a, b, c` is parametrised by the point
+//! `P(t)` of `a` (`t` an `f64`), the line through `P(t)` meeting `b` and `c`
+//! being the meet of the planes `(P(t), b)` and `(P(t), c)`; a VE pencil by the
+//! line through `v` and a point of `C`; a degenerate rank-2 pencil as above.
 
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
@@ -252,6 +262,24 @@ impl ExactScene {
         })
     }
 
+    /// The point `a + t (b − a)` exactly (`t` a finite `f64`).
+    fn on_segment(&self, a: [f64; 3], b: [f64; 3], t: f64) -> Option<Point> {
+        let (pa, pb) = (self.point(a)?, self.point(b)?);
+        if !t.is_finite() || !pa.w.is_one() || !pb.w.is_one() {
+            return None;
+        }
+        let (m, e) = decompose(t);
+        let (num, den) = if e >= 0 {
+            (I::from(m) << e as usize, I::one())
+        } else {
+            (I::from(m), I::one() << (-e) as usize)
+        };
+        Some(Point {
+            x: add(&scale(&pa.x, &den), &scale(&sub(&pb.x, &pa.x), &num)),
+            w: den,
+        })
+    }
+
     fn beyond_last(&self, x: &Point) -> bool {
         let (n, n0) = &self.last;
         (dot(n, &x.x) + n0 * &x.w).is_positive()
@@ -344,107 +372,103 @@ fn in_cone(y: &V, gens: &[V]) -> bool {
     false
 }
 
-/// The exact class of the swath with generator edges `generators` by the
-/// probe-line criterion (module documentation), using the sample lines
-/// `samples` (each by two points, from the light towards the last hole) as
-/// approximate guides. `None` when no sample certifies.
-pub(crate) fn probe_class(
-    scene: &Scene,
-    ex: &ExactScene,
-    generators: &[usize],
-    samples: &[[[f64; 3]; 2]],
-) -> Option<SwathClass> {
-    if generators.len() < 3 {
-        return None;
-    }
-    let gens: Vec<&Line> = generators.iter().map(|&g| &ex.lines[g]).collect();
-    let g6: Vec<[I; 6]> = gens.iter().map(|l| as6(l)).collect();
-    // three independent generators and three coordinates on which they are
-    // independent
-    let mut basis = None;
-    'search: for a in 0..gens.len() {
-        for b in a + 1..gens.len() {
-            for c in b + 1..gens.len() {
-                for i in 0..6 {
-                    for j in i + 1..6 {
-                        for k in j + 1..6 {
-                            let v =
-                                |x: &[I; 6]| -> V { [x[i].clone(), x[j].clone(), x[k].clone()] };
-                            if !det3(&v(&g6[a]), &v(&g6[b]), &v(&g6[c])).is_zero() {
-                                basis = Some(([a, b, c], [i, j, k]));
-                                break 'search;
+/// The exact data of a face whose form has rank 2 (module documentation):
+/// three independent generators, coordinates on which they are independent,
+/// and the planes spanned by the radical line `r` and a generator.
+struct Pencils<'a> {
+    gens: Vec<&'a Line>,
+    basis: [&'a Line; 3],
+    coords: [usize; 3],
+    planes: Vec<(V, I)>,
+}
+
+impl<'a> Pencils<'a> {
+    fn new(scene: &Scene, ex: &'a ExactScene, generators: &[usize]) -> Option<Pencils<'a>> {
+        if generators.len() < 3 {
+            return None;
+        }
+        let gens: Vec<&Line> = generators.iter().map(|&g| &ex.lines[g]).collect();
+        let g6: Vec<[I; 6]> = gens.iter().map(|l| as6(l)).collect();
+        let mut found = None;
+        'search: for a in 0..gens.len() {
+            for b in a + 1..gens.len() {
+                for c in b + 1..gens.len() {
+                    for i in 0..6 {
+                        for j in i + 1..6 {
+                            for k in j + 1..6 {
+                                let v = |x: &[I; 6]| -> V {
+                                    [x[i].clone(), x[j].clone(), x[k].clone()]
+                                };
+                                if !det3(&v(&g6[a]), &v(&g6[b]), &v(&g6[c])).is_zero() {
+                                    found = Some(([a, b, c], [i, j, k]));
+                                    break 'search;
+                                }
                             }
                         }
                     }
                 }
             }
         }
-    }
-    let (bi, coords) = basis?;
-    let b: [&Line; 3] = bi.map(|i| gens[i]);
-    // Gram matrix of the basis: rank 2 is the case handled here
-    let gram: [V; 3] = std::array::from_fn(|i| std::array::from_fn(|j| side(b[i], b[j])));
-    if !det3(&gram[0], &gram[1], &gram[2]).is_zero() {
-        return None;
-    }
-    let k = kernel_rank2(&gram)?;
-    let r = combine(&b, &k);
-    let r6 = as6(&r);
-    // the two planes spanned by r and a generator
-    let mut planes: Vec<(V, I)> = Vec::new();
-    let rp = points_of(&r);
-    for (gi, g) in generators.iter().enumerate() {
-        if proportional6(&g6[gi], &r6) {
-            continue;
+        let (bi, coords) = found?;
+        let basis: [&Line; 3] = bi.map(|i| gens[i]);
+        let gram: [V; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|j| side(basis[i], basis[j])));
+        if !det3(&gram[0], &gram[1], &gram[2]).is_zero() {
+            return None;
         }
-        let e = &scene.edges()[*g];
-        let (Some(pa), Some(pb)) = (ex.point(e.from), ex.point(e.to)) else {
-            continue;
-        };
-        if let Some(pl) = rp.iter().find_map(|p| plane3(&pa, &pb, p)) {
-            if !planes.iter().any(|q| same_plane(q, &pl)) {
-                planes.push(pl);
+        let k = kernel_rank2(&gram)?;
+        let r = combine(&basis, &k);
+        let r6 = as6(&r);
+        let mut planes: Vec<(V, I)> = Vec::new();
+        let rp = points_of(&r);
+        for (gi, g) in generators.iter().enumerate() {
+            if proportional6(&g6[gi], &r6) {
+                continue;
+            }
+            let e = &scene.edges()[*g];
+            let (Some(pa), Some(pb)) = (ex.point(e.from), ex.point(e.to)) else {
+                continue;
+            };
+            if let Some(pl) = rp.iter().find_map(|p| plane3(&pa, &pb, p)) {
+                if !planes.iter().any(|q| same_plane(q, &pl)) {
+                    planes.push(pl);
+                }
             }
         }
+        Some(Pencils {
+            gens,
+            basis,
+            coords,
+            planes,
+        })
     }
-    let proj = |pt: &[I; 6]| -> V { coords.map(|i| pt[i].clone()) };
-    let gcoords: Vec<V> = g6.iter().map(proj).collect();
-    // samples from the middle outwards
-    let mid = samples.len() / 2;
-    let mut order: Vec<usize> = (1..samples.len().saturating_sub(1)).collect();
-    order.sort_by_key(|&i| i.abs_diff(mid));
-    for si in order {
-        let [p, q] = samples[si];
-        let x0f = [
-            q[0] + 0.25 * (q[0] - p[0]),
-            q[1] + 0.25 * (q[1] - p[1]),
-            q[2] + 0.25 * (q[2] - p[2]),
-        ];
-        let Some(x0) = ex.point(x0f) else { continue };
-        let Some(pp) = ex.point(p) else { continue };
-        // the plane nearest to the sample line first
+
+    /// The line tight on every generator through the point `x0` projected
+    /// onto the plane among [`Pencils::planes`] nearest to the sample line
+    /// `p → x0` (tried in that order), directed like it: the line and its
+    /// point `X`.
+    fn lines_near(&self, x0: &Point, pp: &Point) -> Vec<(Line, Point)> {
         let dist = |pl: &(V, I), pt: &Point| -> f64 {
             let v = dot(&pl.0, &pt.x) + &pl.1 * &pt.w;
             let n = dot(&pl.0, &pl.0);
-            let f = |x: &I| -> f64 { num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::INFINITY) };
-            let w = f(&pt.w);
-            (f(&v) / w).abs() / f(&n).sqrt()
+            (to_f64(&v) / to_f64(&pt.w)).abs() / to_f64(&n).sqrt()
         };
-        let mut pls: Vec<&(V, I)> = planes.iter().collect();
-        pls.sort_by(|a, c| (dist(a, &x0) + dist(a, &pp)).total_cmp(&(dist(c, &x0) + dist(c, &pp))));
+        let mut pls: Vec<&(V, I)> = self.planes.iter().collect();
+        pls.sort_by(|a, c| (dist(a, x0) + dist(a, pp)).total_cmp(&(dist(c, x0) + dist(c, pp))));
+        let mut out = Vec::new();
         for (n, n0) in pls {
-            // 1. project onto the plane
             let nn = dot(n, n);
             let off = dot(n, &x0.x) + n0 * &x0.w;
             let x = Point {
                 x: sub(&scale(&x0.x, &nn), &scale(n, &off)),
                 w: &x0.w * &nn,
             };
-            if !x.w.is_positive() || !ex.beyond_last(&x) {
+            if !x.w.is_positive() {
                 continue;
             }
-            // 2. the line through x tight on every generator: w m_g + d_g × x
-            let rows: Vec<V> = gens
+            // w m_g + d_g × x: the direction is their common kernel
+            let rows: Vec<V> = self
+                .gens
                 .iter()
                 .map(|g| add(&scale(&g.m, &x.w), &cross(&g.d, &x.x)))
                 .collect();
@@ -459,27 +483,112 @@ pub(crate) fn probe_class(
                 d: scale(&d, &x.w),
                 m: cross(&x.x, &d),
             };
-            // 3. certify: strictly positive on every other constraint
-            let certified = ex.lines.iter().enumerate().all(|(h, lh)| {
-                let s = side(&ell, lh);
-                if generators.contains(&h) {
-                    s.is_zero()
-                } else {
-                    s.is_positive()
-                }
-            });
-            if !certified {
+            out.push((ell, x));
+        }
+        out
+    }
+}
+
+/// `d · v` for an exact `d` and an `f64` vector, in `f64` (only its sign is
+/// used, for vectors within `10⁻⁶` of parallel).
+fn dot_f(d: &V, v: [f64; 3]) -> f64 {
+    let f = d.clone().map(|x| to_f64(&x));
+    let n = f.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    if !(n > 0.0 && n.is_finite()) {
+        return 0.0;
+    }
+    (f[0] / n) * v[0] + (f[1] / n) * v[1] + (f[2] / n) * v[2]
+}
+
+fn to_f64(x: &I) -> f64 {
+    num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::INFINITY)
+}
+
+/// `+1` if `ell` is strictly positive on every non-generator constraint,
+/// `−1` if strictly negative on all of them (the reversed line is), `0`
+/// otherwise; `None` if it is not tight on every generator.
+fn strict_sign(ex: &ExactScene, generators: &[usize], ell: &Line) -> Option<i8> {
+    let others: Vec<usize> = (0..ex.lines.len())
+        .filter(|h| !generators.contains(h))
+        .collect();
+    strict_sign_on(ex, generators, &others, ell)
+}
+
+/// [`strict_sign`] on the constraints `others` only.
+fn strict_sign_on(
+    ex: &ExactScene,
+    generators: &[usize],
+    others: &[usize],
+    ell: &Line,
+) -> Option<i8> {
+    if generators
+        .iter()
+        .any(|&g| !side(ell, &ex.lines[g]).is_zero())
+    {
+        return None;
+    }
+    let (mut pos, mut neg) = (true, true);
+    for &h in others {
+        let s = side(ell, &ex.lines[h]);
+        pos &= s.is_positive();
+        neg &= s.is_negative();
+        if !pos && !neg {
+            return Some(0);
+        }
+    }
+    Some(if pos {
+        1
+    } else if neg {
+        -1
+    } else {
+        0
+    })
+}
+
+/// The exact class of the swath with generator edges `generators` by the
+/// probe-line criterion (module documentation), using the sample lines
+/// `samples` (each by two points, from the light towards the last hole) as
+/// approximate guides. `None` when no sample certifies.
+pub(crate) fn probe_class(
+    scene: &Scene,
+    ex: &ExactScene,
+    generators: &[usize],
+    samples: &[[[f64; 3]; 2]],
+) -> Option<SwathClass> {
+    let pen = Pencils::new(scene, ex, generators)?;
+    let proj = |pt: &[I; 6]| -> V { pen.coords.map(|i| pt[i].clone()) };
+    let gcoords: Vec<V> = pen.gens.iter().map(|l| proj(&as6(l))).collect();
+    // samples from the middle outwards
+    let mid = samples.len() / 2;
+    let mut order: Vec<usize> = (1..samples.len().saturating_sub(1)).collect();
+    order.sort_by_key(|&i| i.abs_diff(mid));
+    for si in order {
+        let [p, q] = samples[si];
+        let x0f = [
+            q[0] + 0.25 * (q[0] - p[0]),
+            q[1] + 0.25 * (q[1] - p[1]),
+            q[2] + 0.25 * (q[2] - p[2]),
+        ];
+        let (Some(x0), Some(pp)) = (ex.point(x0f), ex.point(p)) else {
+            continue;
+        };
+        for (ell, x) in pen.lines_near(&x0, &pp) {
+            // certify: a stabbing line in the relative interior of the face,
+            // the point strictly beyond the last hole
+            if strict_sign(ex, generators, &ell) != Some(1) || !ex.beyond_last(&x) {
                 continue;
             }
-            // 4. y: the line through x in span(b): Σ c_i (w m_i − x × d_i) = 0
-            let cols: [V; 3] = b.map(|l| sub(&scale(&l.m, &x.w), &cross(&x.x, &l.d)));
+            // y: the line through x in span(basis): Σ c_i (w m_i − x × d_i) = 0
+            let cols: [V; 3] = pen
+                .basis
+                .map(|l| sub(&scale(&l.m, &x.w), &cross(&x.x, &l.d)));
             let rows_y: Vec<V> = (0..3)
                 .map(|t| [cols[0][t].clone(), cols[1][t].clone(), cols[2][t].clone()])
                 .collect();
             let Some(c) = kernel_rank2(&rows_y) else {
                 continue;
             };
-            let y = combine(&b, &c);
+            let y = combine(&pen.basis, &c);
             let yc = proj(&as6(&y));
             let neg = yc.clone().map(|v| -v);
             let penumbral = in_cone(&yc, &gcoords) || in_cone(&neg, &gcoords);
@@ -491,4 +600,157 @@ pub(crate) fn probe_class(
         }
     }
     None
+}
+
+/// How to put an exact rational line on a face's curve next to a numerical
+/// one.
+pub(crate) enum Curve {
+    /// Three pairwise skew generators: the line through a point of the first
+    /// meeting the other two (the regulus, parametrised by the first).
+    Regulus([usize; 3]),
+    /// A VE face: the line through vertex `v` and a point of edge `c`.
+    Pencil {
+        /// The vertex.
+        v: [f64; 3],
+        /// The edge id.
+        c: usize,
+    },
+    /// A degenerate face of rank 2: the pencils of [`Pencils`].
+    Rank2,
+}
+
+/// Whether the point of the face's curve next to the numerical line `through`
+/// (two points, from the light on) lies in the relative interior of the face,
+/// decided on an exact rational line of the curve within `10⁻⁶` (relative) of
+/// it; `None` when no such line is found (then the caller falls back to a
+/// numerical test). The numerical line is oriented by `direction` (the
+/// antipodal point of the curve is the reversed line). `facets` holds one constraint per edge of the face, tight
+/// on that edge but not on the face: within the face's span they are its
+/// facet inequalities, so a line tight on the generators lies in the relative
+/// interior iff it is strictly positive on them.
+pub(crate) fn exact_inside(
+    scene: &Scene,
+    ex: &ExactScene,
+    curve: &Curve,
+    generators: &[usize],
+    facets: &[usize],
+    through: [[f64; 3]; 2],
+    direction: [f64; 3],
+) -> Option<bool> {
+    let [p, q] = through;
+    let dnum = direction;
+    let lnum = (dnum[0] * dnum[0] + dnum[1] * dnum[1] + dnum[2] * dnum[2]).sqrt();
+    if !(lnum > 0.0 && lnum.is_finite()) {
+        return None;
+    }
+    // the parameter of the point of the line a→b closest to the numerical line
+    let closest = |a: [f64; 3], b: [f64; 3]| -> Option<f64> {
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let w0 = [a[0] - p[0], a[1] - p[1], a[2] - p[2]];
+        let d3 = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+        let (aa, bb, cc, dd, ee) = (
+            d3(u, u),
+            d3(u, dnum),
+            d3(dnum, dnum),
+            d3(u, w0),
+            d3(dnum, w0),
+        );
+        let den = aa * cc - bb * bb;
+        let t = (bb * ee - cc * dd) / den;
+        t.is_finite().then_some(t)
+    };
+    let candidates: Vec<Line> = match *curve {
+        Curve::Regulus([a, b, c]) => {
+            let e = scene.edges();
+            let t = closest(e[a].from, e[a].to)?;
+            let pt = ex.on_segment(e[a].from, e[a].to, t)?;
+            let plane_with = |g: usize| -> Option<(V, I)> {
+                plane3(&pt, &ex.point(e[g].from)?, &ex.point(e[g].to)?)
+            };
+            let (n1, c1) = plane_with(b)?;
+            let (n2, c2) = plane_with(c)?;
+            let d = cross(&n1, &n2);
+            let m = sub(&scale(&n2, &c1), &scale(&n1, &c2));
+            vec![Line { d, m }]
+        }
+        Curve::Pencil { v, c } => {
+            let e = &scene.edges()[c];
+            let t = closest(e.from, e.to)?;
+            let pt = ex.on_segment(e.from, e.to, t)?;
+            let v = ex.point(v)?;
+            // through v (w = 1 after scaling) and pt
+            let d = sub(&scale(&pt.x, &v.w), &scale(&v.x, &pt.w));
+            let m = cross(&v.x, &pt.x);
+            vec![Line { d, m }]
+        }
+        Curve::Rank2 => {
+            let pen = Pencils::new(scene, ex, generators)?;
+            // off the polygons (a pencil's centre can be a vertex of one)
+            let x0 = ex.point([
+                q[0] + 0.25 * (q[0] - p[0]),
+                q[1] + 0.25 * (q[1] - p[1]),
+                q[2] + 0.25 * (q[2] - p[2]),
+            ])?;
+            let pp = ex.point(p)?;
+            pen.lines_near(&x0, &pp)
+                .into_iter()
+                .map(|(l, _)| l)
+                .collect()
+        }
+    };
+    for ell in candidates {
+        if !near(ex, &ell, p, dnum, lnum) {
+            continue;
+        }
+        // orient it like the numerical line
+        let along = dot_f(&ell.d, dnum);
+        let ell = if along < 0.0 {
+            Line {
+                d: ell.d.map(|x| -x),
+                m: ell.m.map(|x| -x),
+            }
+        } else {
+            ell
+        };
+        return match strict_sign_on(ex, generators, facets, &ell) {
+            Some(s) => Some(s == 1),
+            None => continue,
+        };
+    }
+    None
+}
+
+/// Whether the exact line is within `10⁻⁶` of the numerical line `p + t d`
+/// (directions up to sign, and the distance of `p` from it relative to the
+/// scene's size).
+fn near(ex: &ExactScene, ell: &Line, p: [f64; 3], d: [f64; 3], len: f64) -> bool {
+    let scale_e = 2f64.powi(ex.e);
+    let df = ell.d.clone().map(|x| to_f64(&x));
+    let mf = ell.m.clone().map(|x| to_f64(&x));
+    let nd = (df[0] * df[0] + df[1] * df[1] + df[2] * df[2]).sqrt();
+    if !(nd > 0.0 && nd.is_finite() && mf.iter().all(|x| x.is_finite())) {
+        return false;
+    }
+    let u = df.map(|x| x / nd);
+    let dn = d.map(|x| x / len);
+    let c = [
+        u[1] * dn[2] - u[2] * dn[1],
+        u[2] * dn[0] - u[0] * dn[2],
+        u[0] * dn[1] - u[1] * dn[0],
+    ];
+    let sin = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    // a point of the exact line: d × m / |d|², in scene units
+    let foot = [
+        (df[1] * mf[2] - df[2] * mf[1]) / (nd * nd) * scale_e,
+        (df[2] * mf[0] - df[0] * mf[2]) / (nd * nd) * scale_e,
+        (df[0] * mf[1] - df[1] * mf[0]) / (nd * nd) * scale_e,
+    ];
+    let w = [p[0] - foot[0], p[1] - foot[1], p[2] - foot[2]];
+    let off = [
+        w[1] * u[2] - w[2] * u[1],
+        w[2] * u[0] - w[0] * u[2],
+        w[0] * u[1] - w[1] * u[0],
+    ];
+    let dist = (off[0] * off[0] + off[1] * off[1] + off[2] * off[2]).sqrt();
+    sin < 1e-6 && dist < 1e-6 * len.max(1.0)
 }

@@ -43,8 +43,17 @@
 //! cyclically, and each pair of cyclically consecutive crossings bounds a piece
 //! of the curve that, containing no further boundary crossing, lies entirely
 //! inside or entirely outside `F`; the piece is an arc of the swath when its
-//! midpoint lies strictly inside `F` (every edge half-plane of the spherical
-//! polygon positive with a relative margin of `1e-11`). A face can thus carry
+//! midpoint lies strictly inside `F`. That test is **exact**: the midpoint's
+//! line is replaced by a rational line *of the curve* next to it (within
+//! `10⁻⁶`), and that line is tested exactly against the face's facet
+//! inequalities (one constraint per edge of `F`, strictly positive in the
+//! relative interior). The rational curves: for EEE the regulus parametrised by
+//! a point of the first generator (the line through it meeting the other two);
+//! for VE the pencil of lines through `v` and a point of `C`; for degenerate
+//! rank-2 faces the pencil found by the `containment` module. Only when no
+//! such line is found (none on the test scenes) does the old numerical test
+//! decide (every edge half-plane of the spherical polygon positive with a
+//! relative margin of `1e-11`). A face can thus carry
 //! several arcs (a conic crossing it more than once), arcs meeting at a shared
 //! vertex line, or none. A closed loop cannot lie inside a face: its lines would
 //! have to meet every point of a generator edge's line.
@@ -111,17 +120,22 @@
 //! Exact: which faces, vertices and edges exist and are tight where
 //! ([`crate::polytope`]); which extremal lines exist and where
 //! ([`crate::stabbing`]); the inertia of each face's conic; the kind; the class
-//! of VE, EEE and degenerate swaths. Approximate: the placement of the crossings on the
-//! curve (angles from rounded coordinates; two crossings closer than rounding
-//! could be ordered wrongly), the midpoint test (margin `1e-11`), the sample
-//! lines, and the class of two-parameter families (and of the rare degenerate
-//! swath no probe certifies, flagged by [`Swath::exact_class`]).
+//! of VE, EEE and degenerate swaths; whether the piece of a curve between two
+//! consecutive crossings lies inside the face (decided on an exact line of the
+//! curve). Approximate: the placement of the crossings on the curve (angles
+//! from rounded coordinates: two crossings closer than rounding could be
+//! ordered wrongly, which the tests would see as an extremal line ending the
+//! wrong number of swaths), the assignment of a crossing to one of the two
+//! loops of a conic or lines of a line pair (a `10⁻⁷` tolerance), the choice of
+//! the exact line next to a midpoint (`10⁻⁶`), the sample lines, and the class
+//! of two-parameter families (and of the rare degenerate swath no probe
+//! certifies, flagged by [`Swath::exact_class`]).
 
 use rustc_hash::FxHashMap as HashMap;
 
 use num_bigint::BigInt;
 
-use crate::containment::{probe_class, ExactScene};
+use crate::containment::{exact_inside, probe_class, Curve as ExactCurve, ExactScene};
 use crate::kernel::filter::Ball;
 use crate::kernel::predicates::{orient3d, side_sign};
 use crate::kernel::{exact, Sign};
@@ -875,6 +889,29 @@ fn face_swaths(
         }
         _ => return, // definite or semidefinite of rank 2: no arc
     };
+    // how to put exact lines on the curve, and the face's facet inequalities
+    let curve_kind = match kind {
+        SwathKind::EEE => {
+            let g = &generators;
+            ExactCurve::Regulus([g[0], g[1], g[2]])
+        }
+        SwathKind::VE => match ve_parts(scene, &generators) {
+            Some((v, _, c)) => ExactCurve::Pencil { v, c },
+            None => ExactCurve::Rank2,
+        },
+        SwathKind::Degenerate => ExactCurve::Rank2,
+    };
+    let facets: Vec<usize> = face
+        .subfaces
+        .iter()
+        .filter_map(|&s| {
+            lattice.faces[1][s]
+                .tight
+                .iter()
+                .copied()
+                .find(|h| generators.binary_search(h).is_err())
+        })
+        .collect();
     // place the crossings on the curves
     let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::new(); curves.len()];
     for &l in ends {
@@ -903,7 +940,23 @@ fn face_swaths(
                 tb += 2.0 * std::f64::consts::PI;
             }
             let mid = unit3(curves[ci].point(0.5 * (ta + tb)));
-            if geom.inside(mid) <= INSIDE_MARGIN {
+            // exactly on a rational line of the curve next to the midpoint;
+            // the margin only when none is found
+            let inside = frame
+                .sample(scene, &geom.embed(mid))
+                .and_then(|(pl, th)| {
+                    exact_inside(
+                        scene,
+                        frame.exact(scene),
+                        &curve_kind,
+                        &generators,
+                        &facets,
+                        th,
+                        pl.direction(),
+                    )
+                })
+                .unwrap_or_else(|| geom.inside(mid) > INSIDE_MARGIN);
+            if !inside {
                 continue;
             }
             let curve = curves[ci];
