@@ -1,7 +1,8 @@
 //! Times the phases of `compute` on the benchmark scenes, for profiling
 //! (`valgrind --tool=callgrind target/release/examples/profile_compute 15 200`).
 //!
-//! Usage: `profile_compute N [REPEATS] [PHASES]`, where `PHASES` is a subset of
+//! Usage: `profile_compute N|doorsW [REPEATS] [PHASES]` (`doorsW`: the
+//! doorways in `W` parallel walls, shift 0.75), where `PHASES` is a subset of
 //! `p` (polytope), `l` (extremal lines), `f` (face lattice), `s` (swaths), `F` (the
 //! reference face lattice instead of the fast one), `x` (vertex statistics
 //! only), default `plfs`.
@@ -13,10 +14,17 @@ use antipenumbra::{extremal_lines, generate, swath, Polytope};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(15);
+    let which = args.get(1).cloned().unwrap_or_else(|| "15".into());
+    // `doorsW` for `generate::doorways_parallel(W, 0.75)`, a number for the
+    // benchmark scene with that many edges
+    let door: Option<usize> = which.strip_prefix("doors").and_then(|w| w.parse().ok());
+    let n: usize = which.parse().unwrap_or(0);
     let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
     let phases = args.get(3).cloned().unwrap_or_else(|| "plfs".into());
-    let scene = generate::scene_with_edges(n as u64, n);
+    let scene = match door {
+        Some(w) => generate::doorways_parallel(w, 0.75),
+        None => generate::scene_with_edges(n as u64, n),
+    };
     if phases.contains('x') {
         let p = Polytope::new(&scene);
         let mut deg = vec![0usize; p.vertices().len()];
@@ -64,7 +72,7 @@ fn main() {
     }
     let r = reps as f64;
     println!(
-        "n={n}: polytope {:.1} us, lines {:.1} us, lattice {:.1} us, swaths {:.1} us",
+        "{which}: polytope {:.1} us, lines {:.1} us, lattice {:.1} us, swaths {:.1} us",
         t[0] / r * 1e6,
         t[1] / r * 1e6,
         t[2] / r * 1e6,

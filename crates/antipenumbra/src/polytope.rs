@@ -43,6 +43,7 @@ use num_traits::Zero;
 
 use crate::kernel::exact;
 use crate::kernel::filter::{self, Ball};
+use crate::kernel::small;
 use crate::kernel::Sign;
 use crate::scene::Scene;
 
@@ -117,6 +118,39 @@ pub(crate) struct Space {
     scale: f64,
     ends: Vec<([f64; 3], [f64; 3])>,
     exact_rows: OnceLock<Vec<[BigInt; 6]>>,
+    /// The same exact rows in `i128` where they fit ([`small`]).
+    small_rows: Vec<Option<[i128; 6]>>,
+}
+
+/// Exact coordinates of a ray (a positive multiple of the true ones): in
+/// `i128` when the fixed-width fast path computed them, else big integers.
+#[derive(Debug, Clone)]
+pub(crate) enum Exact6 {
+    Small([i128; 6]),
+    Big([BigInt; 6]),
+}
+
+impl Exact6 {
+    fn to_big(&self) -> [BigInt; 6] {
+        match self {
+            Exact6::Small(x) => x.map(BigInt::from),
+            Exact6::Big(x) => x.clone(),
+        }
+    }
+
+    fn neg(self) -> Exact6 {
+        match self {
+            Exact6::Small(x) if x.iter().all(|&v| v != i128::MIN) => Exact6::Small(x.map(|v| -v)),
+            e => Exact6::Big(e.to_big().map(|v| -v)),
+        }
+    }
+
+    fn is_zero(&self, j: usize) -> bool {
+        match self {
+            Exact6::Small(x) => x[j] == 0,
+            Exact6::Big(x) => x[j].is_zero(),
+        }
+    }
 }
 
 impl Space {
@@ -139,6 +173,7 @@ impl Space {
         let mut rows = Vec::with_capacity(edges.len());
         let mut mags = Vec::with_capacity(edges.len());
         let mut ends = Vec::with_capacity(edges.len());
+        let mut small_rows = Vec::with_capacity(edges.len());
         for e in edges {
             let a = e.from.map(|v| v * scale);
             let b = e.to.map(|v| v * scale);
@@ -148,6 +183,7 @@ impl Space {
                 }
             }
             let (r, m) = filter::row(a, b);
+            small_rows.push(small::plucker_row(e.from, e.to));
             rows.push(r);
             mags.push(m);
             ends.push((e.from, e.to));
@@ -161,6 +197,7 @@ impl Space {
             scale,
             ends,
             exact_rows: OnceLock::new(),
+            small_rows,
         }
     }
 
@@ -202,6 +239,17 @@ impl Space {
         self.d = 5;
         for r in self.rows.iter_mut().chain(self.mags.iter_mut()) {
             let mut out = [0.0; 6];
+            let mut t = 0;
+            for (i, v) in r.iter().enumerate() {
+                if i != j {
+                    out[t] = *v;
+                    t += 1;
+                }
+            }
+            *r = out;
+        }
+        for r in self.small_rows.iter_mut().flatten() {
+            let mut out = [0; 6];
             let mut t = 0;
             for (i, v) in r.iter().enumerate() {
                 if i != j {
@@ -256,7 +304,7 @@ impl Space {
         };
         let s = s.unwrap_or_else(|| {
             let e = self.raw_exact(basis);
-            let s = exact::sign(&exact::dot(&self.exact_rows()[k], &e, d));
+            let s = self.exact_sign(k, &e);
             raw_exact = Some(e);
             s
         });
@@ -276,7 +324,7 @@ impl Space {
         };
         if let Some(mut e) = raw_exact {
             if negative {
-                e = e.map(|v| -v);
+                e = e.neg();
             }
             let _ = ray.exact.set(Box::new(e));
         }
@@ -364,24 +412,45 @@ impl Space {
         })
     }
 
-    /// The exact cross product of a basis (unoriented).
-    fn raw_exact(&self, basis: &[u32]) -> [BigInt; 6] {
+    /// The exact cross product of a basis (unoriented): in `i128` when the
+    /// rows and every minor fit, else with big integers.
+    fn raw_exact(&self, basis: &[u32]) -> Exact6 {
+        let small: Option<Vec<&[i128; 6]>> = basis
+            .iter()
+            .map(|&i| self.small_rows[i as usize].as_ref())
+            .collect();
+        if let Some(c) = small.and_then(|r| small::cross(&r, self.d)) {
+            return Exact6::Small(c);
+        }
         let rows = self.exact_rows();
         let b: Vec<&[BigInt; 6]> = basis.iter().map(|&i| &rows[i as usize]).collect();
-        exact::cross(&b, self.d)
+        Exact6::Big(exact::cross(&b, self.d))
+    }
+
+    /// Exact sign of constraint `k` at exact coordinates `e`.
+    fn exact_sign(&self, k: usize, e: &Exact6) -> Sign {
+        if let (Exact6::Small(c), Some(r)) = (e, &self.small_rows[k]) {
+            if let Some(s) = small::dot_sign(r, c, self.d) {
+                return s;
+            }
+        }
+        let row = &self.exact_rows()[k];
+        match e {
+            Exact6::Big(c) => exact::sign(&exact::dot(row, c, self.d)),
+            small => exact::sign(&exact::dot(row, &small.to_big(), self.d)),
+        }
     }
 
     /// The exact coordinates of a ray (a positive multiple of the true ones).
-    fn exact_cross<'a>(&self, ray: &'a Ray) -> &'a [BigInt; 6] {
+    fn exact_cross<'a>(&self, ray: &'a Ray) -> &'a Exact6 {
         ray.exact.get_or_init(|| {
             let c = self.raw_exact(&ray.basis[..self.d - 1]);
             let negative = if ray.kref == u32::MAX {
                 ray.negative
             } else {
-                let k = ray.kref as usize;
-                exact::sign(&exact::dot(&self.exact_rows()[k], &c, self.d)) == Sign::Negative
+                self.exact_sign(ray.kref as usize, &c) == Sign::Negative
             };
-            Box::new(if negative { c.map(|v| -v) } else { c })
+            Box::new(if negative { c.neg() } else { c })
         })
     }
 
@@ -397,12 +466,23 @@ impl Space {
         if let Some(s) = self.filter_sign(k, ray) {
             return s;
         }
-        let e = self.exact_cross(ray);
-        exact::sign(&exact::dot(&self.exact_rows()[k], e, self.d))
+        self.exact_sign(k, self.exact_cross(ray))
+    }
+
+    /// The rank of `rows` in `i128`, when everything fits.
+    fn small_rank(&self, rows: &[u32]) -> Option<usize> {
+        let r: Option<Vec<&[i128; 6]>> = rows
+            .iter()
+            .map(|&i| self.small_rows[i as usize].as_ref())
+            .collect();
+        small::rank(&r?, self.d)
     }
 
     /// The rank of `rows`, exactly.
     fn rank(&self, rows: &[u32]) -> usize {
+        if let Some(r) = self.small_rank(rows) {
+            return r;
+        }
         let ex = self.exact_rows();
         let r: Vec<&[BigInt; 6]> = rows.iter().map(|&i| &ex[i as usize]).collect();
         exact::rank(&r, self.d)
@@ -410,6 +490,9 @@ impl Space {
 
     /// Whether `rows` (fewer than `d`) are linearly independent, exactly.
     fn independent(&self, rows: &[u32]) -> bool {
+        if let Some(r) = self.small_rank(rows) {
+            return r == rows.len();
+        }
         let ex = self.exact_rows();
         let r: Vec<&[BigInt; 6]> = rows.iter().map(|&i| &ex[i as usize]).collect();
         exact::rank(&r, self.d) == rows.len()
@@ -435,7 +518,7 @@ pub(crate) struct Ray {
     pub perm: [f64; 6],
     /// Tight constraints, ascending.
     pub tight: Tight,
-    exact: OnceLock<Box<[BigInt; 6]>>,
+    exact: OnceLock<Box<Exact6>>,
 }
 
 /// The polyhedral cone of Plücker points on or above every edge hyperplane.
@@ -577,7 +660,7 @@ impl Polytope {
                 // Rank 5: every constraint vanishes on L.
                 let ex = space.exact_cross(&l_ray).clone();
                 let j = (0..6)
-                    .filter(|&j| !ex[j].is_zero())
+                    .filter(|&j| !ex.is_zero(j))
                     .max_by(|&a, &b| l_ray.approx[a].abs().total_cmp(&l_ray.approx[b].abs()))
                     .expect("lineality vector is non-zero");
                 let mut lr = l_ray.clone();
@@ -703,7 +786,17 @@ impl Polytope {
 
     /// Exact full R⁶ coordinates of vertex `v` (a positive multiple).
     pub(crate) fn exact_full(&self, v: usize) -> [BigInt; 6] {
-        self.space.full(self.space.exact_cross(&self.rays[v]))
+        self.space
+            .full(&self.space.exact_cross(&self.rays[v]).to_big())
+    }
+
+    /// Exact full R⁶ coordinates of vertex `v` (a positive multiple) in
+    /// `i128`, when the fixed-width fast path computed them.
+    pub(crate) fn exact_full_small(&self, v: usize) -> Option<[i128; 6]> {
+        match self.space.exact_cross(&self.rays[v]) {
+            Exact6::Small(x) => Some(self.space.full(x)),
+            Exact6::Big(_) => None,
+        }
     }
 
     pub(crate) fn lineality_balls(&self) -> Option<[Ball; 6]> {
@@ -718,13 +811,22 @@ impl Polytope {
         })
     }
 
+    /// The lineality vector's exact coordinates in `i128`, when the
+    /// fixed-width fast path computed them.
+    pub(crate) fn lineality_exact_small(&self) -> Option<[i128; 6]> {
+        match &**self.lineality.as_ref()?.exact.get()? {
+            Exact6::Small(x) => Some(*x),
+            Exact6::Big(_) => None,
+        }
+    }
+
     pub(crate) fn lineality_exact(&self) -> Option<[BigInt; 6]> {
         self.lineality.as_ref().map(|l| {
             // The lineality vector was computed before the reduction, in R⁶.
-            (**l.exact
+            l.exact
                 .get()
-                .expect("lineality computed exactly during construction"))
-            .clone()
+                .expect("lineality computed exactly during construction")
+                .to_big()
         })
     }
 

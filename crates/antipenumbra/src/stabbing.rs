@@ -5,7 +5,7 @@
 use num_bigint::BigInt;
 
 use crate::kernel::filter::{self, Ball};
-use crate::kernel::{exact, predicates, Sign};
+use crate::kernel::{exact, predicates, small, Sign};
 use crate::plucker::Plucker;
 use crate::polytope::{FaceLattice, Polytope};
 use crate::scene::Scene;
@@ -103,6 +103,17 @@ fn side_sign_enc(p: &Polytope, enc: &[Enclosure], u: usize, w: usize) -> Sign {
     if let Some(s) = filter::side_sign(&enc[u].0, &enc[u].1, &enc[w].0, &enc[w].1) {
         return s;
     }
+    exact_side_sign(p, u, w)
+}
+
+/// Exact sign of `x ⊙ y` for two vertices: fixed-width integers first, big
+/// integers when they do not fit.
+fn exact_side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
+    if let (Some(a), Some(b)) = (p.exact_full_small(u), p.exact_full_small(w)) {
+        if let Some(s) = small::side_sign(&a, &b) {
+            return s;
+        }
+    }
     let (a, b) = (p.exact_full(u), p.exact_full(w));
     exact::sign(&side_exact(&a, &b))
 }
@@ -113,8 +124,7 @@ fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
     if let Some(s) = filter::side_sign(&enc[0].0, &enc[0].1, &enc[1].0, &enc[1].1) {
         return s;
     }
-    let (a, b) = (p.exact_full(u), p.exact_full(w));
-    exact::sign(&side_exact(&a, &b))
+    exact_side_sign(p, u, w)
 }
 
 /// Full-space approximate coordinates of a vertex and their error radii.
@@ -149,6 +159,11 @@ fn disc_sign(p: &Polytope, u: usize, w: usize) -> Sign {
     if let Some(s) = disc.sign() {
         return s;
     }
+    if let (Some(a), Some(b)) = (p.exact_full_small(u), p.exact_full_small(w)) {
+        if let Some(s) = small::disc_sign(&a, &b) {
+            return s;
+        }
+    }
     let (a, b) = (p.exact_full(u), p.exact_full(w));
     let bb = side_exact(&a, &b);
     exact::sign(&(&bb * &bb - side_exact(&a, &a) * side_exact(&b, &b)))
@@ -160,6 +175,11 @@ fn lineality_side_sign(p: &Polytope, u: usize) -> Sign {
     let l = p.lineality_balls().expect("lineality");
     if let Some(s) = side_ball(&a, &l).sign() {
         return s;
+    }
+    if let (Some(a), Some(l)) = (p.exact_full_small(u), p.lineality_exact_small()) {
+        if let Some(s) = small::side_sign(&a, &l) {
+            return s;
+        }
     }
     let l = p.lineality_exact().expect("lineality");
     exact::sign(&side_exact(&p.exact_full(u), &l))

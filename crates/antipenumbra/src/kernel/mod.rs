@@ -6,6 +6,9 @@
 //!   and a small ball (midpoint–radius) arithmetic for secondary predicates.
 //! * [`exact`]: the exact fallback: `f64` values are dyadic rationals, turned
 //!   into integers and evaluated with arbitrary-precision integers.
+//! * [`small`]: the same exact computations in checked fixed-width integers
+//!   (`i128`, sums of products in 256 bits), tried first; on overflow the
+//!   caller falls back to [`exact`].
 //!
 //! Every decision the algorithms take goes through a function here that returns
 //! a [`predicates::Sign`]; a filter either decides for certain or declines, and a
@@ -13,5 +16,6 @@
 pub mod exact;
 pub mod filter;
 pub mod predicates;
+pub mod small;
 
 pub use predicates::Sign;
