@@ -120,6 +120,10 @@ pub(crate) struct Space {
     exact_rows: OnceLock<Vec<[BigInt; 6]>>,
     /// The same exact rows in `i128` where they fit ([`small`]).
     small_rows: Vec<Option<[i128; 6]>>,
+    /// Per constraint: the first id and the number of edges of its polygon
+    /// when that polygon is strictly convex (no three vertices on a line), else
+    /// `(0, 0)`; see [`Space::in_plane`].
+    polygon: Vec<(u32, u32)>,
 }
 
 /// Exact coordinates of a ray (a positive multiple of the true ones): in
@@ -198,7 +202,59 @@ impl Space {
             ends,
             exact_rows: OnceLock::new(),
             small_rows,
+            polygon: strict_polygons(scene),
         }
+    }
+
+    /// Whether a ray tight on the constraints `tight` is certainly tight on
+    /// `k` because it lies in the plane of `k`'s polygon: it is tight on three
+    /// edges of that polygon whose lines are not concurrent. The rows of the
+    /// lines of a plane span a 3-space, which three such rows span. Two
+    /// adjacent edges and a third one qualify without computation: in a
+    /// strictly convex polygon the third edge's line misses the corner of the
+    /// other two. Otherwise the rank of three of the rows is computed exactly
+    /// (far cheaper than the ray's exact coordinates).
+    fn in_plane(&self, k: usize, tight: &[u32]) -> bool {
+        let (first, count) = self.polygon[k];
+        if count < 3 {
+            return false;
+        }
+        let lo = tight.partition_point(|&c| c < first);
+        let hi = tight.partition_point(|&c| c < first + count);
+        let mine = &tight[lo..hi];
+        if mine.len() < 3 {
+            return false;
+        }
+        mine.windows(2).any(|w| w[1] == w[0] + 1)
+            || (mine[0] == first && mine[mine.len() - 1] == first + count - 1)
+            || self.three_independent([mine[0], mine[1], mine[2]])
+    }
+
+    /// Whether three rows are linearly independent: some 3 × 3 minor certainly
+    /// non-zero by the filter (its error is below `K` times the permanent of
+    /// magnitudes), else exactly.
+    fn three_independent(&self, r: [u32; 3]) -> bool {
+        if self.filter_ok {
+            let [a, b, c] = r.map(|i| &self.rows[i as usize]);
+            let [ma, mb, mc] = r.map(|i| &self.mags[i as usize]);
+            let d = self.d;
+            for i in 0..d {
+                for j in i + 1..d {
+                    for k in j + 1..d {
+                        let det = a[i] * (b[j] * c[k] - b[k] * c[j])
+                            - a[j] * (b[i] * c[k] - b[k] * c[i])
+                            + a[k] * (b[i] * c[j] - b[j] * c[i]);
+                        let per = ma[i] * (mb[j] * mc[k] + mb[k] * mc[j])
+                            + ma[j] * (mb[i] * mc[k] + mb[k] * mc[i])
+                            + ma[k] * (mb[i] * mc[j] + mb[j] * mc[i]);
+                        if det.abs() > filter::K * per + filter::TINY {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        self.independent(&r)
     }
 
     fn n(&self) -> usize {
@@ -466,6 +522,9 @@ impl Space {
         if let Some(s) = self.filter_sign(k, ray) {
             return s;
         }
+        if self.in_plane(k, &ray.tight) {
+            return Sign::Zero;
+        }
         self.exact_sign(k, self.exact_cross(ray))
     }
 
@@ -497,6 +556,31 @@ impl Space {
         let r: Vec<&[BigInt; 6]> = rows.iter().map(|&i| &ex[i as usize]).collect();
         exact::rank(&r, self.d) == rows.len()
     }
+}
+
+/// Per edge, `(first edge id, edge count)` of its polygon when no three
+/// consecutive vertices of the polygon are collinear (decided exactly; for a
+/// convex polygon that means no three vertices at all), else `(0, 0)`.
+fn strict_polygons(scene: &Scene) -> Vec<(u32, u32)> {
+    let mut out = vec![(0, 0); scene.edge_count()];
+    for (p, v) in scene.polygons().iter().enumerate() {
+        let k = v.len();
+        let collinear = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
+            let pr = |x: [f64; 3], i: usize, j: usize| [x[i], x[j]];
+            [(0, 1), (1, 2), (2, 0)].iter().all(|&(i, j)| {
+                crate::kernel::predicates::orient2d(pr(a, i, j), pr(b, i, j), pr(c, i, j))
+                    == Sign::Zero
+            })
+        };
+        let strict = (0..k).all(|i| !collinear(v[i], v[(i + 1) % k], v[(i + 2) % k]));
+        if strict {
+            let r = scene.polygon_edges(p);
+            for e in r.clone() {
+                out[e] = (r.start as u32, k as u32);
+            }
+        }
+    }
+    out
 }
 
 /// A sorted set of constraint indices.
@@ -1529,6 +1613,39 @@ mod tests {
         let mut got = Vec::new();
         for_subsets(&[1, 2, 3], 0, &mut |s| got.push(s.to_vec()));
         assert_eq!(got.len(), 1);
+    }
+
+    /// Every vertex's tight set (found with the filters, the in-plane rule and
+    /// the fixed-width fast path) equals the constraints whose sign the
+    /// big-integer path finds zero there.
+    #[test]
+    fn tight_sets_agree_with_big_integer_signs() {
+        use crate::generate;
+        let mut scenes = vec![
+            generate::scene_with_edges(39, 39),
+            generate::nine_polygons(),
+            generate::doorways_parallel(4, 0.5),
+            generate::doorways_perpendicular(0.5),
+        ];
+        for seed in 0..40 {
+            scenes.push(generate::random_scene(seed, 2 + (seed % 7) as usize, 6));
+        }
+        let mut checked = 0;
+        for scene in &scenes {
+            let p = Polytope::new(scene);
+            let sp = &p.space;
+            let rows = sp.exact_rows();
+            for r in &p.rays {
+                let e = sp.exact_cross(r).to_big();
+                let zero: Vec<u32> = (0..sp.n())
+                    .filter(|&k| exact::dot(&rows[k], &e, sp.d).is_zero())
+                    .map(|k| k as u32)
+                    .collect();
+                assert_eq!(zero.as_slice(), r.tight.as_slice());
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{checked}");
     }
 
     #[test]
