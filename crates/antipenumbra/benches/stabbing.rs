@@ -2,7 +2,11 @@
 //! holes, `n` edges in all, always with stabbing lines):
 //!
 //! * `compute/extremal_lines/n`: `Polytope::new` then `extremal_lines`;
-//! * `compute/full/n`: `compute` (also the face lattice);
+//! * `compute/full/n`: `compute` (also the face lattice, the swaths and their
+//!   loops);
+//! * `compute/lattice/n` and `compute/lattice_full/n`: the face lattice of an
+//!   already built polytope, fast (`Polytope::face_lattice`) and the top-down
+//!   reference (`Polytope::face_lattice_full`), as an in-run baseline;
 //! * `stab/n`: the stabbing query;
 //! * `brute_force/n`: the `O(n^5)` oracle `brute::extremal_lines`;
 //! * `stab_doorways/...`: the stabbing query on degenerate doorway scenes where
@@ -80,6 +84,22 @@ fn bench_compute(c: &mut Criterion) {
         let t = Instant::now();
         black_box(polytope.face_lattice());
         let t_lattice = t.elapsed();
+        let t = Instant::now();
+        black_box(polytope.face_lattice_full());
+        let t_lattice_full = t.elapsed();
+        sample_or_report(&mut group, "compute", "lattice", n, t_lattice, || {
+            black_box(polytope.face_lattice());
+        });
+        sample_or_report(
+            &mut group,
+            "compute",
+            "lattice_full",
+            n,
+            t_lattice_full,
+            || {
+                black_box(polytope.face_lattice_full());
+            },
+        );
         drop(polytope);
         sample_or_report(
             &mut group,
