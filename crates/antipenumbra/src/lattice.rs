@@ -16,8 +16,10 @@
 //!   dimension three or more has at least three edges in it; so `G` is a 2-face
 //!   exactly when no third neighbour `y` of `u` is tight on all of `T`. Each
 //!   vertex of a 2-face finds it exactly once, from the pair of its two edges
-//!   there. For a simple vertex (tight on `d − 1` constraints, of degree
-//!   `d − 1`) these are just the `(d − 3)`-subsets of its tight set.
+//!   there. At a vertex with exactly `D` edges (`D` the polytope's
+//!   dimension) the vertex figure is a simplex and every pair of edges spans a
+//!   2-face, so the test is skipped; for a simple vertex (tight on `d − 1`
+//!   constraints) these are just the `(d − 3)`-subsets of its tight set.
 //! * **Faces of dimension ≥ 3** (facets, and the ridges of a 5-polytope): top
 //!   down, the facets of a face `H` are the inclusion-maximal sets `H ∩ V(c)`
 //!   over the constraints `c` not tight on `H`, found with dense buckets per
@@ -59,7 +61,7 @@ pub(crate) fn bottom_up(
             subfaces: vec![a, b],
         })
         .collect();
-    let level2 = two_faces(&z, edges, &level1);
+    let level2 = two_faces(&z, edges, &level1, dim);
     let mut faces = vec![level0, level1, level2];
     // Levels dim − 1 down to 3, top down.
     let top = Face {
@@ -111,7 +113,7 @@ pub(crate) fn bottom_up(
 /// The 2-faces (see the module docs), in canonical order, with their edges as
 /// subfaces.
 #[inline(never)]
-fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face]) -> Vec<Face> {
+fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face], dim: usize) -> Vec<Face> {
     let nv = z.len();
     // adjacency (neighbour, edge index) in compressed rows
     let mut start = vec![0usize; nv + 1];
@@ -140,6 +142,9 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face]) -> Vec<F
     let mut t: Vec<usize> = Vec::new();
     for u in 0..nv {
         let inc = &adj[start[u]..start[u + 1]];
+        // A vertex with exactly `dim` edges has a simplex as vertex figure:
+        // every pair of its edges spans a 2-face.
+        let simple = inc.len() == dim;
         for i in 0..inc.len() {
             let ei = inc[i];
             for j in i + 1..inc.len() {
@@ -148,10 +153,11 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face]) -> Vec<F
                 let x = if a == u { b } else { a };
                 t.clear();
                 intersect_into(&level1[ei].tight, z[x], &mut t);
-                let third = inc
-                    .iter()
-                    .enumerate()
-                    .any(|(k, &ek)| k != i && k != j && is_subset(&t, &level1[ek].tight));
+                let third = !simple
+                    && inc
+                        .iter()
+                        .enumerate()
+                        .any(|(k, &ek)| k != i && k != j && is_subset(&t, &level1[ek].tight));
                 if third {
                     continue;
                 }
