@@ -3,8 +3,14 @@
 //!
 //! ```text
 //! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1]
-//!                       [--tolerance T] [--format text|json]
+//!                       [--tolerance T] [--arrangement] [--mesh OUT.obj]
+//!                       [--format text|json]
 //! ```
+//!
+//! `--extent` clips the traces, and bounds the arrangement, to a rectangle of
+//! plane coordinates. `--arrangement` adds the faces of constant aspect
+//! ([`antipenumbra::arrangement`]); `--mesh` writes the lit region's
+//! conforming triangle mesh as OBJ, one group `face_<id>` per face.
 //!
 //! `--format json` prints one document:
 //!
@@ -18,8 +24,19 @@
 //!              "ends": [line id, line id] | null,
 //!              "points": [[x, y, z], ...], "plane_points": [[x, y], ...]}, ...],
 //!  "summary": {"curves": k, "segments": s, "conics": c, "regions": r,
-//!              "penumbral": p, "internal": i, "points": total}}
+//!              "penumbral": p, "internal": i, "points": total},
+//!  "arrangement": {"extent": [u0, v0, u1, v1],
+//!                  "faces": [{"id": 0, "region": "umbra" | "antipenumbra" | "antiumbra",
+//!                             "lit": true, "aspect": [{"edge": e, "polygon": p}, ...],
+//!                             "fraction": f, "sample": [x, y, z], "area": a,
+//!                             "triangles": t, "consistent": true}, ...],
+//!                  "vertices": V, "triangles": T, "lit_triangles": L,
+//!                  "constraint_edges": C}}      (with --arrangement or --mesh)
 //! ```
+//!
+//! * `aspect`: the generator edges bounding the visible light polygon at the
+//!   face's `sample` point, in the polygon's order (as in `view`); `consistent`
+//!   tells whether further sample points of the face agree.
 //!
 //! * `frame`: plane coordinates of a point `X` are `(u · (X − origin), v · (X −
 //!   origin))`; `conic` is `a x² + b xy + c y² + d x + e y + f = 0` in them.
@@ -30,7 +47,9 @@
 
 use std::path::PathBuf;
 
+use antipenumbra::arrangement::{arrangement, Arrangement};
 use antipenumbra::receiver::{traces, ReceiverPlane, TraceCurve, TraceOptions, Traces};
+use anyhow::Context as _;
 use serde::Serialize;
 
 use crate::{load_scene, to_json, Format, InputError};
@@ -55,6 +74,17 @@ pub struct ReceiverArgs {
     /// Largest distance of a polyline chord from its curve (scene units).
     #[arg(long, value_name = "T")]
     pub tolerance: Option<f64>,
+
+    /// Also compute the arrangement of the traces: its faces of constant
+    /// aspect (inside the extent, by default the traces' bounding box padded
+    /// by a tenth).
+    #[arg(long)]
+    pub arrangement: bool,
+
+    /// Write the lit region's triangle mesh, conforming to every trace, as
+    /// Wavefront OBJ (implies `--arrangement`).
+    #[arg(long, value_name = "OUT.obj")]
+    pub mesh: Option<PathBuf>,
 
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -145,6 +175,70 @@ struct ReceiverDoc {
     tolerance: f64,
     curves: Vec<CurveDoc>,
     summary: SummaryDoc,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    arrangement: Option<ArrangementDoc>,
+}
+
+#[derive(Serialize)]
+struct AspectDoc {
+    edge: usize,
+    polygon: usize,
+}
+
+#[derive(Serialize)]
+struct FaceDoc {
+    id: usize,
+    region: &'static str,
+    lit: bool,
+    aspect: Vec<AspectDoc>,
+    fraction: f64,
+    sample: [f64; 3],
+    area: f64,
+    triangles: usize,
+    consistent: bool,
+}
+
+#[derive(Serialize)]
+struct ArrangementDoc {
+    extent: [f64; 4],
+    faces: Vec<FaceDoc>,
+    vertices: usize,
+    triangles: usize,
+    lit_triangles: usize,
+    constraint_edges: usize,
+}
+
+fn arrangement_doc(a: &Arrangement) -> ArrangementDoc {
+    ArrangementDoc {
+        extent: a.extent,
+        faces: a
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(id, f)| FaceDoc {
+                id,
+                region: f.region.name(),
+                lit: f.lit(),
+                aspect: f
+                    .aspect
+                    .iter()
+                    .map(|e| AspectDoc {
+                        edge: e.edge,
+                        polygon: e.polygon,
+                    })
+                    .collect(),
+                fraction: f.fraction,
+                sample: f.sample,
+                area: f.area,
+                triangles: f.triangles.len(),
+                consistent: f.consistent,
+            })
+            .collect(),
+        vertices: a.vertices.len(),
+        triangles: a.triangles.len(),
+        lit_triangles: a.lit_triangles().count(),
+        constraint_edges: a.constraint_edges.len(),
+    }
 }
 
 fn summary(t: &Traces) -> SummaryDoc {
@@ -167,7 +261,7 @@ fn summary(t: &Traces) -> SummaryDoc {
     s
 }
 
-fn doc(t: &Traces) -> ReceiverDoc {
+fn doc(t: &Traces, a: Option<&Arrangement>) -> ReceiverDoc {
     ReceiverDoc {
         plane: PlaneDoc {
             point: t.plane.point,
@@ -198,6 +292,7 @@ fn doc(t: &Traces) -> ReceiverDoc {
             })
             .collect(),
         summary: summary(t),
+        arrangement: a.map(arrangement_doc),
     }
 }
 
@@ -209,6 +304,35 @@ fn g(x: f64) -> String {
     } else {
         s
     }
+}
+
+fn arrangement_report(a: &Arrangement) -> String {
+    use std::collections::BTreeSet;
+    let lit = a.faces.iter().filter(|f| f.lit()).count();
+    let aspects: BTreeSet<Vec<usize>> = a
+        .faces
+        .iter()
+        .filter(|f| f.lit())
+        .map(|f| f.aspect_set())
+        .collect();
+    let inconsistent = a.faces.iter().filter(|f| !f.consistent).count();
+    format!(
+        "\nArrangement in u ∈ [{}, {}], v ∈ [{}, {}]\n  {} faces: {} lit ({} distinct aspects), {} unlit; {} inconsistent\n  \
+         conforming mesh: {} vertices, {} triangles ({} lit), {} constraint edges\n",
+        g(a.extent[0]),
+        g(a.extent[2]),
+        g(a.extent[1]),
+        g(a.extent[3]),
+        a.faces.len(),
+        lit,
+        aspects.len(),
+        a.faces.len() - lit,
+        inconsistent,
+        a.vertices.len(),
+        a.triangles.len(),
+        a.lit_triangles().count(),
+        a.constraint_edges.len()
+    )
 }
 
 fn text_report(name: &str, t: &Traces) -> String {
@@ -281,9 +405,27 @@ pub fn run(args: &ReceiverArgs) -> anyhow::Result<Vec<u8>> {
     };
     let t = traces(&scene, &computation, &args.plane, &opts)
         .map_err(|e| InputError(format!("{name}: {e}")))?;
+    let arr = if args.arrangement || args.mesh.is_some() {
+        Some(arrangement(&scene, &t, args.extent).map_err(|e| InputError(format!("{name}: {e}")))?)
+    } else {
+        None
+    };
+    if let (Some(path), Some(a)) = (&args.mesh, &arr) {
+        std::fs::write(path, a.lit_mesh_obj())
+            .with_context(|| format!("cannot write the mesh to {}", path.display()))?;
+    }
     Ok(match args.format {
-        Format::Text => text_report(&name, &t).into_bytes(),
-        Format::Json => to_json(&doc(&t))?,
+        Format::Text => {
+            let mut r = text_report(&name, &t);
+            if let Some(a) = &arr {
+                r.push_str(&arrangement_report(a));
+            }
+            if let Some(path) = &args.mesh {
+                r.push_str(&format!("  mesh written to {}\n", path.display()));
+            }
+            r.into_bytes()
+        }
+        Format::Json => to_json(&doc(&t, arr.as_ref()))?,
     })
 }
 

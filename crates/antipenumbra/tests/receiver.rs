@@ -4,6 +4,7 @@
 //! aspect on a fine grid lies next to a trace, conic points satisfy their
 //! conic, and the polylines follow the swaths' own lines within the tolerance.
 
+use antipenumbra::arrangement::arrangement;
 use antipenumbra::receiver::{
     scene_size, traces, validate_plane, ReceiverError, ReceiverPlane, TraceCurve, TraceOptions,
     Traces,
@@ -502,4 +503,84 @@ fn extent_clips() {
             }
         }
     }
+}
+
+/// The arrangement's faces agree with the exact view at the centroid of every
+/// triangle (away from the traces), every trace chord is made of constraint
+/// edges, and the triangles tile the extent.
+fn check_arrangement(scene: &Scene, c: &Computation, plane: &ReceiverPlane) -> (usize, usize) {
+    let t = traces(scene, c, plane, &TraceOptions::default()).unwrap();
+    let arr = arrangement(scene, &t, None).unwrap();
+    let e = arr.extent;
+    let total: f64 = arr.faces.iter().map(|f| f.area).sum();
+    let want = (e[2] - e[0]) * (e[3] - e[1]);
+    assert!(
+        (total - want).abs() <= 1e-9 * want,
+        "faces cover {total} of {want}"
+    );
+    assert_eq!(arr.triangle_face.len(), arr.triangles.len());
+    let mut checked = 0;
+    for (ti, tri) in arr.triangles.iter().enumerate() {
+        let [a, b, cc] = tri.map(|i| arr.plane_vertices[i]);
+        let m = [(a[0] + b[0] + cc[0]) / 3.0, (a[1] + b[1] + cc[1]) / 3.0];
+        let clear = t
+            .curves
+            .iter()
+            .map(|cv| dist_polyline(m, &cv.plane_points))
+            .fold(f64::INFINITY, f64::min);
+        if clear <= 2.0 * t.tolerance {
+            continue;
+        }
+        let f = &arr.faces[arr.triangle_face[ti]];
+        let s = state(scene, &t, m);
+        let want = if f.lit() { Some(f.aspect_set()) } else { None };
+        assert_eq!(s, want, "triangle {ti} at {m:?} disagrees with its face");
+        checked += 1;
+    }
+    // every chord's midpoint lies on a constraint edge
+    for cv in &t.curves {
+        for w in cv.plane_points.windows(2) {
+            let m = [0.5 * (w[0][0] + w[1][0]), 0.5 * (w[0][1] + w[1][1])];
+            let d = arr
+                .constraint_edges
+                .iter()
+                .map(|&[i, j]| dist_seg(m, arr.plane_vertices[i], arr.plane_vertices[j]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d <= 1e-9 * scene_size(scene),
+                "chord midpoint {m:?} off the constraints by {d}"
+            );
+        }
+    }
+    // the OBJ mesh has every lit triangle
+    let obj = arr.lit_mesh_obj();
+    let lit = arr.lit_triangles().count();
+    assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count(), lit);
+    assert!(lit > 0);
+    (arr.faces.len(), checked)
+}
+
+#[test]
+fn arrangements_agree_with_the_view() {
+    let mut faces = 0;
+    let mut checked = 0;
+    let mut scenes: Vec<Scene> = vec![
+        generate::teller_fig16(),
+        example("three-slits.json"),
+        example("doorways-parallel.json"),
+        example("doorways-perpendicular.json"),
+        example("nine-polygons.json"),
+    ];
+    scenes.extend((0..6u64).map(|s| generate::random_scene(100 + s, 3 + (s % 2) as usize, 5)));
+    for scene in &scenes {
+        let c = compute(scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        let (f, k) = check_arrangement(scene, &c, &plane_beyond(scene, 1.0));
+        faces += f;
+        checked += k;
+    }
+    println!("{faces} faces, {checked} triangles checked");
+    assert!(faces > 50 && checked > 1000);
 }

@@ -1,0 +1,377 @@
+//! The arrangement of the receiver traces (paper, figure 19) and a triangle
+//! mesh conforming to it: the input of a discontinuity mesher.
+//!
+//! The traces ([`crate::receiver`]) split the receiver plane into *faces* on
+//! which the view of the light is combinatorially constant: the same light and
+//! hole edges bound the visible light polygon (its *aspect*), or the light is
+//! not seen at all (umbra). [`arrangement`] computes those faces inside a
+//! rectangle of the plane, with their aspect, and triangulates them so that
+//! every trace is a union of triangle edges.
+//!
+//! # Method
+//!
+//! Every trace polyline ([`crate::receiver::Trace::points`], within the chord
+//! tolerance of its curve) is inserted as a chain of constraint edges into a
+//! constrained Delaunay triangulation (the `spade` crate), which splits
+//! crossing constraints at their intersection points; the rectangle's sides
+//! are constraints too. The faces of the arrangement are the classes of
+//! triangles connected across non-constraint edges (flood fill). Each face's
+//! aspect is the exact view ([`crate::view::view_from`]) at the centroid of its
+//! largest triangle; [`Face::consistent`] records whether the centroids of up
+//! to eight further triangles, spread over the face, see the same aspect.
+//!
+//! # What is exact
+//!
+//! The aspect and region of each face at its sample point (exact view). The
+//! arrangement's geometry follows the polylines, so it is exact up to the
+//! chord tolerance: a triangle thinner than the tolerance next to a conic arc
+//! may lie on the other side of the true curve.
+
+use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
+
+use crate::receiver::Traces;
+use crate::scene::Scene;
+use crate::view::{view_from, AspectEdge, Region};
+
+/// One face of the arrangement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Face {
+    /// Umbra, antipenumbra or antiumbra at the sample point.
+    pub region: Region,
+    /// The aspect at the sample point: the generator edges bounding the
+    /// visible light polygon, in its order (empty in the umbra).
+    pub aspect: Vec<AspectEdge>,
+    /// The visible fraction of the light at the sample point.
+    pub fraction: f64,
+    /// The sample point (3D, on the plane): the centroid of the face's
+    /// largest triangle.
+    pub sample: [f64; 3],
+    /// The face's area (plane units²).
+    pub area: f64,
+    /// Indices of its triangles in [`Arrangement::triangles`].
+    pub triangles: Vec<usize>,
+    /// Whether further sample points of the face see the same aspect set and
+    /// region.
+    pub consistent: bool,
+}
+
+impl Face {
+    /// Whether the face sees part of the light (a positive visible area).
+    pub fn lit(&self) -> bool {
+        self.region != Region::Umbra && self.fraction > 0.0
+    }
+
+    /// The aspect as a sorted set of edge ids.
+    pub fn aspect_set(&self) -> Vec<usize> {
+        let mut a: Vec<usize> = self.aspect.iter().map(|e| e.edge).collect();
+        a.sort_unstable();
+        a.dedup();
+        a
+    }
+}
+
+/// The arrangement of the traces in a rectangle of the receiver plane, and its
+/// conforming triangulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arrangement {
+    /// The rectangle `[u0, v0, u1, v1]` of plane coordinates.
+    pub extent: [f64; 4],
+    /// Triangulation vertices in plane coordinates.
+    pub plane_vertices: Vec<[f64; 2]>,
+    /// The same vertices in 3D.
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles (vertex indices, counter-clockwise in plane coordinates).
+    pub triangles: Vec<[usize; 3]>,
+    /// The face of each triangle (index into [`Arrangement::faces`]).
+    pub triangle_face: Vec<usize>,
+    /// Which triangle edges are constraints (trace pieces or the rectangle's
+    /// sides), as vertex pairs `(a, b)` with `a < b`.
+    pub constraint_edges: Vec<[usize; 2]>,
+    /// The faces.
+    pub faces: Vec<Face>,
+}
+
+impl Arrangement {
+    /// The triangles of the lit faces (the lit region's mesh).
+    pub fn lit_triangles(&self) -> impl Iterator<Item = &[usize; 3]> + '_ {
+        self.triangles
+            .iter()
+            .zip(&self.triangle_face)
+            .filter(|(_, &f)| self.faces[f].lit())
+            .map(|(t, _)| t)
+    }
+
+    /// The lit region's mesh as Wavefront OBJ text: one group per face
+    /// (`face_<id>`), vertices in 3D. Unlit faces are left out.
+    pub fn lit_mesh_obj(&self) -> String {
+        use std::fmt::Write as _;
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "# antipenumbra: lit region of the receiver, conforming to every trace"
+        );
+        for v in &self.vertices {
+            let _ = writeln!(out, "v {} {} {}", v[0], v[1], v[2]);
+        }
+        for (fi, f) in self.faces.iter().enumerate() {
+            if !f.lit() {
+                continue;
+            }
+            let _ = writeln!(out, "g face_{fi}");
+            for &t in &f.triangles {
+                let [a, b, c] = self.triangles[t];
+                let _ = writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1);
+            }
+        }
+        out
+    }
+}
+
+/// Why an arrangement could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ArrangementError {
+    /// The rectangle is not finite with `u0 < u1` and `v0 < v1`.
+    BadExtent,
+    /// The triangulation rejected a point (not finite or too large).
+    Insertion(String),
+}
+
+impl std::fmt::Display for ArrangementError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ArrangementError::BadExtent => write!(
+                f,
+                "the arrangement's extent must be a finite rectangle u0,v0,u1,v1 with u0 < u1 and v0 < v1"
+            ),
+            ArrangementError::Insertion(e) => {
+                write!(f, "the triangulation rejected a trace point: {e}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ArrangementError {}
+
+/// The bounding rectangle of every trace point, padded by a tenth of its size
+/// on each side (plane coordinates); `None` without traces.
+pub fn default_extent(traces: &Traces) -> Option<[f64; 4]> {
+    let mut e = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for p in traces.curves.iter().flat_map(|c| &c.plane_points) {
+        e[0] = e[0].min(p[0]);
+        e[1] = e[1].min(p[1]);
+        e[2] = e[2].max(p[0]);
+        e[3] = e[3].max(p[1]);
+    }
+    if !e.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let pad = 0.1 * (e[2] - e[0]).max(e[3] - e[1]).max(traces.tolerance);
+    Some([e[0] - pad, e[1] - pad, e[2] + pad, e[3] + pad])
+}
+
+/// The arrangement of `traces` inside `extent` (plane coordinates; `None`: the
+/// [`default_extent`], or a unit square around the origin without traces),
+/// with each face's aspect from the exact view of `scene`.
+pub fn arrangement(
+    scene: &Scene,
+    traces: &Traces,
+    extent: Option<[f64; 4]>,
+) -> Result<Arrangement, ArrangementError> {
+    let e = extent
+        .or_else(|| default_extent(traces))
+        .unwrap_or([-1.0, -1.0, 1.0, 1.0]);
+    if !(e.iter().all(|x| x.is_finite()) && e[0] < e[2] && e[1] < e[3]) {
+        return Err(ArrangementError::BadExtent);
+    }
+    let ins = |e: spade::InsertionError| ArrangementError::Insertion(format!("{e:?}"));
+    let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
+        ConstrainedDelaunayTriangulation::new();
+    let corners = [[e[0], e[1]], [e[2], e[1]], [e[2], e[3]], [e[0], e[3]]];
+    let hs = corners
+        .iter()
+        .map(|c| cdt.insert(Point2::new(c[0], c[1])))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(ins)?;
+    for k in 0..4 {
+        cdt.add_constraint_and_split(hs[k], hs[(k + 1) % 4], |p| p);
+    }
+    for tr in &traces.curves {
+        // each chord, clipped to the rectangle
+        let mut prev: Option<(spade::handles::FixedVertexHandle, [f64; 2])> = None;
+        for w in tr.plane_points.windows(2) {
+            let Some((p, q)) = clip_chord(w[0], w[1], e) else {
+                prev = None;
+                continue;
+            };
+            let hp = match prev {
+                Some((h, at)) if at == p => h,
+                _ => cdt.insert(Point2::new(p[0], p[1])).map_err(ins)?,
+            };
+            let hq = cdt.insert(Point2::new(q[0], q[1])).map_err(ins)?;
+            if hp != hq {
+                cdt.add_constraint_and_split(hp, hq, |x| x);
+            }
+            prev = Some((hq, q));
+        }
+    }
+
+    // vertices
+    let plane_vertices: Vec<[f64; 2]> = cdt
+        .vertices()
+        .map(|v| {
+            let p = v.position();
+            [p.x, p.y]
+        })
+        .collect();
+    let vertices: Vec<[f64; 3]> = plane_vertices
+        .iter()
+        .map(|&p| traces.frame.to_space(p))
+        .collect();
+    // triangles, and the flood fill over non-constraint edges
+    let nf = cdt.num_all_faces();
+    let mut tri_of_face = vec![usize::MAX; nf];
+    let mut triangles = Vec::new();
+    for f in cdt.inner_faces() {
+        tri_of_face[f.fix().index()] = triangles.len();
+        triangles.push(f.vertices().map(|v| v.fix().index()));
+    }
+    let mut comp = vec![usize::MAX; triangles.len()];
+    let mut ncomp = 0;
+    let faces_vec: Vec<_> = cdt.inner_faces().collect();
+    for start in 0..triangles.len() {
+        if comp[start] != usize::MAX {
+            continue;
+        }
+        comp[start] = ncomp;
+        let mut stack = vec![start];
+        while let Some(t) = stack.pop() {
+            for edge in faces_vec[t].adjacent_edges() {
+                if edge.is_constraint_edge() {
+                    continue;
+                }
+                if let Some(nb) = edge.rev().face().as_inner() {
+                    let u = tri_of_face[nb.fix().index()];
+                    if u != usize::MAX && comp[u] == usize::MAX {
+                        comp[u] = ncomp;
+                        stack.push(u);
+                    }
+                }
+            }
+        }
+        ncomp += 1;
+    }
+    let mut constraint_edges: Vec<[usize; 2]> = cdt
+        .undirected_edges()
+        .filter(|ed| ed.is_constraint_edge())
+        .map(|ed| {
+            let [a, b] = ed.vertices().map(|v| v.fix().index());
+            [a.min(b), a.max(b)]
+        })
+        .collect();
+    constraint_edges.sort_unstable();
+
+    // faces: aspect at the centroid of the largest triangle
+    let area_of = |t: &[usize; 3]| {
+        let [a, b, c] = t.map(|i| plane_vertices[i]);
+        0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+    };
+    let centroid = |t: &[usize; 3]| {
+        let [a, b, c] = t.map(|i| plane_vertices[i]);
+        [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0]
+    };
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); ncomp];
+    for (t, &c) in comp.iter().enumerate() {
+        members[c].push(t);
+    }
+    let mut faces = Vec::with_capacity(ncomp);
+    for tris in members {
+        let area: f64 = tris.iter().map(|&t| area_of(&triangles[t])).sum();
+        let best = tris
+            .iter()
+            .copied()
+            .max_by(|&a, &b| area_of(&triangles[a]).total_cmp(&area_of(&triangles[b])))
+            .unwrap_or(0);
+        let sample = traces.frame.to_space(centroid(&triangles[best]));
+        let v = view_from(scene, sample);
+        let (region, aspect, fraction) = match v {
+            Ok(v) => (v.region, v.aspect, v.fraction),
+            Err(_) => (Region::Umbra, Vec::new(), 0.0),
+        };
+        let key = |region: Region, fraction: f64, aspect: &[AspectEdge]| {
+            let mut a: Vec<usize> = aspect.iter().map(|e| e.edge).collect();
+            a.sort_unstable();
+            a.dedup();
+            (region == Region::Umbra || fraction == 0.0, a)
+        };
+        let k0 = key(region, fraction, &aspect);
+        let step = (tris.len() / 8).max(1);
+        let consistent = tris.iter().step_by(step).take(8).all(|&t| {
+            match view_from(scene, traces.frame.to_space(centroid(&triangles[t]))) {
+                Ok(v) => key(v.region, v.fraction, &v.aspect) == k0,
+                Err(_) => false,
+            }
+        });
+        faces.push(Face {
+            region,
+            aspect,
+            fraction,
+            sample,
+            area,
+            triangles: tris,
+            consistent,
+        });
+    }
+    Ok(Arrangement {
+        extent: e,
+        plane_vertices,
+        vertices,
+        triangles,
+        triangle_face: comp,
+        constraint_edges,
+        faces,
+    })
+}
+
+/// The part of the chord `a b` inside the closed rectangle (Liang–Barsky);
+/// end points inside are kept exactly.
+fn clip_chord(a: [f64; 2], b: [f64; 2], e: [f64; 4]) -> Option<([f64; 2], [f64; 2])> {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a[0] - e[0]),
+        (dx, e[2] - a[0]),
+        (-dy, a[1] - e[1]),
+        (dy, e[3] - a[1]),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let at = |t: f64| {
+        if t == 0.0 {
+            a
+        } else if t == 1.0 {
+            b
+        } else {
+            [a[0] + t * dx, a[1] + t * dy]
+        }
+    };
+    Some((at(t0), at(t1)))
+}
