@@ -17,8 +17,10 @@
 //! are constraints too. The faces of the arrangement are the classes of
 //! triangles connected across non-constraint edges (flood fill). Each face's
 //! aspect is the exact view ([`crate::view::view_from`]) at the centroid of its
-//! largest triangle; [`Face::consistent`] records whether the centroids of up
-//! to eight further triangles, spread over the face, see the same aspect.
+//! largest triangle; [`Face::consistent`] records whether the centroids of
+//! [`CHECK_SAMPLES`] further triangles, spread over the face, see the same
+//! aspect. The views (most of the cost) run in parallel over the faces
+//! (rayon); the result does not depend on the thread count.
 //!
 //! # What is exact
 //!
@@ -27,11 +29,16 @@
 //! chord tolerance: a triangle thinner than the tolerance next to a conic arc
 //! may lie on the other side of the true curve.
 
+use rayon::prelude::*;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use crate::receiver::Traces;
 use crate::scene::Scene;
 use crate::view::{view_from, AspectEdge, Region};
+
+/// How many triangles besides the sample's are checked per face
+/// ([`Face::consistent`]).
+pub const CHECK_SAMPLES: usize = 2;
 
 /// One face of the arrangement.
 #[derive(Debug, Clone, PartialEq)]
@@ -284,48 +291,56 @@ pub fn arrangement(
         let [a, b, c] = t.map(|i| plane_vertices[i]);
         [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0]
     };
+    let key = |region: Region, fraction: f64, aspect: &[AspectEdge]| {
+        let mut a: Vec<usize> = aspect.iter().map(|e| e.edge).collect();
+        a.sort_unstable();
+        a.dedup();
+        (region == Region::Umbra || fraction == 0.0, a)
+    };
     let mut members: Vec<Vec<usize>> = vec![Vec::new(); ncomp];
     for (t, &c) in comp.iter().enumerate() {
         members[c].push(t);
     }
-    let mut faces = Vec::with_capacity(ncomp);
-    for tris in members {
-        let area: f64 = tris.iter().map(|&t| area_of(&triangles[t])).sum();
-        let best = tris
-            .iter()
-            .copied()
-            .max_by(|&a, &b| area_of(&triangles[a]).total_cmp(&area_of(&triangles[b])))
-            .unwrap_or(0);
-        let sample = traces.frame.to_space(centroid(&triangles[best]));
-        let v = view_from(scene, sample);
-        let (region, aspect, fraction) = match v {
-            Ok(v) => (v.region, v.aspect, v.fraction),
-            Err(_) => (Region::Umbra, Vec::new(), 0.0),
-        };
-        let key = |region: Region, fraction: f64, aspect: &[AspectEdge]| {
-            let mut a: Vec<usize> = aspect.iter().map(|e| e.edge).collect();
-            a.sort_unstable();
-            a.dedup();
-            (region == Region::Umbra || fraction == 0.0, a)
-        };
-        let k0 = key(region, fraction, &aspect);
-        let step = (tris.len() / 8).max(1);
-        let consistent = tris.iter().step_by(step).take(8).all(|&t| {
-            match view_from(scene, traces.frame.to_space(centroid(&triangles[t]))) {
-                Ok(v) => key(v.region, v.fraction, &v.aspect) == k0,
-                Err(_) => false,
+    let faces: Vec<Face> = members
+        .into_par_iter()
+        .map(|tris| {
+            let area: f64 = tris.iter().map(|&t| area_of(&triangles[t])).sum();
+            let best = tris
+                .iter()
+                .copied()
+                .max_by(|&a, &b| area_of(&triangles[a]).total_cmp(&area_of(&triangles[b])))
+                .unwrap_or(0);
+            let sample = traces.frame.to_space(centroid(&triangles[best]));
+            let (region, aspect, fraction) = match view_from(scene, sample) {
+                Ok(v) => (v.region, v.aspect, v.fraction),
+                Err(_) => (Region::Umbra, Vec::new(), 0.0),
+            };
+            let k0 = key(region, fraction, &aspect);
+            // further samples spread over the face's other triangles
+            let others: Vec<usize> = tris.iter().copied().filter(|&t| t != best).collect();
+            let step = (others.len() / CHECK_SAMPLES).max(1);
+            let consistent = others
+                .iter()
+                .skip(step / 2)
+                .step_by(step)
+                .take(CHECK_SAMPLES)
+                .all(
+                    |&t| match view_from(scene, traces.frame.to_space(centroid(&triangles[t]))) {
+                        Ok(v) => key(v.region, v.fraction, &v.aspect) == k0,
+                        Err(_) => false,
+                    },
+                );
+            Face {
+                region,
+                aspect,
+                fraction,
+                sample,
+                area,
+                triangles: tris,
+                consistent,
             }
-        });
-        faces.push(Face {
-            region,
-            aspect,
-            fraction,
-            sample,
-            area,
-            triangles: tris,
-            consistent,
-        });
-    }
+        })
+        .collect();
     Ok(Arrangement {
         extent: e,
         plane_vertices,
