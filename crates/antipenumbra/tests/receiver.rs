@@ -104,6 +104,7 @@ struct Stats {
     aspect_changes: usize,
     grid_changes: usize,
     conic_points: usize,
+    degenerate_points: usize,
 }
 
 /// Every check of one scene and plane.
@@ -194,74 +195,73 @@ fn check(scene: &Scene, c: &Computation, plane: &ReceiverPlane, grid: usize, sta
     }
 
     // penumbral: unlit on the trace, lit just beside it on one side; internal:
-    // lit on both sides with different aspects
+    // lit on both sides with different aspects. The points are the crossings
+    // of the swath's own lines (not the polyline), the sides across the
+    // local tangent; points closer than twice the tolerance (plus the
+    // displacement) to another trace are skipped.
     let delta = 1e-6 * size;
     for (ci, tr) in t.curves.iter().enumerate() {
-        if tr.curve == TraceCurve::Region {
+        let Some(arc) = c.swaths[tr.swath].arc else {
+            continue;
+        };
+        if tr.end_lines.is_none() {
             continue;
         }
-        let pts = &tr.plane_points;
-        for w in pts.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            if len < 1e-9 * size {
+        let cross = |u: f64| {
+            frame.to_plane(
+                arc.line_at(u)
+                    .cross_plane(plane.point, plane.normal)
+                    .unwrap(),
+            )
+        };
+        for k in 1..24 {
+            let u = k as f64 / 24.0;
+            let on = cross(u);
+            let (p0, p1) = (cross(u - 1e-4), cross(u + 1e-4));
+            let (dx, dy) = (p1[0] - p0[0], p1[1] - p0[1]);
+            let len = dx.hypot(dy);
+            if len.is_nan() || len <= 0.0 {
                 continue;
             }
-            let m = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-            // the chord midpoint is within the tolerance: use the vertices
-            // for the on-curve test and the chord normal for the sides
-            let nrm = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
-            for (on, at) in [(true, a), (false, m)] {
-                let _ = on;
-                let clear = dist_others(&t, at, ci);
-                if clear < 100.0 * (delta + if on { 0.0 } else { t.tolerance }) {
-                    continue;
+            let nrm = [-dy / len, dx / len];
+            if dist_others(&t, on, ci) < 2.0 * t.tolerance + 10.0 * delta {
+                continue;
+            }
+            let side = |s: f64| [on[0] + s * delta * nrm[0], on[1] + s * delta * nrm[1]];
+            let (sp, sm) = (state(scene, &t, side(1.0)), state(scene, &t, side(-1.0)));
+            match tr.class {
+                SwathClass::Penumbral => {
+                    let v = view_from(scene, frame.to_space(on)).unwrap();
+                    assert!(
+                        v.fraction <= 1e-7,
+                        "penumbral trace {ci} (swath {}) lit at {on:?}: {}",
+                        tr.swath,
+                        v.fraction
+                    );
+                    assert!(
+                        sp.is_some() || sm.is_some(),
+                        "penumbral trace {ci} (swath {}): no lit side at {on:?}",
+                        tr.swath
+                    );
+                    stats.penumbral_points += 1;
                 }
-                let near = if on {
-                    at
-                } else {
-                    // move the chord midpoint onto the curve side-independently:
-                    // skip it when the chord is not straight (conic)
-                    if tr.curve != TraceCurve::Segment {
-                        continue;
+                SwathClass::Internal => {
+                    assert!(
+                        sp.is_some() && sm.is_some(),
+                        "internal trace {ci} (swath {}, {:?}): a side is unlit at {on:?}",
+                        tr.swath,
+                        tr.kind
+                    );
+                    assert_ne!(
+                        sp, sm,
+                        "internal trace {ci} (swath {}, {:?}): same aspect on both sides",
+                        tr.swath, tr.kind
+                    );
+                    stats.aspect_changes += 1;
+                    if tr.kind == SwathKind::Degenerate {
+                        stats.degenerate_points += 1;
                     }
-                    at
-                };
-                let side = |s: f64| [near[0] + s * delta * nrm[0], near[1] + s * delta * nrm[1]];
-                let (sp, sm) = (state(scene, &t, side(1.0)), state(scene, &t, side(-1.0)));
-                match tr.class {
-                    SwathClass::Penumbral => {
-                        let v = view_from(scene, frame.to_space(near)).unwrap();
-                        assert!(
-                            v.fraction <= 1e-7,
-                            "penumbral trace {ci} (swath {}) lit at {near:?}: {}",
-                            tr.swath,
-                            v.fraction
-                        );
-                        assert!(
-                            sp.is_some() || sm.is_some(),
-                            "penumbral trace {ci} (swath {}): no lit side at {near:?}",
-                            tr.swath
-                        );
-                        stats.penumbral_points += 1;
-                    }
-                    SwathClass::Internal => {
-                        assert!(
-                            sp.is_some() && sm.is_some(),
-                            "internal trace {ci} (swath {}, {:?}): a side is unlit at {near:?}",
-                            tr.swath,
-                            tr.kind
-                        );
-                        if tr.kind != SwathKind::Degenerate {
-                            assert_ne!(
-                                sp, sm,
-                                "internal trace {ci} (swath {}): same aspect on both sides",
-                                tr.swath
-                            );
-                            stats.aspect_changes += 1;
-                        }
-                        stats.internal_points += 1;
-                    }
+                    stats.internal_points += 1;
                 }
             }
         }
@@ -583,4 +583,111 @@ fn arrangements_agree_with_the_view() {
     }
     println!("{faces} faces, {checked} triangles checked");
     assert!(faces > 50 && checked > 1000);
+}
+
+/// A plane through the point of [`plane_beyond`] with its normal tilted by
+/// `tilt` (radians) about a horizontal axis, moved further out so that the
+/// whole scene stays behind it.
+fn tilted_plane(scene: &Scene, depth: f64, tilt: f64) -> Option<ReceiverPlane> {
+    let base = plane_beyond(scene, depth);
+    let n = base.normal;
+    // an axis orthogonal to n
+    let a = if n[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let ax = sub(a, mul(n, dot(a, n)));
+    let ax = mul(ax, 1.0 / dot(ax, ax).sqrt());
+    let n2 = add(mul(n, tilt.cos()), mul(ax, tilt.sin()));
+    let far = scene
+        .polygons()
+        .iter()
+        .flatten()
+        .map(|&v| dot(n2, sub(v, base.point)))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let p = if far >= 0.0 {
+        add(base.point, mul(n2, far + 0.5 * scene_size(scene)))
+    } else {
+        base.point
+    };
+    let plane = ReceiverPlane {
+        point: p,
+        normal: n2,
+    };
+    validate_plane(scene, &plane).ok().map(|()| plane)
+}
+
+#[test]
+fn tilted_planes() {
+    let mut stats = Stats::default();
+    let mut planes = 0;
+    for seed in 0..24u64 {
+        let scene = generate::random_scene(500 + seed, 3 + (seed % 2) as usize, 5);
+        let c = compute(&scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        let tilt = 0.1 + 0.05 * (seed % 6) as f64;
+        if let Some(plane) = tilted_plane(&scene, 1.0, tilt) {
+            let grid = if seed < 4 { 30 } else { 0 };
+            check(&scene, &c, &plane, grid, &mut stats);
+            planes += 1;
+        }
+    }
+    println!("{planes} tilted planes: {stats:?}");
+    assert!(planes >= 10);
+}
+
+#[test]
+#[ignore = "stress: cargo test --release --test receiver -- --ignored"]
+fn stress() {
+    let mut stats = Stats::default();
+    for seed in 1000..1300u64 {
+        let scene = generate::random_scene(seed, 3 + (seed % 4) as usize, 6);
+        let c = compute(&scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        let depth = 0.3 + (seed % 5) as f64 * 0.5;
+        check(&scene, &c, &plane_beyond(&scene, depth), 0, &mut stats);
+        if let Some(p) = tilted_plane(&scene, depth, 0.3) {
+            check(&scene, &c, &p, 0, &mut stats);
+        }
+        if seed % 5 == 0 {
+            check_arrangement(&scene, &c, &plane_beyond(&scene, depth));
+        }
+    }
+    println!("{stats:?}");
+}
+
+#[test]
+fn degenerate_doorways() {
+    let mut stats = Stats::default();
+    let mut n = 0;
+    for walls in 1..=4 {
+        for shift in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            let scene = generate::doorways_parallel(walls, shift);
+            let c = compute(&scene);
+            if c.swaths.is_empty() {
+                continue;
+            }
+            check(&scene, &c, &plane_beyond(&scene, 0.5), 24, &mut stats);
+            if let Some(p) = tilted_plane(&scene, 0.5, 0.2) {
+                check(&scene, &c, &p, 0, &mut stats);
+            }
+            n += 1;
+        }
+    }
+    for shift in [-0.5, 0.0, 0.5, 1.0] {
+        let scene = generate::doorways_perpendicular(shift);
+        let c = compute(&scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        check(&scene, &c, &plane_beyond(&scene, 0.5), 24, &mut stats);
+        n += 1;
+    }
+    println!("{n} doorway scenes: {stats:?}");
+    assert!(n >= 15 && stats.grid_changes > 0);
 }
