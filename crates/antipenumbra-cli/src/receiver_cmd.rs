@@ -29,14 +29,17 @@
 //!                  "faces": [{"id": 0, "region": "umbra" | "antipenumbra" | "antiumbra",
 //!                             "lit": true, "aspect": [{"edge": e, "polygon": p}, ...],
 //!                             "fraction": f, "sample": [x, y, z], "area": a,
-//!                             "triangles": t, "consistent": true}, ...],
+//!                             "triangles": t, "consistent": true,
+//!                             "boundary": [[[x, y, z], ...], ...]}, ...],
 //!                  "vertices": V, "triangles": T, "lit_triangles": L,
 //!                  "constraint_edges": C}}      (with --arrangement or --mesh)
 //! ```
 //!
 //! * `aspect`: the generator edges bounding the visible light polygon at the
 //!   face's `sample` point, in the polygon's order (as in `view`); `consistent`
-//!   tells whether further sample points of the face agree.
+//!   tells whether further sample points of the face agree. `boundary` gives
+//!   the face's outline as closed loops (first point not repeated),
+//!   counter-clockwise around the face in plane coordinates, holes clockwise.
 //!
 //! * `frame`: plane coordinates of a point `X` are `(u · (X − origin), v · (X −
 //!   origin))`; `conic` is `a x² + b xy + c y² + d x + e y + f = 0` in them.
@@ -196,6 +199,7 @@ struct FaceDoc {
     area: f64,
     triangles: usize,
     consistent: bool,
+    boundary: Vec<Vec<[f64; 3]>>,
 }
 
 #[derive(Serialize)]
@@ -232,6 +236,11 @@ fn arrangement_doc(a: &Arrangement) -> ArrangementDoc {
                 area: f.area,
                 triangles: f.triangles.len(),
                 consistent: f.consistent,
+                boundary: f
+                    .boundary
+                    .iter()
+                    .map(|l| l.iter().map(|&v| a.vertices[v]).collect())
+                    .collect(),
             })
             .collect(),
         vertices: a.vertices.len(),

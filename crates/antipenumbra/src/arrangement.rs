@@ -60,6 +60,10 @@ pub struct Face {
     /// Whether further sample points of the face see the same aspect set and
     /// region.
     pub consistent: bool,
+    /// Its boundary as closed loops of vertex indices (into
+    /// [`Arrangement::vertices`]), each counter-clockwise in plane coordinates
+    /// around the face (holes clockwise), the first vertex not repeated.
+    pub boundary: Vec<Vec<usize>>,
 }
 
 impl Face {
@@ -330,6 +334,7 @@ pub fn arrangement(
                         Err(_) => false,
                     },
                 );
+            let boundary = boundary_loops(&triangles, &tris);
             Face {
                 region,
                 aspect,
@@ -338,6 +343,7 @@ pub fn arrangement(
                 area,
                 triangles: tris,
                 consistent,
+                boundary,
             }
         })
         .collect();
@@ -350,6 +356,43 @@ pub fn arrangement(
         constraint_edges,
         faces,
     })
+}
+
+/// The boundary loops of a set of counter-clockwise triangles: the directed
+/// edges whose reverse is not in the set, chained head to tail.
+fn boundary_loops(triangles: &[[usize; 3]], tris: &[usize]) -> Vec<Vec<usize>> {
+    use std::collections::{BTreeMap, HashSet};
+    let mut directed: HashSet<(usize, usize)> = HashSet::new();
+    for &t in tris {
+        let [a, b, c] = triangles[t];
+        directed.extend([(a, b), (b, c), (c, a)]);
+    }
+    let mut next: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for &(a, b) in &directed {
+        if !directed.contains(&(b, a)) {
+            next.entry(a).or_default().push(b);
+        }
+    }
+    for v in next.values_mut() {
+        v.sort_unstable();
+    }
+    let mut loops = Vec::new();
+    while let Some((&start, _)) = next.iter().find(|(_, v)| !v.is_empty()) {
+        let mut lp = vec![start];
+        let mut cur = start;
+        loop {
+            let Some(b) = next.get_mut(&cur).and_then(|v| v.pop()) else {
+                break;
+            };
+            if b == start {
+                break;
+            }
+            lp.push(b);
+            cur = b;
+        }
+        loops.push(lp);
+    }
+    loops
 }
 
 /// The part of the chord `a b` inside the closed rectangle (Liang–Barsky);

@@ -537,6 +537,29 @@ fn check_arrangement(scene: &Scene, c: &Computation, plane: &ReceiverPlane) -> (
         assert_eq!(s, want, "triangle {ti} at {m:?} disagrees with its face");
         checked += 1;
     }
+    // the boundary loops enclose exactly the face's area (signed shoelace)
+    for (fi, f) in arr.faces.iter().enumerate() {
+        let signed: f64 = f
+            .boundary
+            .iter()
+            .map(|lp| {
+                (0..lp.len())
+                    .map(|i| {
+                        let (p, q) = (
+                            arr.plane_vertices[lp[i]],
+                            arr.plane_vertices[lp[(i + 1) % lp.len()]],
+                        );
+                        0.5 * (p[0] * q[1] - p[1] * q[0])
+                    })
+                    .sum::<f64>()
+            })
+            .sum();
+        assert!(
+            (signed - f.area).abs() <= 1e-9 * want.max(1.0),
+            "face {fi}: boundary encloses {signed}, area {}",
+            f.area
+        );
+    }
     // every chord's midpoint lies on a constraint edge
     for cv in &t.curves {
         for w in cv.plane_points.windows(2) {
