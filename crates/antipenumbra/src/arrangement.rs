@@ -380,10 +380,7 @@ fn boundary_loops(triangles: &[[usize; 3]], tris: &[usize]) -> Vec<Vec<usize>> {
     while let Some((&start, _)) = next.iter().find(|(_, v)| !v.is_empty()) {
         let mut lp = vec![start];
         let mut cur = start;
-        loop {
-            let Some(b) = next.get_mut(&cur).and_then(|v| v.pop()) else {
-                break;
-            };
+        while let Some(b) = next.get_mut(&cur).and_then(|v| v.pop()) {
             if b == start {
                 break;
             }
