@@ -17,9 +17,9 @@
 //! are constraints too. The faces of the arrangement are the classes of
 //! triangles connected across non-constraint edges (flood fill). Each face's
 //! aspect is the exact view ([`crate::view::view_from`]) at the centroid of its
-//! largest triangle; [`Face::consistent`] records whether the centroids of
-//! [`CHECK_SAMPLES`] further triangles, spread over the face, see the same
-//! aspect. The views (most of the cost) run in parallel over the faces
+//! triangle whose centroid is farthest from that triangle's sides (so away
+//! from the traces); [`Face::consistent`] records whether the centroids of
+//! the [`CHECK_SAMPLES`] next such triangles see the same aspect. The views (most of the cost) run in parallel over the faces
 //! (rayon); the result does not depend on the thread count.
 //!
 //! # What is exact
@@ -51,7 +51,7 @@ pub struct Face {
     /// The visible fraction of the light at the sample point.
     pub fraction: f64,
     /// The sample point (3D, on the plane): the centroid of the face's
-    /// largest triangle.
+    /// triangle whose centroid is farthest from that triangle's sides.
     pub sample: [f64; 3],
     /// The face's area (plane units²).
     pub area: f64,
@@ -291,6 +291,17 @@ pub fn arrangement(
         let [a, b, c] = t.map(|i| plane_vertices[i]);
         0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
     };
+    // distance from a triangle's centroid to its nearest side: 2A / (3 ℓ_max)
+    let clearance = |t: &[usize; 3]| {
+        let [a, b, c] = t.map(|i| plane_vertices[i]);
+        let l = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]);
+        let lmax = l(a, b).max(l(b, c)).max(l(c, a));
+        if lmax > 0.0 {
+            2.0 * area_of(t) / (3.0 * lmax)
+        } else {
+            0.0
+        }
+    };
     let centroid = |t: &[usize; 3]| {
         let [a, b, c] = t.map(|i| plane_vertices[i]);
         [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0]
@@ -309,25 +320,29 @@ pub fn arrangement(
         .into_par_iter()
         .map(|tris| {
             let area: f64 = tris.iter().map(|&t| area_of(&triangles[t])).sum();
-            let best = tris
+            // triangles by the clearance of their centroid from their own
+            // edges, best first: the sample and the checks stay away from the
+            // traces (slivers along a curve come last)
+            let mut ranked: Vec<(f64, usize)> = tris
                 .iter()
-                .copied()
-                .max_by(|&a, &b| area_of(&triangles[a]).total_cmp(&area_of(&triangles[b])))
-                .unwrap_or(0);
+                .map(|&t| (clearance(&triangles[t]), t))
+                .collect();
+            ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            let best = ranked.first().map_or(0, |r| r.1);
             let sample = traces.frame.to_space(centroid(&triangles[best]));
             let (region, aspect, fraction) = match view_from(scene, sample) {
                 Ok(v) => (v.region, v.aspect, v.fraction),
                 Err(_) => (Region::Umbra, Vec::new(), 0.0),
             };
             let k0 = key(region, fraction, &aspect);
-            // further samples spread over the face's other triangles
-            let others: Vec<usize> = tris.iter().copied().filter(|&t| t != best).collect();
-            let step = (others.len() / CHECK_SAMPLES).max(1);
-            let consistent = others
+            // the next best triangles
+            let consistent = ranked
                 .iter()
-                .skip(step / 2)
-                .step_by(step)
+                .skip(1)
                 .take(CHECK_SAMPLES)
+                .map(|r| r.1)
+                .collect::<Vec<usize>>()
+                .iter()
                 .all(
                     |&t| match view_from(scene, traces.frame.to_space(centroid(&triangles[t]))) {
                         Ok(v) => key(v.region, v.fraction, &v.aspect) == k0,
