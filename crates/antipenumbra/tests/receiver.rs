@@ -4,6 +4,7 @@
 //! aspect on a fine grid lies next to a trace, conic points satisfy their
 //! conic, and the polylines follow the swaths' own lines within the tolerance.
 
+use antipenumbra::arrangement::arrangement;
 use antipenumbra::receiver::{
     scene_size, traces, validate_plane, ReceiverError, ReceiverPlane, TraceCurve, TraceOptions,
     Traces,
@@ -103,6 +104,7 @@ struct Stats {
     aspect_changes: usize,
     grid_changes: usize,
     conic_points: usize,
+    degenerate_points: usize,
 }
 
 /// Every check of one scene and plane.
@@ -193,74 +195,73 @@ fn check(scene: &Scene, c: &Computation, plane: &ReceiverPlane, grid: usize, sta
     }
 
     // penumbral: unlit on the trace, lit just beside it on one side; internal:
-    // lit on both sides with different aspects
+    // lit on both sides with different aspects. The points are the crossings
+    // of the swath's own lines (not the polyline), the sides across the
+    // local tangent; points closer than twice the tolerance (plus the
+    // displacement) to another trace are skipped.
     let delta = 1e-6 * size;
     for (ci, tr) in t.curves.iter().enumerate() {
-        if tr.curve == TraceCurve::Region {
+        let Some(arc) = c.swaths[tr.swath].arc else {
+            continue;
+        };
+        if tr.end_lines.is_none() {
             continue;
         }
-        let pts = &tr.plane_points;
-        for w in pts.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            if len < 1e-9 * size {
+        let cross = |u: f64| {
+            frame.to_plane(
+                arc.line_at(u)
+                    .cross_plane(plane.point, plane.normal)
+                    .unwrap(),
+            )
+        };
+        for k in 1..24 {
+            let u = k as f64 / 24.0;
+            let on = cross(u);
+            let (p0, p1) = (cross(u - 1e-4), cross(u + 1e-4));
+            let (dx, dy) = (p1[0] - p0[0], p1[1] - p0[1]);
+            let len = dx.hypot(dy);
+            if len.is_nan() || len <= 0.0 {
                 continue;
             }
-            let m = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
-            // the chord midpoint is within the tolerance: use the vertices
-            // for the on-curve test and the chord normal for the sides
-            let nrm = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
-            for (on, at) in [(true, a), (false, m)] {
-                let _ = on;
-                let clear = dist_others(&t, at, ci);
-                if clear < 100.0 * (delta + if on { 0.0 } else { t.tolerance }) {
-                    continue;
+            let nrm = [-dy / len, dx / len];
+            if dist_others(&t, on, ci) < 2.0 * t.tolerance + 10.0 * delta {
+                continue;
+            }
+            let side = |s: f64| [on[0] + s * delta * nrm[0], on[1] + s * delta * nrm[1]];
+            let (sp, sm) = (state(scene, &t, side(1.0)), state(scene, &t, side(-1.0)));
+            match tr.class {
+                SwathClass::Penumbral => {
+                    let v = view_from(scene, frame.to_space(on)).unwrap();
+                    assert!(
+                        v.fraction <= 1e-7,
+                        "penumbral trace {ci} (swath {}) lit at {on:?}: {}",
+                        tr.swath,
+                        v.fraction
+                    );
+                    assert!(
+                        sp.is_some() || sm.is_some(),
+                        "penumbral trace {ci} (swath {}): no lit side at {on:?}",
+                        tr.swath
+                    );
+                    stats.penumbral_points += 1;
                 }
-                let near = if on {
-                    at
-                } else {
-                    // move the chord midpoint onto the curve side-independently:
-                    // skip it when the chord is not straight (conic)
-                    if tr.curve != TraceCurve::Segment {
-                        continue;
+                SwathClass::Internal => {
+                    assert!(
+                        sp.is_some() && sm.is_some(),
+                        "internal trace {ci} (swath {}, {:?}): a side is unlit at {on:?}",
+                        tr.swath,
+                        tr.kind
+                    );
+                    assert_ne!(
+                        sp, sm,
+                        "internal trace {ci} (swath {}, {:?}): same aspect on both sides",
+                        tr.swath, tr.kind
+                    );
+                    stats.aspect_changes += 1;
+                    if tr.kind == SwathKind::Degenerate {
+                        stats.degenerate_points += 1;
                     }
-                    at
-                };
-                let side = |s: f64| [near[0] + s * delta * nrm[0], near[1] + s * delta * nrm[1]];
-                let (sp, sm) = (state(scene, &t, side(1.0)), state(scene, &t, side(-1.0)));
-                match tr.class {
-                    SwathClass::Penumbral => {
-                        let v = view_from(scene, frame.to_space(near)).unwrap();
-                        assert!(
-                            v.fraction <= 1e-7,
-                            "penumbral trace {ci} (swath {}) lit at {near:?}: {}",
-                            tr.swath,
-                            v.fraction
-                        );
-                        assert!(
-                            sp.is_some() || sm.is_some(),
-                            "penumbral trace {ci} (swath {}): no lit side at {near:?}",
-                            tr.swath
-                        );
-                        stats.penumbral_points += 1;
-                    }
-                    SwathClass::Internal => {
-                        assert!(
-                            sp.is_some() && sm.is_some(),
-                            "internal trace {ci} (swath {}, {:?}): a side is unlit at {near:?}",
-                            tr.swath,
-                            tr.kind
-                        );
-                        if tr.kind != SwathKind::Degenerate {
-                            assert_ne!(
-                                sp, sm,
-                                "internal trace {ci} (swath {}): same aspect on both sides",
-                                tr.swath
-                            );
-                            stats.aspect_changes += 1;
-                        }
-                        stats.internal_points += 1;
-                    }
+                    stats.internal_points += 1;
                 }
             }
         }
@@ -502,4 +503,214 @@ fn extent_clips() {
             }
         }
     }
+}
+
+/// The arrangement's faces agree with the exact view at the centroid of every
+/// triangle (away from the traces), every trace chord is made of constraint
+/// edges, and the triangles tile the extent.
+fn check_arrangement(scene: &Scene, c: &Computation, plane: &ReceiverPlane) -> (usize, usize) {
+    let t = traces(scene, c, plane, &TraceOptions::default()).unwrap();
+    let arr = arrangement(scene, &t, None).unwrap();
+    let e = arr.extent;
+    let total: f64 = arr.faces.iter().map(|f| f.area).sum();
+    let want = (e[2] - e[0]) * (e[3] - e[1]);
+    assert!(
+        (total - want).abs() <= 1e-9 * want,
+        "faces cover {total} of {want}"
+    );
+    assert_eq!(arr.triangle_face.len(), arr.triangles.len());
+    let mut checked = 0;
+    for (ti, tri) in arr.triangles.iter().enumerate() {
+        let [a, b, cc] = tri.map(|i| arr.plane_vertices[i]);
+        let m = [(a[0] + b[0] + cc[0]) / 3.0, (a[1] + b[1] + cc[1]) / 3.0];
+        let clear = t
+            .curves
+            .iter()
+            .map(|cv| dist_polyline(m, &cv.plane_points))
+            .fold(f64::INFINITY, f64::min);
+        if clear <= 2.0 * t.tolerance {
+            continue;
+        }
+        let f = &arr.faces[arr.triangle_face[ti]];
+        let s = state(scene, &t, m);
+        let want = if f.lit() { Some(f.aspect_set()) } else { None };
+        assert_eq!(s, want, "triangle {ti} at {m:?} disagrees with its face");
+        checked += 1;
+    }
+    // the boundary loops enclose exactly the face's area (signed shoelace)
+    for (fi, f) in arr.faces.iter().enumerate() {
+        let signed: f64 = f
+            .boundary
+            .iter()
+            .map(|lp| {
+                (0..lp.len())
+                    .map(|i| {
+                        let (p, q) = (
+                            arr.plane_vertices[lp[i]],
+                            arr.plane_vertices[lp[(i + 1) % lp.len()]],
+                        );
+                        0.5 * (p[0] * q[1] - p[1] * q[0])
+                    })
+                    .sum::<f64>()
+            })
+            .sum();
+        assert!(
+            (signed - f.area).abs() <= 1e-9 * want.max(1.0),
+            "face {fi}: boundary encloses {signed}, area {}",
+            f.area
+        );
+    }
+    // every chord's midpoint lies on a constraint edge
+    for cv in &t.curves {
+        for w in cv.plane_points.windows(2) {
+            let m = [0.5 * (w[0][0] + w[1][0]), 0.5 * (w[0][1] + w[1][1])];
+            let d = arr
+                .constraint_edges
+                .iter()
+                .map(|&[i, j]| dist_seg(m, arr.plane_vertices[i], arr.plane_vertices[j]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d <= 1e-9 * scene_size(scene),
+                "chord midpoint {m:?} off the constraints by {d}"
+            );
+        }
+    }
+    // the OBJ mesh has every lit triangle
+    let obj = arr.lit_mesh_obj();
+    let lit = arr.lit_triangles().count();
+    assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count(), lit);
+    assert!(lit > 0);
+    (arr.faces.len(), checked)
+}
+
+#[test]
+fn arrangements_agree_with_the_view() {
+    let mut faces = 0;
+    let mut checked = 0;
+    let mut scenes: Vec<Scene> = vec![
+        generate::teller_fig16(),
+        example("three-slits.json"),
+        example("doorways-parallel.json"),
+        example("doorways-perpendicular.json"),
+        example("nine-polygons.json"),
+    ];
+    scenes.extend((0..6u64).map(|s| generate::random_scene(100 + s, 3 + (s % 2) as usize, 5)));
+    for scene in &scenes {
+        let c = compute(scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        let (f, k) = check_arrangement(scene, &c, &plane_beyond(scene, 1.0));
+        faces += f;
+        checked += k;
+    }
+    println!("{faces} faces, {checked} triangles checked");
+    assert!(faces > 50 && checked > 1000);
+}
+
+/// A plane through the point of [`plane_beyond`] with its normal tilted by
+/// `tilt` (radians) about a horizontal axis, moved further out so that the
+/// whole scene stays behind it.
+fn tilted_plane(scene: &Scene, depth: f64, tilt: f64) -> Option<ReceiverPlane> {
+    let base = plane_beyond(scene, depth);
+    let n = base.normal;
+    // an axis orthogonal to n
+    let a = if n[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let ax = sub(a, mul(n, dot(a, n)));
+    let ax = mul(ax, 1.0 / dot(ax, ax).sqrt());
+    let n2 = add(mul(n, tilt.cos()), mul(ax, tilt.sin()));
+    let far = scene
+        .polygons()
+        .iter()
+        .flatten()
+        .map(|&v| dot(n2, sub(v, base.point)))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let p = if far >= 0.0 {
+        add(base.point, mul(n2, far + 0.5 * scene_size(scene)))
+    } else {
+        base.point
+    };
+    let plane = ReceiverPlane {
+        point: p,
+        normal: n2,
+    };
+    validate_plane(scene, &plane).ok().map(|()| plane)
+}
+
+#[test]
+fn tilted_planes() {
+    let mut stats = Stats::default();
+    let mut planes = 0;
+    for seed in 0..24u64 {
+        let scene = generate::random_scene(500 + seed, 3 + (seed % 2) as usize, 5);
+        let c = compute(&scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        let tilt = 0.1 + 0.05 * (seed % 6) as f64;
+        if let Some(plane) = tilted_plane(&scene, 1.0, tilt) {
+            let grid = if seed < 4 { 30 } else { 0 };
+            check(&scene, &c, &plane, grid, &mut stats);
+            planes += 1;
+        }
+    }
+    println!("{planes} tilted planes: {stats:?}");
+    assert!(planes >= 10);
+}
+
+#[test]
+#[ignore = "stress: cargo test --release --test receiver -- --ignored"]
+fn stress() {
+    let mut stats = Stats::default();
+    for seed in 1000..1300u64 {
+        let scene = generate::random_scene(seed, 3 + (seed % 4) as usize, 6);
+        let c = compute(&scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        let depth = 0.3 + (seed % 5) as f64 * 0.5;
+        check(&scene, &c, &plane_beyond(&scene, depth), 0, &mut stats);
+        if let Some(p) = tilted_plane(&scene, depth, 0.3) {
+            check(&scene, &c, &p, 0, &mut stats);
+        }
+        if seed % 5 == 0 {
+            check_arrangement(&scene, &c, &plane_beyond(&scene, depth));
+        }
+    }
+    println!("{stats:?}");
+}
+
+#[test]
+fn degenerate_doorways() {
+    let mut stats = Stats::default();
+    let mut n = 0;
+    for walls in 1..=4 {
+        for shift in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            let scene = generate::doorways_parallel(walls, shift);
+            let c = compute(&scene);
+            if c.swaths.is_empty() {
+                continue;
+            }
+            check(&scene, &c, &plane_beyond(&scene, 0.5), 24, &mut stats);
+            if let Some(p) = tilted_plane(&scene, 0.5, 0.2) {
+                check(&scene, &c, &p, 0, &mut stats);
+            }
+            n += 1;
+        }
+    }
+    for shift in [-0.5, 0.0, 0.5, 1.0] {
+        let scene = generate::doorways_perpendicular(shift);
+        let c = compute(&scene);
+        if c.swaths.is_empty() {
+            continue;
+        }
+        check(&scene, &c, &plane_beyond(&scene, 0.5), 24, &mut stats);
+        n += 1;
+    }
+    println!("{n} doorway scenes: {stats:?}");
+    assert!(n >= 15 && stats.grid_changes > 0);
 }
