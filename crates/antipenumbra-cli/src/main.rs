@@ -7,6 +7,7 @@
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
 //! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
 //! antipenumbra render   SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent ...] [--size WxH] -o FILE.png|FILE.svg
+//! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1] [--format text|json]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -29,6 +30,7 @@
 
 mod cells_cmd;
 mod json;
+mod receiver_cmd;
 mod render_cmd;
 mod text;
 mod view_cmd;
@@ -74,6 +76,9 @@ enum Command {
     /// the illumination discontinuity curves, as PNG and/or SVG
     /// ([`render_cmd`]).
     Render(render_cmd::RenderArgs),
+    /// The traces of every extremal swath on a receiver plane beyond the last
+    /// hole: segments (VE) and conic arcs (EEE), penumbral and internal.
+    Receiver(receiver_cmd::ReceiverArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -188,6 +193,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Generate { what } => cells_cmd::generate(what)?,
         Command::Pvs(args) => cells_cmd::pvs(args)?,
         Command::Render(args) => render_cmd::run(&args)?,
+        Command::Receiver(args) => receiver_cmd::run(&args)?,
     };
     let mut stdout = io::stdout().lock();
     stdout
