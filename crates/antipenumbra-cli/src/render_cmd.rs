@@ -22,7 +22,10 @@
 //!   region's outline and a legend. May be repeated.
 //! * `--no-curves`: leave the curves out (the PNG is then the bare shadow).
 //!
-//! Curves: penumbral in warm colours (red VE, orange EEE), internal in cool
+//! Curves: the receiver traces of [`antipenumbra::receiver`] clipped to the
+//! extent; for a plane tilted through the scene (which that module does not
+//! accept) coarser curves through the swaths' sample lines, as the report
+//! says. Penumbral in warm colours (red VE, orange EEE), internal in cool
 //! colours (blue VE, cyan EEE); VE solid, EEE dashed, degenerate dotted.
 //!
 //! A progress bar on standard error follows the rows while standard error is
@@ -225,9 +228,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<Vec<u8>> {
     progress.finish_and_clear();
     let render_s = start.elapsed().as_secs_f64();
 
-    let traces = match (&computation, args.no_curves) {
-        (Some(c), false) => curves::traces_on(&scene, c, &receiver),
-        _ => Vec::new(),
+    let (traces, fallback) = match (&computation, args.no_curves) {
+        (Some(c), false) => curves::traces_on(&scene, c, &receiver, Some(&extent)),
+        _ => (Vec::new(), None),
     };
     let exposure = image.exposure(&scene);
     let mut report = String::new();
@@ -245,9 +248,16 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<Vec<u8>> {
     if !args.no_curves {
         let count = |c| traces.iter().filter(|t| t.class == c).count();
         report.push_str(&format!(
-            "  curves: {} penumbral, {} internal\n",
+            "  curves: {} penumbral, {} internal{}\n",
             count(SwathClass::Penumbral),
-            count(SwathClass::Internal)
+            count(SwathClass::Internal),
+            match &fallback {
+                None => String::new(),
+                Some(e) => format!(
+                    " (approximate, from the swaths' sample lines: the exact traces need \
+                     the whole scene behind the plane: {e})"
+                ),
+            }
         ));
     }
     for (path, kind, mut file) in files {

@@ -224,3 +224,24 @@ fn bad_input_is_named() {
         stderr(&out)
     );
 }
+
+#[test]
+fn a_plane_tilted_through_the_scene_gets_approximate_curves() {
+    let png = out_path("tilted.png");
+    let out = run(&[
+        "render",
+        fig16().to_str().unwrap(),
+        "--plane",
+        "0,0,6,1,0,0.2",
+        "--extent",
+        "-0.5,-0.5,0.5,0.5",
+        "--size",
+        "16x16",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_success(&out);
+    let report = String::from_utf8(out.stdout).unwrap();
+    assert!(report.contains("approximate"), "{report}");
+    assert_eq!(decode(&png).dimensions(), (16, 16));
+}

@@ -38,7 +38,10 @@ fn main() {
     let start = Instant::now();
     let image = render::render(&scene, &settings, &|| {}).expect("render");
     let render_s = start.elapsed().as_secs_f64();
-    let traces = curves::traces_on(&scene, &computation, &receiver);
+    let (traces, fallback) = curves::traces_on(&scene, &computation, &receiver, Some(&extent));
+    if let Some(e) = fallback {
+        eprintln!("note: exact traces unavailable ({e}); curves from the swaths' sample lines");
+    }
     let mut rgb = image.to_rgb(image.exposure(&scene));
     raster::draw_curves(&mut rgb, &image, &traces, svg::line_width(w, h));
     let png = render::encode_png(w, h, &rgb).expect("png");

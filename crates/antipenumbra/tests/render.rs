@@ -91,7 +91,9 @@ fn curves_overlay_leaves_far_pixels_alone_and_the_png_round_trips() {
     let comp = antipenumbra::compute(&scene);
     let settings = fig16_settings(&scene, 96, 80);
     let image = render::render(&scene, &settings, &|| {}).unwrap();
-    let traces = curves::traces_on(&scene, &comp, &settings.receiver);
+    let (traces, fallback) =
+        curves::traces_on(&scene, &comp, &settings.receiver, Some(&settings.extent));
+    assert_eq!(fallback, None);
     assert!(traces.iter().any(|t| t.class == SwathClass::Penumbral));
     assert!(traces.iter().any(|t| t.class == SwathClass::Internal));
     let base = image.to_rgb(image.exposure(&scene));
@@ -148,7 +150,7 @@ fn svg_is_well_formed_and_lists_every_curve() {
     let comp = antipenumbra::compute(&scene);
     let settings = fig16_settings(&scene, 120, 100);
     let image = render::render(&scene, &settings, &|| {}).unwrap();
-    let traces = curves::traces_on(&scene, &comp, &settings.receiver);
+    let (traces, _) = curves::traces_on(&scene, &comp, &settings.receiver, Some(&settings.extent));
     let loops = outline::lit_outline(&scene, &image);
     let doc = svg::curves_svg(&image, &traces, &loops, "fig <16> & \"friends\"");
     let xml = roxmltree::Document::parse(&doc).expect("the SVG is well-formed XML");
@@ -218,7 +220,9 @@ fn the_lit_outline_follows_the_penumbral_curves() {
     let loops = outline::lit_outline(&scene, &image);
     // Fig. 16's receiver is lit in one piece, inside the extent.
     assert_eq!(loops.len(), 1, "{} loops", loops.len());
-    let penumbral: Vec<Vec<[f64; 2]>> = curves::traces_on(&scene, &comp, &settings.receiver)
+    let (traces, fallback) = curves::traces_on(&scene, &comp, &settings.receiver, None);
+    assert_eq!(fallback, None);
+    let penumbral: Vec<Vec<[f64; 2]>> = traces
         .into_iter()
         .filter(|t| t.class == SwathClass::Penumbral)
         .map(|t| {
@@ -233,8 +237,8 @@ fn the_lit_outline_follows_the_penumbral_curves() {
     let mut worst: f64 = 0.0;
     for &p in &loops[0] {
         // Each outline vertex is a bisected boundary point: on a penumbral
-        // trace up to the traces' own chord error (EEE arcs drawn from nine
-        // sample lines), far below a pixel here.
+        // trace up to the bisection's precision and the traces' chord
+        // tolerance (1e-4 of the scene's size), far below a pixel here.
         let d = penumbral
             .iter()
             .map(|l| distance_to_polyline(p, l))
@@ -321,4 +325,50 @@ fn bad_settings_are_named() {
         render::render(&scene, &s, &|| {}),
         Err(RenderError::NotBeyondLastHole { .. })
     ));
+}
+
+#[test]
+fn the_overlay_uses_the_receiver_traces_and_falls_back_for_tilted_planes() {
+    use antipenumbra::receiver::{traces, ReceiverPlane, TraceOptions};
+    let scene = generate::teller_fig16();
+    let comp = antipenumbra::compute(&scene);
+    let receiver = Receiver::new([0.0, 0.0, 6.0], [0.0, 0.0, 1.0]).unwrap();
+    let (drawn, fallback) = curves::traces_on(&scene, &comp, &receiver, None);
+    assert_eq!(fallback, None);
+    let exact = traces(
+        &scene,
+        &comp,
+        &ReceiverPlane {
+            point: [0.0, 0.0, 6.0],
+            normal: [0.0, 0.0, 1.0],
+        },
+        &TraceOptions::default(),
+    )
+    .unwrap();
+    let exact: Vec<_> = exact
+        .curves
+        .iter()
+        .filter(|c| c.points.len() >= 2)
+        .collect();
+    assert_eq!(drawn.len(), exact.len());
+    for (d, e) in drawn.iter().zip(&exact) {
+        assert_eq!((d.swath, d.kind, d.class), (e.swath, e.kind, e.class));
+        assert_eq!(d.points[..e.points.len()], e.points[..]);
+    }
+    // EEE traces follow the conic: more points than the two ends.
+    assert!(drawn
+        .iter()
+        .any(|c| c.kind == antipenumbra::SwathKind::EEE && c.points.len() > 2));
+    // The normal given towards the light draws the same curves.
+    let flipped = Receiver::new([0.0, 0.0, 6.0], [0.0, 0.0, -1.0]).unwrap();
+    let (again, fallback) = curves::traces_on(&scene, &comp, &flipped, None);
+    assert_eq!(fallback, None);
+    assert_eq!(again, drawn);
+    // A plane tilted through the scene: the receiver module rejects it, and
+    // the overlay falls back to the swaths' sample lines.
+    let tilted = Receiver::new([0.0, 0.0, 6.0], [1.0, 0.0, 0.2]).unwrap();
+    let (coarse, fallback) = curves::traces_on(&scene, &comp, &tilted, None);
+    assert!(fallback.is_some());
+    assert_eq!(coarse, curves::sample_traces(&scene, &comp, &tilted));
+    assert!(!coarse.is_empty());
 }

@@ -2,14 +2,18 @@
 //!
 //! [`TraceCurve`] is what the renderer draws: one swath's trace on the
 //! receiver as a polyline in space, with the swath's kind and class.
-//! [`traces_on`] is the single place where the renderer gets them.
+//! [`traces_on`] is the single place where the renderer gets them: the
+//! receiver traces of [`crate::receiver::traces`] (VE segments and EEE conic
+//! arcs, polylines within `1e-4` of the scene's size of the true curve), or,
+//! for a plane that module does not accept, [`sample_traces`].
 //! [`style`] gives the colour (by class) and the dash pattern (by kind).
 
+use crate::receiver::{self, PlaneFrame, ReceiverError, ReceiverPlane, TraceOptions};
 use crate::scene::Scene;
 use crate::stabbing::Computation;
 use crate::swath::{SwathClass, SwathKind};
 
-use super::Receiver;
+use super::{Extent, Receiver};
 
 /// One swath's trace on the receiver plane.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,20 +24,86 @@ pub struct TraceCurve {
     pub kind: SwathKind,
     /// Penumbral (bounds the lit region) or internal.
     pub class: SwathClass,
-    /// Points of the curve on the plane, in order along the swath.
+    /// Points of the curve on the plane, in order along the swath (closed,
+    /// first point repeated, for the region a two-parameter family covers).
     pub points: Vec<[f64; 3]>,
 }
 
-/// The traces of every swath (except two-parameter families, which cover an
-/// area rather than a curve) on the receiver, beyond the last hole.
+/// The curves to draw on the receiver, clipped to `extent` if given, and, if
+/// the exact traces were not available, why.
 ///
-/// They are built from the swaths' own sample lines ([`crate::swath::Swath::samples`],
-/// [`crate::swath::SAMPLES`] lines per swath, ends included): each sample line
-/// crosses the plane at one point of the trace, exactly up to rounding, and the
-/// polyline joins them in order. VE traces are segments, so their polyline is
-/// exact; an EEE trace is a conic arc and its polyline a chord approximation.
-/// Sample crossings not strictly beyond the last hole are dropped.
-pub fn traces_on(scene: &Scene, computation: &Computation, receiver: &Receiver) -> Vec<TraceCurve> {
+/// The curves are those of [`crate::receiver::traces`], asked for with the
+/// receiver's normal turned away from the light (as that module wants). It
+/// requires the whole scene strictly behind the plane; a plane it rejects
+/// (tilted through the scene, while the rendered extent is still beyond the
+/// last hole) gets [`sample_traces`] instead, and the error is returned with
+/// them.
+pub fn traces_on(
+    scene: &Scene,
+    computation: &Computation,
+    receiver: &Receiver,
+    extent: Option<&Extent>,
+) -> (Vec<TraceCurve>, Option<ReceiverError>) {
+    let away = receiver.facing(scene).map(|c| -c);
+    let plane = ReceiverPlane {
+        point: receiver.point,
+        normal: away,
+    };
+    // The extent in the receiver module's frame (same u; v possibly reversed).
+    let clip = extent.map(|e| {
+        let frame = PlaneFrame::new(&plane);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for c in e.corners() {
+            let q = frame.to_plane(receiver.at(c));
+            for i in 0..2 {
+                lo[i] = lo[i].min(q[i]);
+                hi[i] = hi[i].max(q[i]);
+            }
+        }
+        [lo[0], lo[1], hi[0], hi[1]]
+    });
+    let opts = TraceOptions {
+        tolerance: None,
+        extent: clip,
+    };
+    match receiver::traces(scene, computation, &plane, &opts) {
+        Ok(t) => {
+            let curves = t
+                .curves
+                .into_iter()
+                .filter(|c| c.points.len() >= 2)
+                .map(|c| {
+                    let mut points = c.points;
+                    if c.curve == receiver::TraceCurve::Region && points.first() != points.last() {
+                        points.push(points[0]);
+                    }
+                    TraceCurve {
+                        swath: c.swath,
+                        kind: c.kind,
+                        class: c.class,
+                        points,
+                    }
+                })
+                .collect();
+            (curves, None)
+        }
+        Err(e) => (sample_traces(scene, computation, receiver), Some(e)),
+    }
+}
+
+/// Approximate traces from the swaths' own sample lines, for planes
+/// [`crate::receiver::traces`] does not accept: every swath except
+/// two-parameter families, each sample line ([`crate::swath::SAMPLES`] per
+/// swath, ends included) crossing the plane at one point of the trace, the
+/// polyline joining them in order. VE traces are segments, so their polyline
+/// is exact up to rounding; an EEE trace is a conic arc and its polyline a
+/// coarse chord approximation. Crossings not strictly beyond the last hole
+/// are dropped.
+pub fn sample_traces(
+    scene: &Scene,
+    computation: &Computation,
+    receiver: &Receiver,
+) -> Vec<TraceCurve> {
     computation
         .swaths
         .iter()
