@@ -57,8 +57,9 @@ use crate::view::{view_from, Region};
 /// The largest width or height accepted by [`render`].
 pub const MAX_SIDE: usize = 16_384;
 
-/// The largest number of pixels accepted by [`render`] (`2²⁶`, 8192 × 8192).
-pub const MAX_PIXELS: usize = 1 << 26;
+/// The largest number of pixels accepted by [`render`] (`2²⁴`, 4096 × 4096;
+/// [`ShadowImage`] holds 9 bytes per pixel).
+pub const MAX_PIXELS: usize = 1 << 24;
 
 /// A receiver plane with its `(u, v)` frame (see the [module
 /// documentation](self)).
@@ -421,32 +422,28 @@ pub fn render(
     check_settings(scene, settings)?;
     let receiver = &settings.receiver;
     let facing = receiver.facing(scene);
-    let rows: Vec<Vec<(f64, Region)>> = (0..settings.height)
-        .into_par_iter()
-        .map(|row| {
-            let out = (0..settings.width)
-                .map(|col| {
-                    let uv = pixel_uv(settings, col as f64 + 0.5, row as f64 + 0.5);
-                    let p = receiver.at(uv);
-                    let view = view_from(scene, p).map_err(|e| RenderError::Pixel {
-                        col,
-                        row,
-                        reason: e.to_string(),
-                    })?;
-                    let e = settings.radiance * polygon_irradiance(p, facing, &view.visible);
-                    Ok((e, view.region))
-                })
-                .collect::<Result<Vec<_>, RenderError>>();
+    let n = settings.width * settings.height;
+    let mut irradiance = vec![0.0; n];
+    let mut regions = vec![Region::Umbra; n];
+    irradiance
+        .par_chunks_mut(settings.width)
+        .zip(regions.par_chunks_mut(settings.width))
+        .enumerate()
+        .try_for_each(|(row, (e_row, r_row))| {
+            for (col, (e_out, r_out)) in e_row.iter_mut().zip(r_row.iter_mut()).enumerate() {
+                let uv = pixel_uv(settings, col as f64 + 0.5, row as f64 + 0.5);
+                let p = receiver.at(uv);
+                let view = view_from(scene, p).map_err(|e| RenderError::Pixel {
+                    col,
+                    row,
+                    reason: e.to_string(),
+                })?;
+                *e_out = settings.radiance * polygon_irradiance(p, facing, &view.visible);
+                *r_out = view.region;
+            }
             on_row();
-            out
-        })
-        .collect::<Result<_, _>>()?;
-    let mut irradiance = Vec::with_capacity(settings.width * settings.height);
-    let mut regions = Vec::with_capacity(settings.width * settings.height);
-    for (e, r) in rows.into_iter().flatten() {
-        irradiance.push(e);
-        regions.push(r);
-    }
+            Ok::<(), RenderError>(())
+        })?;
     Ok(ShadowImage {
         settings: *settings,
         facing,
