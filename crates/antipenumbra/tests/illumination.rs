@@ -15,7 +15,9 @@
 //!   the two sides agrees within `1e-7` of the unoccluded value (it tends to
 //!   `0` at the umbra and to the unoccluded value at the antiumbra);
 //! * (e) a receiver tilted so that its horizon cuts the light: quadrature with
-//!   the integrand clamped at the horizon.
+//!   the integrand clamped at the horizon;
+//! * (f) degenerate input (axis-aligned doorways in parallel and in
+//!   perpendicular walls) against the same quadrature as (a).
 
 use antipenumbra::antiumbra::antiumbra;
 use antipenumbra::generate::{self, SplitMix64};
@@ -420,4 +422,38 @@ fn bad_arguments_are_named() {
     );
     let msg = IlluminationError::BadNormal.to_string();
     assert!(msg.contains("normal"), "{msg}");
+}
+
+#[test]
+fn degenerate_doorways_agree_with_quadrature() {
+    // Axis-aligned doorways in parallel walls (all planes share the line at
+    // infinity) and in perpendicular walls: coplanar and parallel edges.
+    let mut rng = SplitMix64::new(0x55u64);
+    let mut checked = 0;
+    let scenes = [
+        generate::doorways_parallel(2, 0.25),
+        generate::doorways_parallel(3, 0.5),
+        generate::doorways_perpendicular(0.25),
+    ];
+    for (si, scene) in scenes.iter().enumerate() {
+        let ln = light_normal(scene);
+        for x in observers(scene, &mut rng, 15) {
+            let Some(n) = facing_normal(scene, x, &mut rng) else {
+                continue;
+            };
+            let e = irradiance(scene, x, n, 1.0).unwrap();
+            let unocc = unoccluded_irradiance(scene, x, n, 1.0).unwrap();
+            let q = quadrature(x, unit(n), ln, &e.view.visible, 12, &|_| 1.0);
+            assert!(
+                (e.value - q).abs() <= 1e-9 * unocc,
+                "scene {si}, x {x:?}: Lambert {} vs quadrature {q}",
+                e.value
+            );
+            if e.view.region == Region::Umbra {
+                assert_eq!(e.value, 0.0);
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
 }
