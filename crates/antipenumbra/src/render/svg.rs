@@ -3,7 +3,8 @@
 //! The drawing has the size of the image and the same pixel coordinates
 //! (`viewBox="0 0 width height"`, `y` downwards, so it overlays the PNG). It
 //! holds, in order: a dark background (the umbra), the lit region
-//! (`<path id="lit-region">`, filled, even-odd rule, with its outline), one
+//! (`<path id="lit-region">`, filled, even-odd rule, with its outline,
+//! nearly collinear vertices dropped to within 0.05 pixel), one
 //! `<polyline>` per curve in `<g id="curves">` (stroke colour by class, dash
 //! pattern by kind, as in [`super::curves::style`]; attributes `data-swath`,
 //! `data-kind` and `data-class`, and a `<title>`), and a legend
@@ -62,8 +63,8 @@ pub fn curves_svg(
     );
     let mut d = String::new();
     for ring in outline {
-        for (i, &uv) in ring.iter().enumerate() {
-            let q = image.to_pixel(uv);
+        let px: Vec<[f64; 2]> = ring.iter().map(|&uv| image.to_pixel(uv)).collect();
+        for (i, &q) in simplify_ring(&px, OUTLINE_TOLERANCE).iter().enumerate() {
             let _ = write!(
                 d,
                 "{}{} {} ",
@@ -170,6 +171,62 @@ pub fn curves_svg(
     out
 }
 
+/// How far (pixels) the drawn outline may stray from the computed one: its
+/// nearly collinear vertices are dropped (Ramer–Douglas–Peucker).
+const OUTLINE_TOLERANCE: f64 = 0.05;
+
+/// A closed ring with the vertices dropped that lie within `tol` of the
+/// simplified ring (Ramer–Douglas–Peucker on the two chains between vertex 0
+/// and the vertex farthest from it).
+fn simplify_ring(ring: &[[f64; 2]], tol: f64) -> Vec<[f64; 2]> {
+    if ring.len() <= 4 {
+        return ring.to_vec();
+    }
+    let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
+    let far = (1..ring.len())
+        .max_by(|&i, &j| d2(ring[0], ring[i]).total_cmp(&d2(ring[0], ring[j])))
+        .unwrap_or(1);
+    let mut keep = vec![false; ring.len() + 1];
+    keep[0] = true;
+    keep[far] = true;
+    let closed: Vec<[f64; 2]> = ring.iter().copied().chain([ring[0]]).collect();
+    rdp(&closed, 0, far, tol, &mut keep);
+    rdp(&closed, far, ring.len(), tol, &mut keep);
+    (0..ring.len())
+        .filter(|&i| keep[i])
+        .map(|i| ring[i])
+        .collect()
+}
+
+fn rdp(p: &[[f64; 2]], a: usize, b: usize, tol: f64, keep: &mut [bool]) {
+    if b <= a + 1 {
+        return;
+    }
+    let (pa, pb) = (p[a], p[b]);
+    let d = [pb[0] - pa[0], pb[1] - pa[1]];
+    let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    let dist = |q: [f64; 2]| -> f64 {
+        if len > 0.0 {
+            ((q[0] - pa[0]) * d[1] - (q[1] - pa[1]) * d[0]).abs() / len
+        } else {
+            ((q[0] - pa[0]).powi(2) + (q[1] - pa[1]).powi(2)).sqrt()
+        }
+    };
+    let (mut best, mut worst) = (a + 1, -1.0);
+    for (i, &q) in p.iter().enumerate().take(b).skip(a + 1) {
+        let e = dist(q);
+        if e > worst {
+            best = i;
+            worst = e;
+        }
+    }
+    if worst > tol {
+        keep[best] = true;
+        rdp(p, a, best, tol, keep);
+        rdp(p, best, b, tol, keep);
+    }
+}
+
 /// The stroke width used for curves on an image of this size (pixels).
 pub fn line_width(width: usize, height: usize) -> f64 {
     (width.max(height) as f64 / 400.0).max(1.5)
@@ -212,6 +269,47 @@ pub fn escape(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rings_lose_only_collinear_vertices() {
+        // A square with extra points on its sides, and one bump.
+        let mut ring = Vec::new();
+        for i in 0..10 {
+            ring.push([i as f64, 0.0]);
+        }
+        for i in 0..10 {
+            ring.push([10.0, i as f64]);
+        }
+        for i in 0..10 {
+            ring.push([10.0 - i as f64, 10.0 + if i == 5 { 0.5 } else { 0.0 }]);
+        }
+        for i in 0..10 {
+            ring.push([0.0, 10.0 - i as f64]);
+        }
+        let s = simplify_ring(&ring, 0.05);
+        for c in [
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 10.0],
+            [0.0, 10.0],
+            [5.0, 10.5],
+        ] {
+            assert!(s.contains(&c), "{c:?} dropped: {s:?}");
+        }
+        assert!(s.len() <= 9, "{s:?}");
+        // Every dropped vertex is within the tolerance of the kept ring.
+        for q in &ring {
+            let near = (0..s.len()).any(|i| {
+                let (a, b) = (s[i], s[(i + 1) % s.len()]);
+                let d = [b[0] - a[0], b[1] - a[1]];
+                let t = (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1])
+                    / (d[0] * d[0] + d[1] * d[1]))
+                    .clamp(0.0, 1.0);
+                ((q[0] - a[0] - t * d[0]).powi(2) + (q[1] - a[1] - t * d[1]).powi(2)).sqrt() <= 0.05
+            });
+            assert!(near, "{q:?}");
+        }
+    }
 
     #[test]
     fn numbers_and_escapes() {
