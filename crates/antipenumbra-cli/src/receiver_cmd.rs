@@ -29,7 +29,7 @@
 //!                  "faces": [{"id": 0, "region": "umbra" | "antipenumbra" | "antiumbra",
 //!                             "lit": true, "aspect": [{"edge": e, "polygon": p}, ...],
 //!                             "fraction": f, "sample": [x, y, z], "area": a,
-//!                             "triangles": t, "consistent": true,
+//!                             "triangles": t, "consistent": true, "sample_clearance": c,
 //!                             "boundary": [[[x, y, z], ...], ...]}, ...],
 //!                  "vertices": V, "triangles": T, "lit_triangles": L,
 //!                  "constraint_edges": C}}      (with --arrangement or --mesh)
@@ -37,7 +37,9 @@
 //!
 //! * `aspect`: the generator edges bounding the visible light polygon at the
 //!   face's `sample` point, in the polygon's order (as in `view`); `consistent`
-//!   tells whether further sample points of the face agree. `boundary` gives
+//!   tells whether further sample points of the face agree; `sample_clearance`
+//!   bounds the sample's distance to the face's boundary from below (beyond
+//!   `tolerance`, the sample is on the right side of every true curve). `boundary` gives
 //!   the face's outline as closed loops (first point not repeated),
 //!   counter-clockwise around the face in plane coordinates, holes clockwise.
 //!
@@ -199,6 +201,7 @@ struct FaceDoc {
     area: f64,
     triangles: usize,
     consistent: bool,
+    sample_clearance: f64,
     boundary: Vec<Vec<[f64; 3]>>,
 }
 
@@ -236,6 +239,7 @@ fn arrangement_doc(a: &Arrangement) -> ArrangementDoc {
                 area: f.area,
                 triangles: f.triangles.len(),
                 consistent: f.consistent,
+                sample_clearance: f.sample_clearance,
                 boundary: f
                     .boundary
                     .iter()

@@ -19,7 +19,11 @@
 //! aspect is the exact view ([`crate::view::view_from`]) at the centroid of its
 //! triangle whose centroid is farthest from that triangle's sides (so away
 //! from the traces); [`Face::consistent`] records whether the centroids of
-//! the [`CHECK_SAMPLES`] next such triangles see the same aspect. The views (most of the cost) run in parallel over the faces
+//! the [`CHECK_SAMPLES`] next such triangles see the same aspect (those
+//! clear of the face's boundary by more than the chord tolerance).
+//! A centroid's distance to its triangle's sides bounds its distance to the
+//! face's boundary from below ([`Face::sample_clearance`]); beyond the chord
+//! tolerance the point is on the right side of every true curve. The views (most of the cost) run in parallel over the faces
 //! (rayon); the result does not depend on the thread count.
 //!
 //! # What is exact
@@ -60,6 +64,11 @@ pub struct Face {
     /// Whether further sample points of the face see the same aspect set and
     /// region.
     pub consistent: bool,
+    /// A lower bound on the distance from the sample point to the face's
+    /// boundary (the distance to the nearest side of its triangle). When it
+    /// exceeds the traces' chord tolerance, the sample lies on the right side
+    /// of every true curve, so its aspect is the face's.
+    pub sample_clearance: f64,
     /// Its boundary as closed loops of vertex indices (into
     /// [`Arrangement::vertices`]), each counter-clockwise in plane coordinates
     /// around the face (holes clockwise), the first vertex not repeated.
@@ -335,11 +344,13 @@ pub fn arrangement(
                 Err(_) => (Region::Umbra, Vec::new(), 0.0),
             };
             let k0 = key(region, fraction, &aspect);
-            // the next best triangles
+            // the next best triangles, if their centroids are clear of the
+            // face's boundary by more than the chord tolerance
             let consistent = ranked
                 .iter()
                 .skip(1)
                 .take(CHECK_SAMPLES)
+                .filter(|r| r.0 > traces.tolerance)
                 .map(|r| r.1)
                 .collect::<Vec<usize>>()
                 .iter()
@@ -350,6 +361,7 @@ pub fn arrangement(
                     },
                 );
             let boundary = boundary_loops(&triangles, &tris);
+            let sample_clearance = ranked.first().map_or(0.0, |r| r.0);
             Face {
                 region,
                 aspect,
@@ -359,6 +371,7 @@ pub fn arrangement(
                 triangles: tris,
                 consistent,
                 boundary,
+                sample_clearance,
             }
         })
         .collect();

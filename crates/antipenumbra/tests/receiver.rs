@@ -575,6 +575,23 @@ fn check_arrangement(scene: &Scene, c: &Computation, plane: &ReceiverPlane) -> (
             );
         }
     }
+    // the further samples of every face agree with its first; the clearance
+    // really bounds the sample's distance to the traces from below
+    let inconsistent = arr.faces.iter().filter(|f| !f.consistent).count();
+    assert_eq!(inconsistent, 0, "{inconsistent} inconsistent faces");
+    for f in &arr.faces {
+        let m = t.frame.to_plane(f.sample);
+        let d = t
+            .curves
+            .iter()
+            .map(|cv| dist_polyline(m, &cv.plane_points))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d >= f.sample_clearance * (1.0 - 1e-9) - 1e-12 * scene_size(scene),
+            "clearance {} > {d}",
+            f.sample_clearance
+        );
+    }
     // the OBJ mesh has every lit triangle
     let obj = arr.lit_mesh_obj();
     let lit = arr.lit_triangles().count();
