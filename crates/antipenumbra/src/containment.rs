@@ -71,6 +71,8 @@ use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 
 use crate::kernel::exact::decompose;
+use crate::kernel::filter::Ball;
+use crate::kernel::Sign;
 use crate::scene::Scene;
 use crate::swath::SwathClass;
 
@@ -152,6 +154,19 @@ fn combine(ls: &[&Line], c: &[I]) -> Line {
         m = add(&m, &scale(&l.m, k));
     }
     Line { d, m }
+}
+
+/// Three coordinates on which three 6-vectors are independent (fraction-free
+/// elimination), or `None` if they are dependent.
+fn pivots(a: &[I; 6], b: &[I; 6], c: &[I; 6]) -> Option<[usize; 3]> {
+    let i = (0..6).find(|&i| !a[i].is_zero())?;
+    let b1: Vec<I> = (0..6).map(|t| &a[i] * &b[t] - &b[i] * &a[t]).collect();
+    let c1: Vec<I> = (0..6).map(|t| &a[i] * &c[t] - &c[i] * &a[t]).collect();
+    let j = (0..6).find(|&j| !b1[j].is_zero())?;
+    let k = (0..6).find(|&k| !(&b1[j] * &c1[k] - &c1[j] * &b1[k]).is_zero())?;
+    let mut cols = [i, j, k];
+    cols.sort_unstable();
+    Some(cols)
 }
 
 /// Two vectors proportional (including either being zero).
@@ -375,7 +390,7 @@ fn in_cone(y: &V, gens: &[V]) -> bool {
 /// The exact data of a face whose form has rank 2 (module documentation):
 /// three independent generators, coordinates on which they are independent,
 /// and the planes spanned by the radical line `r` and a generator.
-struct Pencils<'a> {
+pub(crate) struct Pencils<'a> {
     gens: Vec<&'a Line>,
     basis: [&'a Line; 3],
     coords: [usize; 3],
@@ -393,18 +408,9 @@ impl<'a> Pencils<'a> {
         'search: for a in 0..gens.len() {
             for b in a + 1..gens.len() {
                 for c in b + 1..gens.len() {
-                    for i in 0..6 {
-                        for j in i + 1..6 {
-                            for k in j + 1..6 {
-                                let v = |x: &[I; 6]| -> V {
-                                    [x[i].clone(), x[j].clone(), x[k].clone()]
-                                };
-                                if !det3(&v(&g6[a]), &v(&g6[b]), &v(&g6[c])).is_zero() {
-                                    found = Some(([a, b, c], [i, j, k]));
-                                    break 'search;
-                                }
-                            }
-                        }
+                    if let Some(cols) = pivots(&g6[a], &g6[b], &g6[c]) {
+                        found = Some(([a, b, c], cols));
+                        break 'search;
                     }
                 }
             }
@@ -548,11 +554,14 @@ fn strict_sign_on(
 /// The exact class of the swath with generator edges `generators` by the
 /// probe-line criterion (module documentation), using the sample lines
 /// `samples` (each by two points, from the light towards the last hole) as
-/// approximate guides. `None` when no sample certifies.
+/// approximate guides. `facets`, when given, are the face's facet
+/// inequalities (see [`exact_inside`]); otherwise every constraint is checked.
+/// `None` when no sample certifies.
 pub(crate) fn probe_class(
     scene: &Scene,
     ex: &ExactScene,
     generators: &[usize],
+    facets: Option<&[usize]>,
     samples: &[[[f64; 3]; 2]],
 ) -> Option<SwathClass> {
     let pen = Pencils::new(scene, ex, generators)?;
@@ -575,7 +584,11 @@ pub(crate) fn probe_class(
         for (ell, x) in pen.lines_near(&x0, &pp) {
             // certify: a stabbing line in the relative interior of the face,
             // the point strictly beyond the last hole
-            if strict_sign(ex, generators, &ell) != Some(1) || !ex.beyond_last(&x) {
+            let sign = match facets {
+                Some(f) => strict_sign_on(ex, generators, f, &ell),
+                None => strict_sign(ex, generators, &ell),
+            };
+            if sign != Some(1) || !ex.beyond_last(&x) {
                 continue;
             }
             // y: the line through x in span(basis): Σ c_i (w m_i − x × d_i) = 0
@@ -604,7 +617,7 @@ pub(crate) fn probe_class(
 
 /// How to put an exact rational line on a face's curve next to a numerical
 /// one.
-pub(crate) enum Curve {
+pub(crate) enum Curve<'a> {
     /// Three pairwise skew generators: the line through a point of the first
     /// meeting the other two (the regulus, parametrised by the first).
     Regulus([usize; 3]),
@@ -615,8 +628,16 @@ pub(crate) enum Curve {
         /// The edge id.
         c: usize,
     },
-    /// A degenerate face of rank 2: the pencils of [`Pencils`].
-    Rank2,
+    /// A degenerate face: the pencils of [`Pencils`], when its form has
+    /// rank 2 (built once per face).
+    Rank2(Option<Pencils<'a>>),
+}
+
+impl<'a> Curve<'a> {
+    /// The curve data of a degenerate face.
+    pub(crate) fn rank2(scene: &Scene, ex: &'a ExactScene, generators: &[usize]) -> Curve<'a> {
+        Curve::Rank2(Pencils::new(scene, ex, generators))
+    }
 }
 
 /// Whether the point of the face's curve next to the numerical line `through`
@@ -631,7 +652,7 @@ pub(crate) enum Curve {
 pub(crate) fn exact_inside(
     scene: &Scene,
     ex: &ExactScene,
-    curve: &Curve,
+    curve: &Curve<'_>,
     generators: &[usize],
     facets: &[usize],
     through: [[f64; 3]; 2],
@@ -659,6 +680,9 @@ pub(crate) fn exact_inside(
         let t = (bb * ee - cc * dd) / den;
         t.is_finite().then_some(t)
     };
+    if let Some(b) = filtered_inside(scene, curve, facets, p, dnum, lnum, &closest) {
+        return Some(b);
+    }
     let candidates: Vec<Line> = match *curve {
         Curve::Regulus([a, b, c]) => {
             let e = scene.edges();
@@ -683,8 +707,8 @@ pub(crate) fn exact_inside(
             let m = cross(&v.x, &pt.x);
             vec![Line { d, m }]
         }
-        Curve::Rank2 => {
-            let pen = Pencils::new(scene, ex, generators)?;
+        Curve::Rank2(ref pen) => {
+            let pen = pen.as_ref()?;
             // off the polygons (a pencil's centre can be a vertex of one)
             let x0 = ex.point([
                 q[0] + 0.25 * (q[0] - p[0]),
@@ -724,9 +748,14 @@ pub(crate) fn exact_inside(
 /// (directions up to sign, and the distance of `p` from it relative to the
 /// scene's size).
 fn near(ex: &ExactScene, ell: &Line, p: [f64; 3], d: [f64; 3], len: f64) -> bool {
-    let scale_e = 2f64.powi(ex.e);
     let df = ell.d.clone().map(|x| to_f64(&x));
     let mf = ell.m.clone().map(|x| to_f64(&x));
+    near_f(df, mf, 2f64.powi(ex.e), p, d, len)
+}
+
+/// [`near`] for a line given in `f64` (its foot point times `scale_e` in
+/// scene units).
+fn near_f(df: [f64; 3], mf: [f64; 3], scale_e: f64, p: [f64; 3], d: [f64; 3], len: f64) -> bool {
     let nd = (df[0] * df[0] + df[1] * df[1] + df[2] * df[2]).sqrt();
     if !(nd > 0.0 && nd.is_finite() && mf.iter().all(|x| x.is_finite())) {
         return false;
@@ -753,4 +782,103 @@ fn near(ex: &ExactScene, ell: &Line, p: [f64; 3], d: [f64; 3], len: f64) -> bool
     ];
     let dist = (off[0] * off[0] + off[1] * off[1] + off[2] * off[2]).sqrt();
     sin < 1e-6 && dist < 1e-6 * len.max(1.0)
+}
+
+type B3 = [Ball; 3];
+
+fn b3(x: [f64; 3]) -> B3 {
+    x.map(Ball::exact)
+}
+
+fn bsub(a: &B3, b: &B3) -> B3 {
+    std::array::from_fn(|i| a[i].minus(b[i]))
+}
+
+fn bcross(a: &B3, b: &B3) -> B3 {
+    [
+        a[1].times(b[2]).minus(a[2].times(b[1])),
+        a[2].times(b[0]).minus(a[0].times(b[2])),
+        a[0].times(b[1]).minus(a[1].times(b[0])),
+    ]
+}
+
+fn bdot(a: &B3, b: &B3) -> Ball {
+    a[0].times(b[0])
+        .plus(a[1].times(b[1]))
+        .plus(a[2].times(b[2]))
+}
+
+fn bscale(a: &B3, s: Ball) -> B3 {
+    a.map(|x| x.times(s))
+}
+
+/// The filter of [`exact_inside`] for the regulus and VE curves: the same
+/// line, built in midpoint–radius arithmetic on the input (a positive power
+/// of two away from the exact construction, so every sign is the same);
+/// `None` when a sign is uncertain (then the big integers decide).
+fn filtered_inside(
+    scene: &Scene,
+    curve: &Curve<'_>,
+    facets: &[usize],
+    p: [f64; 3],
+    dnum: [f64; 3],
+    lnum: f64,
+    closest: &dyn Fn([f64; 3], [f64; 3]) -> Option<f64>,
+) -> Option<bool> {
+    let e = scene.edges();
+    let on = |a: [f64; 3], b: [f64; 3], t: f64| -> B3 {
+        let (a, b) = (b3(a), b3(b));
+        let tb = Ball::exact(t);
+        std::array::from_fn(|i| a[i].plus(b[i].minus(a[i]).times(tb)))
+    };
+    let (d, m) = match *curve {
+        Curve::Regulus([a, b, c]) => {
+            let t = closest(e[a].from, e[a].to)?;
+            let pt = on(e[a].from, e[a].to, t);
+            let plane_with = |g: usize| -> (B3, Ball) {
+                let (u, w) = (b3(e[g].from), b3(e[g].to));
+                let n = bcross(&bsub(&u, &pt), &bsub(&w, &pt));
+                let c0 = Ball::exact(0.0).minus(bdot(&n, &pt));
+                (n, c0)
+            };
+            let (n1, c1) = plane_with(b);
+            let (n2, c2) = plane_with(c);
+            let d = bcross(&n1, &n2);
+            let m = bsub(&bscale(&n2, c1), &bscale(&n1, c2));
+            (d, m)
+        }
+        Curve::Pencil { v, c } => {
+            let t = closest(e[c].from, e[c].to)?;
+            let pt = on(e[c].from, e[c].to, t);
+            let vb = b3(v);
+            (bsub(&pt, &vb), bcross(&vb, &pt))
+        }
+        Curve::Rank2(_) => return None,
+    };
+    let mid = |x: &B3| x.map(|b| b.m);
+    if !near_f(mid(&d), mid(&m), 1.0, p, dnum, lnum) {
+        return None;
+    }
+    let orient = bdot(&d, &b3(dnum)).sign()?;
+    let flip = match orient {
+        Sign::Positive => false,
+        Sign::Negative => true,
+        Sign::Zero => return None,
+    };
+    let mut certain = true;
+    for &h in facets {
+        let (hd, hm) = (
+            bsub(&b3(e[h].to), &b3(e[h].from)),
+            bcross(&b3(e[h].from), &b3(e[h].to)),
+        );
+        // side = −(d · m_h + m · d_h), negated again for a flipped line
+        let s = bdot(&d, &hm).plus(bdot(&m, &hd));
+        match s.sign() {
+            Some(Sign::Negative) if !flip => {}
+            Some(Sign::Positive) if flip => {}
+            Some(_) => return Some(false),
+            None => certain = false,
+        }
+    }
+    certain.then_some(true)
 }

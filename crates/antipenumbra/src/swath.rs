@@ -897,9 +897,9 @@ fn face_swaths(
         }
         SwathKind::VE => match ve_parts(scene, &generators) {
             Some((v, _, c)) => ExactCurve::Pencil { v, c },
-            None => ExactCurve::Rank2,
+            None => ExactCurve::rank2(scene, frame.exact(scene), &generators),
         },
-        SwathKind::Degenerate => ExactCurve::Rank2,
+        SwathKind::Degenerate => ExactCurve::rank2(scene, frame.exact(scene), &generators),
     };
     let facets: Vec<usize> = face
         .subfaces
@@ -969,6 +969,7 @@ fn face_swaths(
                 kind,
                 generators.clone(),
                 [la, lb],
+                Some(&facets),
                 &at,
             ) {
                 out.push(sw);
@@ -988,6 +989,7 @@ fn arc_swath(
     kind: SwathKind,
     generators: Vec<usize>,
     ends: [usize; 2],
+    facets: Option<&[usize]>,
     at: &dyn Fn(f64) -> [f64; 6],
 ) -> Option<Swath> {
     let mut samples = Vec::with_capacity(SAMPLES);
@@ -1001,7 +1003,7 @@ fn arc_swath(
     }
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
-    let probed = || probe_class(scene, frame.exact(scene), &generators, &samples);
+    let probed = || probe_class(scene, frame.exact(scene), &generators, facets, &samples);
     let (class, exact_class) = match exact_class(scene, kind, &generators).or_else(probed) {
         Some(c) => (c, true),
         None => {
@@ -1139,6 +1141,18 @@ fn lineality_swaths(
             .filter(|c| pv[w].tight.binary_search(c).is_ok())
             .collect();
         let kind = swath_kind(scene, &generators);
+        // the facet inequalities of the 2-face `[r_u, r_w] + ℝL`: one constraint
+        // tight at each end but not on the edge
+        let facets: Vec<usize> = [u, w]
+            .iter()
+            .filter_map(|&x| {
+                pv[x]
+                    .tight
+                    .iter()
+                    .copied()
+                    .find(|c| generators.binary_search(c).is_err())
+            })
+            .collect();
         if let Some(sw) = arc_swath(
             scene,
             lines,
@@ -1147,6 +1161,7 @@ fn lineality_swaths(
             kind,
             generators,
             [lu[0], lw[0]],
+            Some(&facets),
             &at,
         ) {
             out.push(sw);
@@ -1616,7 +1631,7 @@ fn loop_order(
 /// plane test; tests use it as a second, independent exact classifier.
 pub fn probe_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
     let ex = ExactScene::new(scene);
-    probe_class(scene, &ex, &swath.edges, &swath.samples)
+    probe_class(scene, &ex, &swath.edges, None, &swath.samples)
 }
 
 #[cfg(test)]
