@@ -51,7 +51,8 @@
 //! a point of the first generator (the line through it meeting the other two);
 //! for VE the pencil of lines through `v` and a point of `C`; for degenerate
 //! rank-2 faces the pencil found by the `containment` module. Only when no
-//! such line is found (none on the test scenes) does the old numerical test
+//! such line is found (never in the regular tests; 3 curve pieces in the
+//! 3060 scenes of the ignored stress test) does the old numerical test
 //! decide (every edge half-plane of the spherical polygon positive with a
 //! relative margin of `1e-11`). A face can thus carry
 //! several arcs (a conic crossing it more than once), arcs meeting at a shared
