@@ -51,7 +51,8 @@
 //! a point of the first generator (the line through it meeting the other two);
 //! for VE the pencil of lines through `v` and a point of `C`; for degenerate
 //! rank-2 faces the pencil found by the `containment` module. Only when no
-//! such line is found (none on the test scenes) does the old numerical test
+//! such line is found (never in the regular tests; 3 curve pieces in the
+//! 3060 scenes of the ignored stress test) does the old numerical test
 //! decide (every edge half-plane of the spherical polygon positive with a
 //! relative margin of `1e-11`). A face can thus carry
 //! several arcs (a conic crossing it more than once), arcs meeting at a shared
@@ -989,9 +990,9 @@ fn face_swaths(
         }
         SwathKind::VE => match ve_parts(scene, &generators) {
             Some((v, _, c)) => ExactCurve::Pencil { v, c },
-            None => ExactCurve::Rank2,
+            None => ExactCurve::rank2(scene, frame.exact(scene), &generators),
         },
-        SwathKind::Degenerate => ExactCurve::Rank2,
+        SwathKind::Degenerate => ExactCurve::rank2(scene, frame.exact(scene), &generators),
     };
     let facets: Vec<usize> = face
         .subfaces
@@ -1066,6 +1067,7 @@ fn face_swaths(
                 kind,
                 generators.clone(),
                 [la, lb],
+                Some(&facets),
                 &at,
                 arc,
             ) {
@@ -1086,6 +1088,7 @@ fn arc_swath(
     kind: SwathKind,
     generators: Vec<usize>,
     ends: [usize; 2],
+    facets: Option<&[usize]>,
     at: &dyn Fn(f64) -> [f64; 6],
     arc: SwathArc,
 ) -> Option<Swath> {
@@ -1100,7 +1103,7 @@ fn arc_swath(
     }
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
-    let probed = || probe_class(scene, frame.exact(scene), &generators, &samples);
+    let probed = || probe_class(scene, frame.exact(scene), &generators, facets, &samples);
     let (class, exact_class) = match exact_class(scene, kind, &generators).or_else(probed) {
         Some(c) => (c, true),
         None => {
@@ -1252,6 +1255,18 @@ fn lineality_swaths(
         let arc = SwathArc::Quadratic {
             c: c.map(|k| frame.to_scene(&k)),
         };
+        // the facet inequalities of the 2-face `[r_u, r_w] + ℝL`: one constraint
+        // tight at each end but not on the edge
+        let facets: Vec<usize> = [u, w]
+            .iter()
+            .filter_map(|&x| {
+                pv[x]
+                    .tight
+                    .iter()
+                    .copied()
+                    .find(|c| generators.binary_search(c).is_err())
+            })
+            .collect();
         if let Some(sw) = arc_swath(
             scene,
             lines,
@@ -1260,6 +1275,7 @@ fn lineality_swaths(
             kind,
             generators,
             [lu[0], lw[0]],
+            Some(&facets),
             &at,
             arc,
         ) {
@@ -1730,7 +1746,7 @@ fn loop_order(
 /// plane test; tests use it as a second, independent exact classifier.
 pub fn probe_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
     let ex = ExactScene::new(scene);
-    probe_class(scene, &ex, &swath.edges, &swath.samples)
+    probe_class(scene, &ex, &swath.edges, None, &swath.samples)
 }
 
 #[cfg(test)]
