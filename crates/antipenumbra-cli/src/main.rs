@@ -5,7 +5,8 @@
 //! antipenumbra stab    SCENE.json [--format text|json]
 //! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
-//! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
+//! antipenumbra pvs      MODEL(.json|.prt) [--baseline|--compare] [--witnesses] [--shard K/N] [-o PVS.json]
+//! antipenumbra pvs merge SHARD.json... [-o PVS.json]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last

@@ -394,6 +394,7 @@ fn options(threads: usize) -> PvsOptions {
     PvsOptions {
         method: PvsMethod::Baseline,
         threads: Some(threads),
+        ..PvsOptions::default()
     }
 }
 

@@ -58,26 +58,8 @@ impl Winding {
             };
         }
         let poly = &p.polygon;
-        let k = dominant_axis(poly);
+        let (k, alpha, beta, gamma) = fitted_plane(poly);
         let (j, l) = ((k + 1) % 3, (k + 2) % 3);
-        let n = newell_normal(poly);
-        let m = poly.len() as f64;
-        let mut c = [0.0; 3];
-        for v in poly {
-            for a in 0..3 {
-                c[a] += v[a] / m;
-            }
-        }
-        let (beta, gamma) = if n[k] != 0.0 && (n[j] / n[k]).is_finite() && (n[l] / n[k]).is_finite()
-        {
-            (-n[j] / n[k], -n[l] / n[k])
-        } else {
-            (0.0, 0.0)
-        };
-        let mut alpha = c[k] - beta * c[j] - gamma * c[l];
-        if !alpha.is_finite() {
-            alpha = c[k];
-        }
         let mut slack: f64 = 0.0;
         for v in poly {
             let b = beta * v[j];
@@ -178,6 +160,35 @@ impl Winding {
         }
         c
     }
+}
+
+/// The plane `x_k = α + β x_(k+1) + γ x_(k+2)` fitted to a winding that is
+/// not exactly planar and convex: `k` is the dominant axis of its Newell
+/// normal, the plane passes through the mean of the points with the Newell
+/// normal's slopes. Returns `(k, α, β, γ)`; the ideal polygon of such a
+/// portal is its 2-D hull along `k` projected onto this plane (shared by the
+/// baseline and the exact PVS).
+pub(crate) fn fitted_plane(poly: &[[f64; 3]]) -> (usize, f64, f64, f64) {
+    let k = dominant_axis(poly);
+    let (j, l) = ((k + 1) % 3, (k + 2) % 3);
+    let n = newell_normal(poly);
+    let m = poly.len() as f64;
+    let mut c = [0.0; 3];
+    for v in poly {
+        for a in 0..3 {
+            c[a] += v[a] / m;
+        }
+    }
+    let (beta, gamma) = if n[k] != 0.0 && (n[j] / n[k]).is_finite() && (n[l] / n[k]).is_finite() {
+        (-n[j] / n[k], -n[l] / n[k])
+    } else {
+        (0.0, 0.0)
+    };
+    let mut alpha = c[k] - beta * c[j] - gamma * c[l];
+    if !alpha.is_finite() {
+        alpha = c[k];
+    }
+    (k, alpha, beta, gamma)
 }
 
 /// The plane function `g(x) = n·x − c`, with `n1 ≥ |n|₁`.

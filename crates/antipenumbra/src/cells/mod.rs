@@ -74,9 +74,12 @@
 
 pub mod building;
 mod clip;
+mod cone;
+mod exact_pvs;
 mod json;
 mod prt;
 pub mod pvs;
+mod sight;
 
 use std::fmt;
 use std::sync::OnceLock;

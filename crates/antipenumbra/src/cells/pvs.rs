@@ -86,6 +86,8 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
 use super::clip::{Separation, Winding};
+use super::exact_pvs::Bounds;
+pub use super::exact_pvs::Witness;
 use super::Model;
 
 /// How to compute a PVS.
@@ -95,6 +97,9 @@ pub enum PvsMethod {
     /// The conservative Quake-`vis` style flood with separating planes
     /// ([`baseline_pvs`]).
     Baseline,
+    /// The exact PVS: a depth-first walk over portal sequences, each decided
+    /// exactly in Plücker space ([`exact_pvs`]; see [`super::exact_pvs`]).
+    Exact,
 }
 
 impl PvsMethod {
@@ -102,6 +107,7 @@ impl PvsMethod {
     pub fn name(self) -> &'static str {
         match self {
             PvsMethod::Baseline => "baseline",
+            PvsMethod::Exact => "exact",
         }
     }
 }
@@ -114,6 +120,9 @@ pub struct PvsOptions {
     /// Worker threads (`None`: rayon's default). The result does not depend
     /// on it.
     pub threads: Option<usize>,
+    /// For [`PvsMethod::Exact`]: prune the walk with the conservative
+    /// baseline (the result is the same either way; only the time differs).
+    pub prune: bool,
 }
 
 impl Default for PvsOptions {
@@ -121,6 +130,7 @@ impl Default for PvsOptions {
         PvsOptions {
             method: PvsMethod::Baseline,
             threads: None,
+            prune: true,
         }
     }
 }
@@ -137,6 +147,9 @@ pub struct Pvs {
     pub sequences_explored: u64,
     /// Wall-clock seconds spent.
     pub seconds: f64,
+    /// For [`PvsMethod::Exact`]: a witness for every visible pair `a ≠ b`
+    /// of the sources computed, by source then target (empty otherwise).
+    pub witnesses: Vec<Witness>,
 }
 
 /// Summary numbers of a [`Pvs`].
@@ -178,7 +191,76 @@ impl Pvs {
 pub fn pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     match opts.method {
         PvsMethod::Baseline => baseline_pvs(model, opts),
+        PvsMethod::Exact => exact_pvs(model, opts),
     }
+}
+
+/// The exact PVS of every cell (see [`super::exact_pvs`]); `opts.method`
+/// is ignored.
+pub fn exact_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
+    let sources: Vec<usize> = (0..model.cells).collect();
+    exact_pvs_of(model, opts, &sources).0
+}
+
+/// The exact PVS of the cells `sources` (in that order: `visible[i]` is
+/// what `sources[i]` sees), and the baseline PVS of every cell when the
+/// walk was pruned with it (`opts.prune`).
+pub fn exact_pvs_of(model: &Model, opts: &PvsOptions, sources: &[usize]) -> (Pvs, Option<Pvs>) {
+    exact_pvs_progress(model, opts, sources, &|| {})
+}
+
+/// [`exact_pvs_of`], calling `done` once per finished source cell (from
+/// worker threads), for progress reports.
+pub fn exact_pvs_progress(
+    model: &Model,
+    opts: &PvsOptions,
+    sources: &[usize],
+    done: &(dyn Fn() + Sync),
+) -> (Pvs, Option<Pvs>) {
+    let start = Instant::now();
+    let run = || {
+        let base = if opts.prune {
+            let t = Instant::now();
+            let (visible, sequences, reach) = baseline_inner(model);
+            let pvs = Pvs {
+                method: PvsMethod::Baseline,
+                visible,
+                sequences_explored: sequences,
+                seconds: t.elapsed().as_secs_f64(),
+                witnesses: Vec::new(),
+            };
+            Some((pvs, reach))
+        } else {
+            None
+        };
+        let bounds = base.as_ref().map(|(p, reach)| Bounds {
+            pvs: p.visible.clone(),
+            reach: reach.clone(),
+        });
+        let r = super::exact_pvs::run(model, bounds.as_ref(), sources, Some(done));
+        (r, base.map(|b| b.0))
+    };
+    let (r, base) = match opts.threads {
+        Some(t) => match rayon::ThreadPoolBuilder::new()
+            .num_threads(t.max(1))
+            .build()
+        {
+            Ok(pool) => pool.install(run),
+            Err(_) => run(),
+        },
+        None => run(),
+    };
+    let witnesses = r.witnesses.into_iter().flatten().collect();
+    (
+        Pvs {
+            method: PvsMethod::Exact,
+            visible: r.visible,
+            sequences_explored: r.sequences,
+            seconds: start.elapsed().as_secs_f64(),
+            witnesses,
+        },
+        base,
+    )
 }
 
 /// How far behind the floods whose results a flood may use are (fixed, so
@@ -199,7 +281,7 @@ struct Progress {
 pub fn baseline_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     let start = Instant::now();
     let run = || baseline_inner(model);
-    let (visible, sequences) = match opts.threads {
+    let (visible, sequences, _) = match opts.threads {
         Some(t) => match rayon::ThreadPoolBuilder::new()
             .num_threads(t.max(1))
             .build()
@@ -214,6 +296,7 @@ pub fn baseline_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
         visible,
         sequences_explored: sequences,
         seconds: start.elapsed().as_secs_f64(),
+        witnesses: Vec::new(),
     }
 }
 
@@ -225,7 +308,9 @@ struct Directed {
     to: usize,
 }
 
-fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64) {
+/// The baseline: every cell's PVS, the sequences followed, and the cells
+/// reached through every directed portal (`2 p`: into `cells[1]`).
+fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
     let windings: Vec<Winding> = model.portals.iter().map(Winding::of_portal).collect();
     let mut directed = Vec::with_capacity(2 * model.portals.len());
     for (i, p) in model.portals.iter().enumerate() {
@@ -333,7 +418,11 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64) {
             v
         })
         .collect();
-    (visible, sequences)
+    let reach = vis
+        .into_iter()
+        .map(|v| v.expect("all floods done"))
+        .collect();
+    (visible, sequences, reach)
 }
 
 /// The directed-portal index of portal `p` entered into `to`.

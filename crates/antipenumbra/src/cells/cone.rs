@@ -1,0 +1,803 @@
+//! The cone of lines through a portal sequence, and the exact decision
+//! whether a real line crosses every portal of the sequence.
+//!
+//! [`Cone`] is a small, cloneable double description of
+//! `C = {x ∈ R⁶ : x · a_k ≥ 0}` for the rows `a_k` of a sequence's (clipped)
+//! portals ([`super::sight`]): extreme rays with exact tight sets, built by
+//! inserting rows one at a time into a simplicial start cone, with the
+//! combinatorial adjacency test. Every sign is exact: `f64` filters
+//! ([`crate::kernel::filter`]) with a big-integer fallback. Rows may be any
+//! exact big-integer vectors (edges from points, or lines where two planes
+//! meet), so clipped portals need no rounded vertices. Clones share rows.
+//!
+//! When every portal plane contains one line `L` (two portals; doorways in
+//! parallel walls) the rows have rank 5 and `C = C' ⊕ ℝ Π(L)`. The caller
+//! passes `Π(L)`, and the cone adds the artificial rows `±e_j` (with
+//! `Π(L)_j ≠ 0`) so that its rays are those of the pointed part `C'`.
+//!
+//! # The decision ([`Cone::decide`])
+//!
+//! A real line crosses every portal forward inside its closed polygon iff it
+//! is a point `x` of `C` on the Plücker quadric `q(x) = x ⊙ x = 0` that lies
+//! in no portal's plane; a line in portal `j`'s plane is exactly a real point
+//! of `C` tight on every row of portal `j` (the rows of a portal sum, with
+//! positive weights, to a multiple of the portal's normal paired with the
+//! line's direction). Call such points *genuine*. The cases, all decided
+//! exactly:
+//!
+//! 1. `C = {0}`: hidden.
+//! 2. Some portal has all its rows tight on all of `C` (implicit equalities):
+//!    every real point of `C` lies in that portal's plane: hidden.
+//! 3. With a lineality line `L`: if some ray `r` of `C'` has `r ⊙ L ≠ 0`,
+//!    points `x + tL` with `x` in the relative interior of `C'` are real
+//!    lines for one `t` each, and genuine by 2: visible. Otherwise every
+//!    `x + tL` has `q = q(x)` and we go on with `C'`.
+//! 4. If `q` takes both signs on `C` (at rays, or inside an edge, from the
+//!    exact signs of `q(u)`, `u ⊙ w` and `(u ⊙ w)² − q(u) q(w)`), it vanishes
+//!    somewhere in the relative interior, where points are genuine by 2:
+//!    visible.
+//! 5. Otherwise `q ≥ 0` (or `≤ 0`) on `C` and real lines are zeros of `q`:
+//!    a ray with `q = 0`, or an edge touching the quadric (a double root or
+//!    the whole edge), is genuine when its tight set misses a row of every
+//!    portal: visible. If no such zero is genuine, hidden.
+//!
+//! Case 5's last step is where the decision relies on the zeros of a
+//! semidefinite `q` showing at rays and edges: a genuine zero strictly
+//! inside a face of dimension ≥ 2 whose every ray and edge zero lies in a
+//! portal plane would be missed. We know of no sequence where this happens;
+//! the conservativeness tests would show it as a sampled sight line
+//! reported hidden.
+
+use std::sync::{Arc, OnceLock};
+
+use num_bigint::BigInt;
+use smallvec::SmallVec;
+
+use super::sight::{jmap, Row};
+use crate::kernel::exact;
+use crate::kernel::filter::{self, Ball};
+use crate::kernel::Sign;
+
+/// A sorted set of row indices.
+type Tight = SmallVec<[u32; 12]>;
+
+/// The tag of the artificial rows.
+pub(crate) const ARTIFICIAL: u16 = u16::MAX;
+
+#[derive(Debug, Clone)]
+struct Ray {
+    basis: [u32; 5],
+    negate: bool,
+    approx: [f64; 6],
+    perm: [f64; 6],
+    filter: bool,
+    tight: Tight,
+    exact: OnceLock<Arc<[BigInt; 6]>>,
+}
+
+/// The cone of a sequence's rows (see the module documentation).
+#[derive(Debug, Clone)]
+pub(crate) struct Cone {
+    rows: Vec<Arc<Row>>,
+    tags: Vec<u16>,
+    rays: Vec<Ray>,
+    lineality: Option<Arc<[BigInt; 6]>>,
+    empty: bool,
+    /// The grid exponent of the rows' `f64` copies.
+    grid: i64,
+}
+
+/// What [`Cone::decide`] found.
+#[derive(Debug, Clone)]
+pub(crate) enum Decision {
+    /// No genuine line.
+    Hidden,
+    /// Genuine lines exist; approximate Plücker points near them (grid
+    /// units), best first, and portal-vertex hints for exact witnesses.
+    Visible(Vec<[f64; 6]>, Vec<Tight2>),
+}
+
+/// The tight set of a candidate point (for snapping witnesses to vertices).
+pub(crate) type Tight2 = Vec<u32>;
+
+fn intersect(a: &[u32], b: &[u32]) -> Tight {
+    let mut out = Tight::new();
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                out.push(a[i]);
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out
+}
+
+fn is_subset(small: &[u32], big: &[u32]) -> bool {
+    let mut j = 0;
+    for &x in small {
+        while j < big.len() && big[j] < x {
+            j += 1;
+        }
+        if j == big.len() || big[j] != x {
+            return false;
+        }
+        j += 1;
+    }
+    true
+}
+
+fn insert_sorted(v: &mut Tight, x: u32) {
+    if let Err(p) = v.binary_search(&x) {
+        v.insert(p, x);
+    }
+}
+
+fn norm(x: &[f64; 6]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+fn q_approx(x: &[f64; 6]) -> f64 {
+    2.0 * (x[0] * x[4] + x[1] * x[5] + x[2] * x[3])
+}
+
+fn side_approx(x: &[f64; 6], y: &[f64; 6]) -> f64 {
+    x[0] * y[4] + x[1] * y[5] + x[2] * y[3] + x[3] * y[2] + x[4] * y[0] + x[5] * y[1]
+}
+
+impl Cone {
+    /// The cone of `rows` (tagged by portal position), with the lineality
+    /// line `Π(L)` when all portal planes contain one line. `None` if the
+    /// rows do not have the rank this implies (6, or 5 with `lineality`).
+    pub fn build(
+        rows: Vec<Arc<Row>>,
+        tags: Vec<u16>,
+        lineality: Option<[BigInt; 6]>,
+        grid: i64,
+    ) -> Option<Cone> {
+        let mut cone = Cone {
+            rows,
+            tags,
+            rays: Vec::new(),
+            lineality: lineality.map(Arc::new),
+            empty: false,
+            grid,
+        };
+        let real = cone.rows.len();
+        let want = if cone.lineality.is_some() { 5 } else { 6 };
+        let mut basis = cone.independent(0..real as u32, want)?;
+        if let Some(l) = cone.lineality.clone() {
+            let j = (0..6)
+                .filter(|&j| !num_traits::Zero::is_zero(&l[j]))
+                .max_by_key(|&j| l[j].bits())
+                .expect("lineality vector is non-zero");
+            let mut e: [BigInt; 6] = Default::default();
+            e[j] = BigInt::from(1);
+            let f = Row::of_row(e, 0);
+            let g = f.negated();
+            cone.rows.push(Arc::new(f));
+            cone.rows.push(Arc::new(g));
+            cone.tags.push(ARTIFICIAL);
+            cone.tags.push(ARTIFICIAL);
+            basis.push(real as u32);
+        }
+        // The simplicial start cone: ray i tight on basis \ {i}.
+        for i in 0..6 {
+            let others: Vec<u32> = (0..6).filter(|&t| t != i).map(|t| basis[t]).collect();
+            let mut tight: Tight = others.iter().copied().collect();
+            tight.sort_unstable();
+            let b: [u32; 5] = others.try_into().expect("five");
+            let ray = cone.make_ray(b, basis[i], tight);
+            cone.rays.push(ray);
+        }
+        let mut inserted = vec![false; cone.rows.len()];
+        for &b in &basis {
+            inserted[b as usize] = true;
+        }
+        for h in 0..cone.rows.len() as u32 {
+            if !inserted[h as usize] {
+                cone.insert(h);
+                if cone.empty {
+                    break;
+                }
+            }
+        }
+        Some(cone)
+    }
+
+    /// Whether the cone has lineality.
+    pub fn has_lineality(&self) -> bool {
+        self.lineality.is_some()
+    }
+
+    /// A clone with `rows` (tagged `tag`) inserted; only for cones without
+    /// lineality (whose rows have full rank, so the result is pointed too).
+    pub fn extended(&self, rows: &[Arc<Row>], tag: u16) -> Cone {
+        debug_assert!(self.lineality.is_none());
+        let mut c = self.clone();
+        for r in rows {
+            c.rows.push(r.clone());
+            c.tags.push(tag);
+            if !c.empty {
+                c.insert((c.rows.len() - 1) as u32);
+            }
+        }
+        c
+    }
+
+    /// Up to `want` independent rows among `cands` (guided by `f64`
+    /// Gram–Schmidt, verified exactly). `None` if the rank is smaller.
+    fn independent(
+        &self,
+        cands: impl Iterator<Item = u32> + Clone,
+        want: usize,
+    ) -> Option<Vec<u32>> {
+        let guess = {
+            let mut chosen: Vec<u32> = Vec::new();
+            let mut q: Vec<[f64; 6]> = Vec::new();
+            // Largest residual first, greedily.
+            let all: Vec<u32> = cands.clone().collect();
+            let mut res: Vec<[f64; 6]> = all
+                .iter()
+                .map(|&i| {
+                    let a = self.rows[i as usize].approx;
+                    let n = norm(&a);
+                    if n > 0.0 {
+                        a.map(|v| v / n)
+                    } else {
+                        a
+                    }
+                })
+                .collect();
+            let _ = &mut q;
+            for _ in 0..want {
+                let best = (0..all.len())
+                    .filter(|&i| !chosen.contains(&all[i]))
+                    .max_by(|&a, &b| norm(&res[a]).total_cmp(&norm(&res[b])))?;
+                let nb = norm(&res[best]);
+                if nb.is_nan() || nb <= 1e-12 {
+                    break;
+                }
+                chosen.push(all[best]);
+                let qv = res[best].map(|v| v / nb);
+                for r in res.iter_mut() {
+                    let d: f64 = r.iter().zip(&qv).map(|(a, b)| a * b).sum();
+                    for k in 0..6 {
+                        r[k] -= d * qv[k];
+                    }
+                }
+            }
+            chosen
+        };
+        if guess.len() == want && self.rank_is_full(&guess) {
+            let mut g = guess;
+            g.sort_unstable();
+            return Some(g);
+        }
+        // Exact greedy.
+        let mut chosen: Vec<u32> = Vec::new();
+        for i in cands {
+            chosen.push(i);
+            let rows: Vec<&[BigInt; 6]> = chosen
+                .iter()
+                .map(|&k| &self.rows[k as usize].exact)
+                .collect();
+            if exact::rank(&rows, 6) < chosen.len() {
+                chosen.pop();
+            }
+            if chosen.len() == want {
+                return Some(chosen);
+            }
+        }
+        None
+    }
+
+    /// Whether the given rows (at most 6) are linearly independent, exactly.
+    fn rank_is_full(&self, rows_: &[u32]) -> bool {
+        if rows_.len() == 5 {
+            return self.cross_nonzero(rows_);
+        }
+        if rows_.len() == 6 {
+            // det ≠ 0 iff cross of the first five is non-zero and the sixth is
+            // not orthogonal to it.
+            if !self.cross_nonzero(&rows_[..5]) {
+                return self.exact_rank(rows_) == 6;
+            }
+            let b: [u32; 5] = rows_[..5].try_into().expect("five");
+            let (c, p, filt) = self.approx_cross(&b);
+            let k = &self.rows[rows_[5] as usize];
+            if filt && k.filter {
+                if let Some(s) = filter::sign_dot(&k.approx, &k.mag, &c, &p, 6) {
+                    return s != Sign::Zero;
+                }
+            }
+            return self.exact_rank(rows_) == 6;
+        }
+        self.exact_rank(rows_) == rows_.len()
+    }
+
+    fn exact_rank(&self, rows_: &[u32]) -> usize {
+        let rows: Vec<&[BigInt; 6]> = rows_
+            .iter()
+            .map(|&k| &self.rows[k as usize].exact)
+            .collect();
+        exact::rank(&rows, 6)
+    }
+
+    fn cross_nonzero(&self, rows_: &[u32]) -> bool {
+        let b: [u32; 5] = rows_.try_into().expect("five");
+        let (c, p, filt) = self.approx_cross(&b);
+        if filt && (0..6).any(|j| c[j].abs() > filter::K * p[j] + filter::TINY) {
+            return true;
+        }
+        let e = self.raw_exact(&b);
+        e.iter().any(|v| !num_traits::Zero::is_zero(v))
+    }
+
+    fn approx_cross(&self, b: &[u32; 5]) -> ([f64; 6], [f64; 6], bool) {
+        let rows: Vec<&[f64; 6]> = b.iter().map(|&i| &self.rows[i as usize].approx).collect();
+        let mags: Vec<&[f64; 6]> = b.iter().map(|&i| &self.rows[i as usize].mag).collect();
+        let filt = b.iter().all(|&i| self.rows[i as usize].filter);
+        let (c, p) = filter::cross(&rows, &mags, 6);
+        (c, p, filt)
+    }
+
+    fn raw_exact(&self, b: &[u32; 5]) -> [BigInt; 6] {
+        let rows: Vec<&[BigInt; 6]> = b.iter().map(|&i| &self.rows[i as usize].exact).collect();
+        exact::cross(&rows, 6)
+    }
+
+    fn make_ray(&self, basis: [u32; 5], kref: u32, tight: Tight) -> Ray {
+        let (c, p, filt) = self.approx_cross(&basis);
+        let k = &self.rows[kref as usize];
+        let mut exact_c = None;
+        let s = if filt && k.filter {
+            filter::sign_dot(&k.approx, &k.mag, &c, &p, 6)
+        } else {
+            None
+        };
+        let s = s.unwrap_or_else(|| {
+            let e = self.raw_exact(&basis);
+            let s = exact::sign(&exact::dot(&k.exact, &e, 6));
+            exact_c = Some(e);
+            s
+        });
+        debug_assert!(s != Sign::Zero, "reference row vanishes on a new ray");
+        let negate = s == Sign::Negative;
+        let finite = c.iter().chain(p.iter()).all(|v| v.is_finite());
+        let ray = Ray {
+            basis,
+            negate,
+            approx: if negate { c.map(|v| -v) } else { c },
+            perm: p,
+            filter: filt && finite,
+            tight,
+            exact: OnceLock::new(),
+        };
+        if let Some(mut e) = exact_c {
+            if negate {
+                e = e.map(|v| -v);
+            }
+            let _ = ray.exact.set(Arc::new(e));
+        }
+        ray
+    }
+
+    fn ray_exact<'a>(&self, r: &'a Ray) -> &'a [BigInt; 6] {
+        r.exact.get_or_init(|| {
+            let e = self.raw_exact(&r.basis);
+            Arc::new(if r.negate { e.map(|v| -v) } else { e })
+        })
+    }
+
+    fn sign(&self, k: u32, r: &Ray) -> Sign {
+        let row = &self.rows[k as usize];
+        if r.filter && row.filter {
+            if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
+                return s;
+            }
+        }
+        exact::sign(&exact::dot(&row.exact, self.ray_exact(r), 6))
+    }
+
+    /// A basis of 5 independent rows among `common ∪ {h}`, containing `h`.
+    fn choose_basis(&self, common: &[u32], h: u32) -> [u32; 5] {
+        // Numerically guided greedy choice.
+        let unit = |i: u32| {
+            let a = self.rows[i as usize].approx;
+            let n = norm(&a);
+            if n > 0.0 {
+                a.map(|v| v / n)
+            } else {
+                a
+            }
+        };
+        let mut chosen: Vec<u32> = vec![h];
+        let mut qs: Vec<[f64; 6]> = vec![unit(h)];
+        for &c in common {
+            if chosen.len() == 5 {
+                break;
+            }
+            let mut r = unit(c);
+            for qv in &qs {
+                let d: f64 = r.iter().zip(qv).map(|(a, b)| a * b).sum();
+                for k in 0..6 {
+                    r[k] -= d * qv[k];
+                }
+            }
+            let n = norm(&r);
+            if n > 1e-9 {
+                chosen.push(c);
+                qs.push(r.map(|v| v / n));
+            }
+        }
+        if chosen.len() == 5 && self.cross_nonzero(&chosen) {
+            return chosen.try_into().expect("five");
+        }
+        // Exact greedy.
+        let mut chosen: Vec<u32> = vec![h];
+        for &c in common {
+            chosen.push(c);
+            if self.exact_rank(&chosen) < chosen.len() {
+                chosen.pop();
+            }
+            if chosen.len() == 5 {
+                break;
+            }
+        }
+        chosen
+            .try_into()
+            .expect("an edge's tight rows and h have rank 5")
+    }
+
+    /// Inserts row `h`.
+    fn insert(&mut self, h: u32) {
+        let signs: Vec<Sign> = self.rays.iter().map(|r| self.sign(h, r)).collect();
+        if !signs.contains(&Sign::Negative) {
+            for (r, &s) in self.rays.iter_mut().zip(&signs) {
+                if s == Sign::Zero {
+                    insert_sorted(&mut r.tight, h);
+                }
+            }
+            return;
+        }
+        let pos: Vec<usize> = (0..signs.len())
+            .filter(|&i| signs[i] == Sign::Positive)
+            .collect();
+        let neg: Vec<usize> = (0..signs.len())
+            .filter(|&i| signs[i] == Sign::Negative)
+            .collect();
+        let mut created = Vec::new();
+        for &p in &pos {
+            for &m in &neg {
+                let common = intersect(&self.rays[p].tight, &self.rays[m].tight);
+                if common.len() < 4 {
+                    continue;
+                }
+                let blocked = self
+                    .rays
+                    .iter()
+                    .enumerate()
+                    .any(|(i, r)| i != p && i != m && is_subset(&common, &r.tight));
+                if blocked {
+                    continue;
+                }
+                let kref = *self.rays[p]
+                    .tight
+                    .iter()
+                    .find(|t| self.rays[m].tight.binary_search(t).is_err())
+                    .expect("adjacent extreme rays have incomparable tight sets");
+                let basis = self.choose_basis(&common, h);
+                let mut tight = common;
+                insert_sorted(&mut tight, h);
+                created.push(self.make_ray(basis, kref, tight));
+            }
+        }
+        let mut kept: Vec<Ray> = Vec::with_capacity(self.rays.len() - neg.len() + created.len());
+        for (mut r, s) in std::mem::take(&mut self.rays).into_iter().zip(signs) {
+            match s {
+                Sign::Negative => {}
+                Sign::Zero => {
+                    insert_sorted(&mut r.tight, h);
+                    kept.push(r);
+                }
+                Sign::Positive => kept.push(r),
+            }
+        }
+        kept.extend(created);
+        if kept.is_empty() {
+            self.empty = true;
+        }
+        self.rays = kept;
+    }
+
+    fn balls(&self, r: &Ray) -> Option<[Ball; 6]> {
+        if !r.filter {
+            return None;
+        }
+        Some(std::array::from_fn(|j| Ball {
+            m: r.approx[j],
+            r: filter::K * r.perm[j] + filter::TINY,
+        }))
+    }
+
+    /// Exact sign of `x ⊙ y` for rays (or the lineality vector).
+    fn side_sign(
+        &self,
+        a: Option<[Ball; 6]>,
+        b: Option<[Ball; 6]>,
+        ea: &dyn Fn() -> [BigInt; 6],
+        eb: &dyn Fn() -> [BigInt; 6],
+    ) -> Sign {
+        if let (Some(x), Some(y)) = (a, b) {
+            let j = jmap(&y);
+            let mut acc = Ball::exact(0.0);
+            for i in 0..6 {
+                acc = acc.plus(x[i].times(j[i]));
+            }
+            if let Some(s) = acc.sign() {
+                return s;
+            }
+        }
+        let (x, y) = (ea(), eb());
+        exact::sign(&exact::dot(&x, &jmap(&y), 6))
+    }
+
+    fn side_value_exact(x: &[BigInt; 6], y: &[BigInt; 6]) -> BigInt {
+        exact::dot(x, &jmap(y), 6)
+    }
+
+    /// Decides whether a genuine line exists (see the module documentation).
+    pub fn decide(&self) -> Decision {
+        if self.empty || self.rays.is_empty() {
+            return Decision::Hidden;
+        }
+        let ntags = self
+            .tags
+            .iter()
+            .filter(|&&t| t != ARTIFICIAL)
+            .map(|&t| t as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let mut per_tag = vec![0usize; ntags];
+        for &t in &self.tags {
+            if t != ARTIFICIAL {
+                per_tag[t as usize] += 1;
+            }
+        }
+        let genuine = |tight: &[u32]| -> bool {
+            let mut c = vec![0usize; ntags];
+            for &k in tight {
+                let t = self.tags[k as usize];
+                if t != ARTIFICIAL {
+                    c[t as usize] += 1;
+                }
+            }
+            c.iter().zip(&per_tag).all(|(a, b)| a < b)
+        };
+        // 2. implicit equalities
+        let mut implicit: Tight = self.rays[0].tight.clone();
+        for r in &self.rays[1..] {
+            implicit = intersect(&implicit, &r.tight);
+        }
+        if !genuine(&implicit) {
+            return Decision::Hidden;
+        }
+        let units: Vec<[f64; 6]> = self
+            .rays
+            .iter()
+            .map(|r| {
+                let n = norm(&r.approx);
+                r.approx.map(|v| v / n)
+            })
+            .collect();
+        let mut mean = [0.0; 6];
+        for u in &units {
+            for k in 0..6 {
+                mean[k] += u[k] / units.len() as f64;
+            }
+        }
+        // 3. lineality
+        if let Some(l) = &self.lineality {
+            let lapprox = Row::approx_point(l, self.grid);
+            let lb: [Ball; 6] = std::array::from_fn(|j| Ball {
+                m: lapprox[j],
+                r: lapprox[j].abs() * (4.0 / 9007199254740992.0),
+            });
+            let any = self.rays.iter().any(|r| {
+                self.side_sign(
+                    self.balls(r),
+                    Some(lb),
+                    &|| self.ray_exact(r).clone(),
+                    &|| (**l).clone(),
+                ) != Sign::Zero
+            });
+            if any {
+                // x + t L with q = 0: t = −q(x) / (2 x⊙L).
+                let sl = side_approx(&mean, &lapprox);
+                let t = -q_approx(&mean) / (2.0 * sl);
+                let x: [f64; 6] = std::array::from_fn(|k| mean[k] + t * lapprox[k]);
+                return Decision::Visible(vec![x], Vec::new());
+            }
+        }
+        // 4. signs of q at rays and inside edges
+        let qs: Vec<Sign> = self
+            .rays
+            .iter()
+            .map(|r| {
+                let b = self.balls(r);
+                self.side_sign(b, b, &|| self.ray_exact(r).clone(), &|| {
+                    self.ray_exact(r).clone()
+                })
+            })
+            .collect();
+        let posv = (0..qs.len()).find(|&i| qs[i] == Sign::Positive);
+        let negv = (0..qs.len()).find(|&i| qs[i] == Sign::Negative);
+        if let (Some(p), Some(m)) = (posv, negv) {
+            let x = crossing(&units[p], &units[m], &mean);
+            return Decision::Visible(vec![x], Vec::new());
+        }
+        // Edges: interior signs and zeros.
+        let mut zeros: Vec<([f64; 6], Tight2)> = Vec::new();
+        for (i, &s) in qs.iter().enumerate() {
+            if s == Sign::Zero && genuine(&self.rays[i].tight) {
+                zeros.push((units[i], self.rays[i].tight.to_vec()));
+            }
+        }
+        let mut pos_pt: Option<[f64; 6]> = posv.map(|i| units[i]);
+        let mut neg_pt: Option<[f64; 6]> = negv.map(|i| units[i]);
+        let n = self.rays.len();
+        for a in 0..n {
+            for b in a + 1..n {
+                let common = intersect(&self.rays[a].tight, &self.rays[b].tight);
+                if common.len() < 4 {
+                    continue;
+                }
+                if self
+                    .rays
+                    .iter()
+                    .enumerate()
+                    .any(|(i, r)| i != a && i != b && is_subset(&common, &r.tight))
+                {
+                    continue;
+                }
+                let (ra, rb) = (&self.rays[a], &self.rays[b]);
+                let bs = self.side_sign(
+                    self.balls(ra),
+                    self.balls(rb),
+                    &|| self.ray_exact(ra).clone(),
+                    &|| self.ray_exact(rb).clone(),
+                );
+                let (ua, ub) = (&units[a], &units[b]);
+                let at = |t: f64| -> [f64; 6] { std::array::from_fn(|k| ua[k] + t * ub[k]) };
+                let (qua, qub, sab) = (q_approx(ua), q_approx(ub), side_approx(ua, ub));
+                // q(u + t w) = q(u) + 2 t (u⊙w) + t² q(w) for t > 0: which
+                // signs it takes inside the edge, a sample point, and whether
+                // it touches zero there.
+                let mut inside: Option<(Sign, [f64; 6])> = None;
+                let mut touch = false;
+                match (qs[a], qs[b]) {
+                    (Sign::Zero, Sign::Zero) => {
+                        if bs == Sign::Zero {
+                            touch = true;
+                        } else {
+                            inside = Some((bs, at(1.0)));
+                        }
+                    }
+                    (Sign::Zero, s) => {
+                        if bs != Sign::Zero && bs != s {
+                            inside = Some((bs, at((-sab / qub).abs().max(1e-300))));
+                        }
+                    }
+                    (s, Sign::Zero) => {
+                        if bs != Sign::Zero && bs != s {
+                            // near w: u + t w with t large
+                            inside = Some((bs, at((-2.0 * qua / sab).abs() * 4.0 + 1.0)));
+                        }
+                    }
+                    (s, _) => {
+                        if bs != Sign::Zero && bs != s {
+                            match self.disc_sign(ra, rb) {
+                                Sign::Positive => {
+                                    inside = Some((bs, at((-sab / qub).abs())));
+                                }
+                                Sign::Zero => touch = true,
+                                Sign::Negative => {}
+                            }
+                        }
+                    }
+                }
+                if let Some((s, x)) = inside {
+                    match s {
+                        Sign::Positive => {
+                            pos_pt.get_or_insert(x);
+                        }
+                        Sign::Negative => {
+                            neg_pt.get_or_insert(x);
+                        }
+                        Sign::Zero => {}
+                    }
+                    if let (Some(p), Some(m)) = (pos_pt, neg_pt) {
+                        return Decision::Visible(vec![crossing(&p, &m, &mean)], Vec::new());
+                    }
+                }
+                if touch && genuine(&common) {
+                    zeros.push((edge_root(ua, ub), common.to_vec()));
+                }
+            }
+        }
+        if zeros.is_empty() {
+            Decision::Hidden
+        } else {
+            let (xs, ts): (Vec<[f64; 6]>, Vec<Tight2>) = zeros.into_iter().unzip();
+            Decision::Visible(xs, ts)
+        }
+    }
+
+    fn disc_sign(&self, a: &Ray, b: &Ray) -> Sign {
+        if let (Some(x), Some(y)) = (self.balls(a), self.balls(b)) {
+            let side = |x: &[Ball; 6], y: &[Ball; 6]| {
+                let j = jmap(y);
+                let mut acc = Ball::exact(0.0);
+                for i in 0..6 {
+                    acc = acc.plus(x[i].times(j[i]));
+                }
+                acc
+            };
+            let uw = side(&x, &y);
+            let uu = side(&x, &x);
+            let ww = side(&y, &y);
+            if let Some(s) = uw.times(uw).minus(uu.times(ww)).sign() {
+                return s;
+            }
+        }
+        let (x, y) = (self.ray_exact(a), self.ray_exact(b));
+        let uw = Self::side_value_exact(x, y);
+        let uu = Self::side_value_exact(x, x);
+        let ww = Self::side_value_exact(y, y);
+        exact::sign(&(&uw * &uw - uu * ww))
+    }
+}
+
+/// A point where `q` vanishes between `p` (q > 0) and `m` (q < 0), nudged
+/// toward `mean` (construction).
+fn crossing(p: &[f64; 6], m: &[f64; 6], mean: &[f64; 6]) -> [f64; 6] {
+    let nudge = |x: &[f64; 6]| -> [f64; 6] { std::array::from_fn(|k| x[k] + 1e-3 * mean[k]) };
+    let (mut a, mut b) = (nudge(p), nudge(m));
+    if !(q_approx(&a) > 0.0 && q_approx(&b) < 0.0) {
+        a = *p;
+        b = *m;
+    }
+    let (qa, qb) = (q_approx(&a), q_approx(&b));
+    if qa < 0.0 && qb > 0.0 {
+        std::mem::swap(&mut a, &mut b);
+    }
+    let mut lo = 0.0f64;
+    let mut hi = 1.0f64;
+    for _ in 0..80 {
+        let t = 0.5 * (lo + hi);
+        let x: [f64; 6] = std::array::from_fn(|k| a[k] + t * (b[k] - a[k]));
+        if q_approx(&x) > 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+}
+
+/// The root of `q` on the edge `[u, w]` (construction; a double root or any
+/// point when the edge lies on the quadric).
+fn edge_root(u: &[f64; 6], w: &[f64; 6]) -> [f64; 6] {
+    let (qu, qw, b) = (q_approx(u), q_approx(w), side_approx(u, w));
+    // q(u + t w) = qu + 2 t b + t² qw; double root t = −b / qw.
+    let t = if qw != 0.0 { -b / qw } else { 1.0 };
+    let t = if t.is_finite() && t > 0.0 { t } else { 1.0 };
+    let _ = qu;
+    std::array::from_fn(|k| u[k] + t * w[k])
+}

@@ -1,0 +1,709 @@
+//! Exact portal geometry for the exact PVS: portals as exact convex polygons
+//! on an integer grid, oriented crossings, clipping by the previous portal's
+//! plane, Plücker rows of their edges, and exact checks of witness lines.
+//!
+//! # The grid
+//!
+//! Every coordinate of a model (its `f64` points, and the vertices of the
+//! ideal polygons of windings that are not exactly planar and convex, which
+//! are dyadic rationals) is an integer after multiplying by one power of two
+//! `2^E`; all exact work happens on these integers ([`Geometry::grid`]).
+//!
+//! # The polygon of a portal
+//!
+//! A [`Portal::convex`] portal is its own polygon: the vertices of its 2-D
+//! hull along the dominant axis (repeated and collinear points dropped). Any
+//! other portal stands for the *ideal polygon* the baseline uses
+//! ([`super::clip`]): its 2-D hull along the dominant axis `k`, projected
+//! along `k` onto the fitted plane `x_k = α + β x_j + γ x_l` (exact: `α, β, γ`
+//! are `f64`). It lies within the winding's non-planarity of every point of
+//! the winding; the baseline's region contains it, so the exact PVS stays
+//! inside the baseline's. A portal whose hull has fewer than 3 points (all
+//! points collinear) has zero area and passes no line.
+//!
+//! # Orientation
+//!
+//! The normal into `cells[0]` is the opposite of the winding's Newell normal
+//! (Quake's convention, `(p0 − p1) × (p2 − p1)` for a convex winding), with
+//! the Newell normal computed exactly on the grid. Crossing a portal into
+//! cell `c` means moving along the normal that points into `c`.
+//!
+//! # Rows
+//!
+//! A directed line `x` (Plücker coordinates `Π`, the paper's order) meets the
+//! closed polygon crossing its plane forward exactly when its direction has
+//! a positive dot product with the forward normal and `x · a_e ≥ 0` for the
+//! row `a_e = J Π(e)` of every edge `e`, the edges oriented so that a forward
+//! line through the polygon's interior is positive on them. (Proof: such a
+//! line meets the plane once, at a point on the inner side of every edge
+//! line in the plane.) Rows are exact big integers (any positive multiple);
+//! an `f64` copy with a magnitude bound feeds the filters of
+//! [`crate::kernel::filter`].
+
+use std::sync::Arc;
+
+use num_bigint::BigInt;
+use num_traits::{Signed, ToPrimitive, Zero};
+
+use super::clip::fitted_plane;
+use super::{hull_2d, Model, Portal};
+use crate::kernel::exact::{self, decompose};
+use crate::kernel::Sign;
+
+/// An exact vector of three big integers.
+pub(crate) type V3 = [BigInt; 3];
+
+/// A constraint row `J Π(e)`: exact, and an `f64` copy `approx` of a positive
+/// multiple with `|approx − exact · 2^-s| ≤ u · mag` entrywise.
+#[derive(Debug, Clone)]
+pub(crate) struct Row {
+    pub exact: [BigInt; 6],
+    pub approx: [f64; 6],
+    pub mag: [f64; 6],
+    /// Whether `approx`/`mag` may be used by the filters (no entry too small
+    /// after scaling).
+    pub filter: bool,
+}
+
+/// `2^k` as an `f64` (0 or infinity out of range).
+pub(crate) fn pow2(k: i64) -> f64 {
+    if k > 1023 {
+        f64::INFINITY
+    } else if k >= -1022 {
+        f64::from_bits(((k + 1023) as u64) << 52)
+    } else if k >= -1074 {
+        f64::from_bits(1u64 << (k + 1074))
+    } else {
+        0.0
+    }
+}
+
+/// `x · 2^-s` approximately, with relative error below `2^-52.9`.
+pub(crate) fn scaled_f64(x: &BigInt, s: i64) -> f64 {
+    if x.is_zero() {
+        return 0.0;
+    }
+    let bits = x.bits() as i64;
+    let (top, shift) = if bits > 64 {
+        (x >> (bits - 64) as usize, bits - 64)
+    } else {
+        (x.clone(), 0)
+    };
+    let t = top.to_i128().expect("at most 64 bits") as f64;
+    let e = shift - s;
+    // Split the power so that neither factor overflows.
+    if e.abs() > 1000 {
+        t * pow2(e / 2) * pow2(e - e / 2)
+    } else {
+        t * pow2(e)
+    }
+}
+
+/// Row entries that pair with a line's moment (`J Π` puts the moment in
+/// entries 2, 4, 5). Their `f64` copies are scaled down by `2^-E` (the grid
+/// exponent), the same for every row: a fixed positive diagonal change of
+/// coordinates, which keeps every sign the filters decide equal to the exact
+/// one (rays built from scaled rows are the matching positive multiples of
+/// `D⁻¹ x`, and each pair of `⊙` couples a moment with a direction, so
+/// quadric signs are kept too) and balances moments against directions, as
+/// in real coordinates.
+pub(crate) const MOMENT_ENTRIES: [usize; 3] = [2, 4, 5];
+
+impl Row {
+    /// The row of a Plücker vector `pi` (in `Π` order, grid units): `J Π`.
+    pub fn of_pi(pi: &[BigInt; 6], grid: i64) -> Row {
+        let exact = jmap(pi);
+        Row::of_row(exact, grid)
+    }
+
+    /// A row given directly (grid exponent `grid`, see [`MOMENT_ENTRIES`]).
+    pub fn of_row(exact: [BigInt; 6], grid: i64) -> Row {
+        let shift: [i64; 6] =
+            std::array::from_fn(|i| if MOMENT_ENTRIES.contains(&i) { grid } else { 0 });
+        let top = (0..6)
+            .filter(|&i| !exact[i].is_zero())
+            .map(|i| exact[i].bits() as i64 - shift[i])
+            .max()
+            .unwrap_or(0);
+        let s = top - 1;
+        let approx: [f64; 6] = std::array::from_fn(|i| scaled_f64(&exact[i], s + shift[i]));
+        let mag = approx.map(|v| 2.0 * v.abs());
+        let filter = exact
+            .iter()
+            .zip(&approx)
+            .all(|(e, a)| e.is_zero() || (a.abs() >= pow2(-200) && a.is_finite()));
+        Row {
+            exact,
+            approx,
+            mag,
+            filter,
+        }
+    }
+
+    /// The `f64` copy of a vector of the cone's space (`Π` order, grid
+    /// units) in the scaled coordinates of the filters: directions (entries
+    /// 2, 4, 5 of `Π`) times `2^E`, which makes it a positive multiple of
+    /// the line's Plücker vector in real coordinates.
+    pub fn approx_point(x: &[BigInt; 6], grid: i64) -> [f64; 6] {
+        let shift: [i64; 6] = std::array::from_fn(|i| {
+            if MOMENT_ENTRIES.contains(&i) {
+                -grid
+            } else {
+                0
+            }
+        });
+        let top = (0..6)
+            .filter(|&i| !x[i].is_zero())
+            .map(|i| x[i].bits() as i64 - shift[i])
+            .max()
+            .unwrap_or(0);
+        std::array::from_fn(|i| scaled_f64(&x[i], top - 1 + shift[i]))
+    }
+
+    /// The same row negated.
+    pub fn negated(&self) -> Row {
+        Row {
+            exact: self.exact.clone().map(|v| -v),
+            approx: self.approx.map(|v| -v),
+            mag: self.mag,
+            filter: self.filter,
+        }
+    }
+
+    /// The exact sign of `x · row` for a Plücker vector `x` (Π order).
+    pub fn side(&self, x: &[BigInt; 6]) -> Sign {
+        exact::sign(&exact::dot(&self.exact, x, 6))
+    }
+}
+
+/// `J x`: `(x4, x5, x3, x2, x0, x1)`, so that `y · J x = y ⊙ x`.
+pub(crate) fn jmap<T: Clone>(x: &[T; 6]) -> [T; 6] {
+    [
+        x[4].clone(),
+        x[5].clone(),
+        x[3].clone(),
+        x[2].clone(),
+        x[0].clone(),
+        x[1].clone(),
+    ]
+}
+
+fn sub3(a: &V3, b: &V3) -> V3 {
+    [&a[0] - &b[0], &a[1] - &b[1], &a[2] - &b[2]]
+}
+
+fn cross3(a: &V3, b: &V3) -> V3 {
+    [
+        &a[1] * &b[2] - &a[2] * &b[1],
+        &a[2] * &b[0] - &a[0] * &b[2],
+        &a[0] * &b[1] - &a[1] * &b[0],
+    ]
+}
+
+pub(crate) fn dot3(a: &V3, b: &V3) -> BigInt {
+    &a[0] * &b[0] + &a[1] * &b[1] + &a[2] * &b[2]
+}
+
+fn neg3(a: &V3) -> V3 {
+    [-&a[0], -&a[1], -&a[2]]
+}
+
+/// Plücker coordinates `Π` of the line with direction `u` and moment
+/// `m = p × u` (`p` any point of it).
+pub(crate) fn pi_of(u: &V3, m: &V3) -> [BigInt; 6] {
+    [
+        m[2].clone(),
+        -&m[1],
+        -&u[0],
+        m[0].clone(),
+        -&u[2],
+        u[1].clone(),
+    ]
+}
+
+/// The direction `u` of a Plücker vector (Π order).
+pub(crate) fn direction(pi: &[BigInt; 6]) -> V3 {
+    [-&pi[2], pi[5].clone(), -&pi[4]]
+}
+
+/// `Π` of the directed line through grid points `a → b`.
+fn pi_points(a: &V3, b: &V3) -> [BigInt; 6] {
+    pi_of(&sub3(b, a), &cross3(a, b))
+}
+
+/// A dyadic number `m · 2^e`.
+type Dy = (BigInt, i64);
+
+fn dy(x: f64) -> Dy {
+    let (m, e) = decompose(x);
+    (BigInt::from(m), e as i64)
+}
+
+fn dy_mul(a: &Dy, b: &Dy) -> Dy {
+    (&a.0 * &b.0, a.1 + b.1)
+}
+
+fn dy_add(a: &Dy, b: &Dy) -> Dy {
+    if a.0.is_zero() {
+        return b.clone();
+    }
+    if b.0.is_zero() {
+        return a.clone();
+    }
+    let e = a.1.min(b.1);
+    (
+        (&a.0 << (a.1 - e) as usize) + (&b.0 << (b.1 - e) as usize),
+        e,
+    )
+}
+
+fn lsb_exp(d: &Dy) -> Option<i64> {
+    if d.0.is_zero() {
+        None
+    } else {
+        let tz = d.0.trailing_zeros().unwrap_or(0) as i64;
+        Some(d.1 + tz)
+    }
+}
+
+/// The exact polygon of one portal on the grid.
+#[derive(Debug, Clone)]
+pub(crate) struct Geom {
+    /// Vertices (grid), convex, in cyclic order, no three consecutive collinear.
+    pub verts: Vec<V3>,
+    /// The same vertices in real coordinates (exact when `exact_f64`).
+    pub approx: Vec<[f64; 3]>,
+    /// Whether `approx` holds the exact vertices (a convex input winding).
+    pub exact_f64: bool,
+    /// Normal into `cells[0]` (grid).
+    pub n0: V3,
+    /// Whether the portal has positive area (and an orientation).
+    pub usable: bool,
+}
+
+/// A portal crossed in one direction, possibly clipped: the polygon a
+/// sight line must cross forward.
+#[derive(Debug, Clone)]
+pub(crate) struct Step {
+    pub portal: usize,
+    /// The cell entered.
+    pub into: usize,
+    /// Forward normal and plane `n · X = c` (grid).
+    pub n: V3,
+    pub c: BigInt,
+    /// Oriented edge rows; `vertex_rows[i]` says which original vertex row
+    /// `i` starts at when the edge is an original edge (for witness snapping).
+    pub rows: Vec<Arc<Row>>,
+    /// Vertices (real, approximate) of the polygon, for constructions.
+    pub verts: Vec<[f64; 3]>,
+    /// For each row: `Some(i)` when the row is the original edge from
+    /// vertex `i` to `i + 1` of a portal with exact `f64` vertices.
+    pub edge_of: Vec<Option<usize>>,
+    /// Approximate plane in real coordinates: `nf · x = cf`.
+    pub nf: [f64; 3],
+    pub cf: f64,
+}
+
+/// The exact geometry of a model.
+#[derive(Debug)]
+pub(crate) struct Geometry {
+    /// The grid exponent `E`: grid coordinates are real ones times `2^E`.
+    pub grid: i64,
+    pub portals: Vec<Geom>,
+    /// The unclipped steps: `steps[2 p]` into `cells[1]`, `steps[2 p + 1]`
+    /// into `cells[0]` (`None` for unusable portals).
+    pub steps: Vec<Option<Step>>,
+}
+
+/// A polygon's exact dyadic vertices, their `f64` values, and whether those are exact.
+type DyPolygon = (Vec<[Dy; 3]>, Vec<[f64; 3]>, bool);
+
+/// The vertices of a portal's polygon as exact dyadic points, and whether
+/// they are its `f64` points.
+fn polygon_dyadic(p: &Portal) -> DyPolygon {
+    let (axis, hull) = p.hull_points();
+    if p.convex {
+        let pts: Vec<[f64; 3]> = hull.iter().map(|&i| p.polygon[i]).collect();
+        let d = pts.iter().map(|v| v.map(dy)).collect();
+        return (d, pts, true);
+    }
+    let (k, alpha, beta, gamma) = fitted_plane(&p.polygon);
+    let (j, l) = ((k + 1) % 3, (k + 2) % 3);
+    // The hull along the fitted plane's axis (the baseline's ideal polygon).
+    let hull = if k == axis {
+        hull
+    } else {
+        hull_2d(&p.polygon, k)
+    };
+    let (a, b, g) = (dy(alpha), dy(beta), dy(gamma));
+    let mut d = Vec::new();
+    let mut approx = Vec::new();
+    for &i in &hull {
+        let v = p.polygon[i];
+        let xk = dy_add(&dy_add(&a, &dy_mul(&b, &dy(v[j]))), &dy_mul(&g, &dy(v[l])));
+        let mut q: [Dy; 3] = [dy(v[0]), dy(v[1]), dy(v[2])];
+        q[k] = xk;
+        let mut w = v;
+        w[k] = alpha + beta * v[j] + gamma * v[l];
+        d.push(q);
+        approx.push(w);
+    }
+    (d, approx, false)
+}
+
+fn to_grid(d: &Dy, grid: i64) -> BigInt {
+    if d.0.is_zero() {
+        BigInt::zero()
+    } else {
+        let s = d.1 + grid;
+        debug_assert!(s >= 0);
+        &d.0 << s as usize
+    }
+}
+
+impl Geometry {
+    /// The geometry of every portal of `model`.
+    pub fn new(model: &Model) -> Geometry {
+        let polys: Vec<DyPolygon> = model.portals.iter().map(polygon_dyadic).collect();
+        let mut low = 0i64;
+        for (d, _, _) in &polys {
+            for v in d {
+                for c in v {
+                    if let Some(e) = lsb_exp(c) {
+                        low = low.min(e);
+                    }
+                }
+            }
+        }
+        for p in &model.portals {
+            for v in &p.polygon {
+                for &c in v {
+                    if let Some(e) = lsb_exp(&dy(c)) {
+                        low = low.min(e);
+                    }
+                }
+            }
+        }
+        let grid = -low;
+        let portals: Vec<Geom> = polys
+            .into_iter()
+            .zip(&model.portals)
+            .map(|((d, approx, exact_f64), p)| {
+                let verts: Vec<V3> = d
+                    .iter()
+                    .map(|v| {
+                        [
+                            to_grid(&v[0], grid),
+                            to_grid(&v[1], grid),
+                            to_grid(&v[2], grid),
+                        ]
+                    })
+                    .collect();
+                make_geom(p, verts, approx, exact_f64, grid)
+            })
+            .collect();
+        let mut steps = Vec::with_capacity(2 * portals.len());
+        for (i, g) in portals.iter().enumerate() {
+            let cells = model.portals[i].cells;
+            for (into, n) in [(cells[1], neg3(&g.n0)), (cells[0], g.n0.clone())] {
+                steps.push(if g.usable {
+                    Some(base_step(g, i, into, n, grid))
+                } else {
+                    None
+                });
+            }
+        }
+        Geometry {
+            grid,
+            portals,
+            steps,
+        }
+    }
+
+    /// The unclipped step through portal `p` into cell `into`.
+    pub fn step(&self, model: &Model, p: usize, into: usize) -> Option<&Step> {
+        let k = if model.portals[p].cells[1] == into {
+            2 * p
+        } else {
+            2 * p + 1
+        };
+        self.steps[k].as_ref()
+    }
+
+    /// The exact Plücker vector (Π, grid units) of the line through real
+    /// points `a → b`, a positive multiple.
+    pub fn pi_real(&self, a: [f64; 3], b: [f64; 3]) -> [BigInt; 6] {
+        let da = a.map(dy);
+        let db = b.map(dy);
+        let emin = da
+            .iter()
+            .chain(db.iter())
+            .filter(|d| !d.0.is_zero())
+            .map(|d| d.1 + self.grid)
+            .min()
+            .unwrap_or(0);
+        let int = |d: &Dy| -> BigInt {
+            if d.0.is_zero() {
+                BigInt::zero()
+            } else {
+                &d.0 << (d.1 + self.grid - emin) as usize
+            }
+        };
+        let ai: V3 = [int(&da[0]), int(&da[1]), int(&da[2])];
+        let bi: V3 = [int(&db[0]), int(&db[1]), int(&db[2])];
+        let mut u = sub3(&bi, &ai);
+        let mut m = cross3(&ai, &bi);
+        // True u = u·2^emin, m = m·2^(2 emin); scale both by 2^(−2 emin).
+        if emin <= 0 {
+            u = u.map(|v| v << (-emin) as usize);
+        } else {
+            m = m.map(|v| v << emin as usize);
+        }
+        pi_of(&u, &m)
+    }
+}
+
+fn make_geom(
+    p: &Portal,
+    verts: Vec<V3>,
+    approx: Vec<[f64; 3]>,
+    exact_f64: bool,
+    grid: i64,
+) -> Geom {
+    let zero = || [BigInt::zero(), BigInt::zero(), BigInt::zero()];
+    let unusable = |verts, approx| Geom {
+        verts,
+        approx,
+        exact_f64,
+        n0: zero(),
+        usable: false,
+    };
+    if verts.len() < 3 {
+        return unusable(verts, approx);
+    }
+    let nh = cross3(&sub3(&verts[1], &verts[0]), &sub3(&verts[2], &verts[0]));
+    if nh.iter().all(|v| v.is_zero()) {
+        return unusable(verts, approx);
+    }
+    // Exact Newell normal of the winding as given.
+    let w: Vec<V3> = p
+        .polygon
+        .iter()
+        .map(|v| v.map(|c| to_grid(&dy(c), grid)))
+        .collect();
+    let mut newell = zero();
+    for i in 0..w.len() {
+        let c = cross3(&w[i], &w[(i + 1) % w.len()]);
+        for a in 0..3 {
+            newell[a] += &c[a];
+        }
+    }
+    let s = dot3(&nh, &newell);
+    if s.is_zero() {
+        return unusable(verts, approx);
+    }
+    let n0 = if s.is_negative() { nh } else { neg3(&nh) };
+    Geom {
+        verts,
+        approx,
+        exact_f64,
+        n0,
+        usable: true,
+    }
+}
+
+/// Approximate real plane of a grid plane.
+fn real_plane(n: &V3, c: &BigInt, grid: i64) -> ([f64; 3], f64) {
+    let bits = n.iter().map(|v| v.bits() as i64).max().unwrap_or(0);
+    let s = bits - 1;
+    let nf = [
+        scaled_f64(&n[0], s),
+        scaled_f64(&n[1], s),
+        scaled_f64(&n[2], s),
+    ];
+    // n·X = c with X = x 2^grid: n·x = c 2^-grid.
+    let cf = scaled_f64(c, s + grid);
+    (nf, cf)
+}
+
+/// A probe line through grid point `p / k` along `n`: `Π` of a positive
+/// multiple.
+fn probe(p: &V3, k: u32, n: &V3) -> [BigInt; 6] {
+    let u: V3 = n.clone().map(|v| v * k);
+    let m = cross3(p, n);
+    pi_of(&u, &m)
+}
+
+fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
+    let m = g.verts.len();
+    let mut rows: Vec<Row> = (0..m)
+        .map(|i| Row::of_pi(&pi_points(&g.verts[i], &g.verts[(i + 1) % m]), grid))
+        .collect();
+    // Orient: a forward line through the centroid of the first three
+    // vertices (strictly inside the polygon) is positive on every edge.
+    let gsum: V3 = [
+        &g.verts[0][0] + &g.verts[1][0] + &g.verts[2][0],
+        &g.verts[0][1] + &g.verts[1][1] + &g.verts[2][1],
+        &g.verts[0][2] + &g.verts[1][2] + &g.verts[2][2],
+    ];
+    let pr = probe(&gsum, 3, &n);
+    if rows[0].side(&pr) == Sign::Negative {
+        rows = rows.iter().map(Row::negated).collect();
+    }
+    debug_assert!(rows.iter().all(|r| r.side(&pr) == Sign::Positive));
+    let c = dot3(&n, &g.verts[0]);
+    let (nf, cf) = real_plane(&n, &c, grid);
+    Step {
+        portal,
+        into,
+        n,
+        c,
+        rows: rows.into_iter().map(Arc::new).collect(),
+        verts: g.approx.clone(),
+        edge_of: (0..m)
+            .map(|i| if g.exact_f64 { Some(i) } else { None })
+            .collect(),
+        nf,
+        cf,
+    }
+}
+
+/// The step `next` restricted to the part in front of `prev`'s plane
+/// (`n_prev · X ≥ c_prev`). `None` when no vertex lies strictly in front:
+/// then a line crossing both planes forward would have to cross them at one
+/// point of their common line, which this implementation does not count.
+pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Step> {
+    let g = &geom.portals[next.portal];
+    let s: Vec<Sign> = g
+        .verts
+        .iter()
+        .map(|v| exact::sign(&(dot3(&prev.n, v) - &prev.c)))
+        .collect();
+    if !s.contains(&Sign::Positive) {
+        return None;
+    }
+    if !s.contains(&Sign::Negative) {
+        return Some(next.clone());
+    }
+    let m = g.verts.len();
+    let mut out = next.clone();
+    let mut rows = Vec::new();
+    let mut edge_of = Vec::new();
+    for i in 0..m {
+        if s[i] == Sign::Positive || s[(i + 1) % m] == Sign::Positive {
+            rows.push(next.rows[i].clone());
+            edge_of.push(next.edge_of[i]);
+        }
+    }
+    // The new edge on plane(prev) ∩ plane(next).
+    let u = cross3(&prev.n, &next.n);
+    let mo: V3 = [
+        &next.c * &prev.n[0] - &prev.c * &next.n[0],
+        &next.c * &prev.n[1] - &prev.c * &next.n[1],
+        &next.c * &prev.n[2] - &prev.c * &next.n[2],
+    ];
+    let mut row = Row::of_pi(&pi_of(&u, &mo), geom.grid);
+    let front = s
+        .iter()
+        .position(|&x| x == Sign::Positive)
+        .expect("checked");
+    let pr = probe(&g.verts[front], 1, &next.n);
+    match row.side(&pr) {
+        Sign::Negative => row = row.negated(),
+        Sign::Positive => {}
+        Sign::Zero => unreachable!("a vertex strictly in front is off the clip line"),
+    }
+    rows.push(Arc::new(row));
+    edge_of.push(None);
+    out.rows = rows;
+    out.edge_of = edge_of;
+    // Approximate clipped vertices (constructions only).
+    let (pn, pc) = (prev.nf, prev.cf);
+    let val = |v: [f64; 3]| pn[0] * v[0] + pn[1] * v[1] + pn[2] * v[2] - pc;
+    let mut verts = Vec::new();
+    for i in 0..m {
+        let (a, b) = (next.verts[i], next.verts[(i + 1) % m]);
+        if s[i] != Sign::Negative {
+            verts.push(a);
+        }
+        if (s[i] == Sign::Positive && s[(i + 1) % m] == Sign::Negative)
+            || (s[i] == Sign::Negative && s[(i + 1) % m] == Sign::Positive)
+        {
+            let (fa, fb) = (val(a), val(b));
+            let t = if fa != fb { fa / (fa - fb) } else { 0.5 };
+            let t = t.clamp(0.0, 1.0);
+            verts.push([
+                a[0] + t * (b[0] - a[0]),
+                a[1] + t * (b[1] - a[1]),
+                a[2] + t * (b[2] - a[2]),
+            ]);
+        }
+    }
+    out.verts = verts;
+    Some(out)
+}
+
+/// Whether the line with exact Plücker vector `pi` (grid units) crosses
+/// `step`'s plane forward at a point of its closed polygon.
+pub(crate) fn passes(pi: &[BigInt; 6], step: &Step) -> bool {
+    let u = direction(pi);
+    if !dot3(&u, &step.n).is_positive() {
+        return false;
+    }
+    step.rows.iter().all(|r| r.side(pi) != Sign::Negative)
+}
+
+/// A mean point of a polygon (construction).
+pub(crate) fn centroid(pts: &[[f64; 3]]) -> [f64; 3] {
+    let m = pts.len().max(1) as f64;
+    let mut c = [0.0; 3];
+    for v in pts {
+        for a in 0..3 {
+            c[a] += v[a] / m;
+        }
+    }
+    c
+}
+
+/// Whether a line's direction `u` (grid) is zero.
+pub(crate) fn is_point(pi: &[BigInt; 6]) -> bool {
+    direction(pi).iter().all(|v| v.is_zero())
+}
+
+/// Converts an approximate Plücker vector (Π, real units: the cone's scaled
+/// coordinates) into two real points of its line near the planes of `first`
+/// and `last`.
+pub(crate) fn line_points(x: &[f64; 6], first: &Step, last: &Step) -> Option<[[f64; 3]; 2]> {
+    let u = [-x[2], x[5], -x[4]];
+    let m = [x[3], -x[1], x[0]];
+    let uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    if uu.is_nan() || uu <= 0.0 || !uu.is_finite() {
+        return None;
+    }
+    let c = [
+        u[1] * m[2] - u[2] * m[1],
+        u[2] * m[0] - u[0] * m[2],
+        u[0] * m[1] - u[1] * m[0],
+    ];
+    let p = c.map(|v| v / uu);
+    let at = |st: &Step| -> [f64; 3] {
+        let nu = st.nf[0] * u[0] + st.nf[1] * u[1] + st.nf[2] * u[2];
+        let np = st.nf[0] * p[0] + st.nf[1] * p[1] + st.nf[2] * p[2];
+        let t = (st.cf - np) / nu;
+        if t.is_finite() {
+            [p[0] + t * u[0], p[1] + t * u[1], p[2] + t * u[2]]
+        } else {
+            p
+        }
+    };
+    let a = at(first);
+    let mut b = at(last);
+    if a == b {
+        b = [a[0] + u[0], a[1] + u[1], a[2] + u[2]];
+    }
+    if a.iter().chain(b.iter()).all(|v| v.is_finite()) && a != b {
+        Some([a, b])
+    } else {
+        None
+    }
+}

@@ -1,0 +1,407 @@
+//! The exact PVS: witnesses checked exactly and independently, sight lines
+//! sampled through generated buildings are all reported visible, the exact
+//! PVS lies inside the baseline's, is symmetric, and does not depend on the
+//! thread count, the baseline pruning or the run.
+
+use antipenumbra::cells::building::{self, Building, BuildingOptions};
+use antipenumbra::cells::pvs::{baseline_pvs, exact_pvs, exact_pvs_of, Pvs, PvsMethod, PvsOptions};
+use antipenumbra::cells::{Model, Portal};
+use antipenumbra::generate::SplitMix64;
+use antipenumbra::kernel::exact::decompose;
+use antipenumbra::kernel::predicates::{orient3d, Sign};
+use num_bigint::BigInt;
+use num_traits::{Signed, Zero};
+
+fn build(rooms: usize, floors: usize, seed: u64) -> Building {
+    building::generate(&BuildingOptions {
+        rooms,
+        floors,
+        seed,
+    })
+    .unwrap()
+}
+
+fn exact(threads: usize, prune: bool) -> PvsOptions {
+    PvsOptions {
+        method: PvsMethod::Exact,
+        threads: Some(threads),
+        prune,
+    }
+}
+
+// ---------------------------------------------------------------------------
+// An independent exact check of a witness line.
+
+/// Exact integers for `f64` values: all scaled by one power of two.
+fn ints(xs: &[f64]) -> Vec<BigInt> {
+    let parts: Vec<(i64, i32)> = xs.iter().map(|&x| decompose(x)).collect();
+    let e = parts
+        .iter()
+        .filter(|p| p.0 != 0)
+        .map(|p| p.1)
+        .min()
+        .unwrap_or(0);
+    parts
+        .iter()
+        .map(|&(m, x)| {
+            if m == 0 {
+                BigInt::zero()
+            } else {
+                BigInt::from(m) << (x - e) as usize
+            }
+        })
+        .collect()
+}
+
+/// Whether the line `a → b` meets every portal of `seq` (convex windings)
+/// in order, crossing each plane (not lying in it) at a point of the closed
+/// polygon, with non-decreasing line parameters. Exact: `orient3d` for the
+/// sides, big-integer fractions for the parameters.
+fn line_passes(m: &Model, seq: &[usize], line: [[f64; 3]; 2]) -> Result<(), String> {
+    let [a, b] = line;
+    // t_i = n·(p0 − a) / n·(b − a), as (num, den) with den > 0.
+    let mut last: Option<(BigInt, BigInt)> = None;
+    for &q in seq {
+        let poly = &m.portals[q].polygon;
+        let k = poly.len();
+        let sides: Vec<Sign> = (0..k)
+            .map(|i| orient3d(a, b, poly[i], poly[(i + 1) % k]))
+            .collect();
+        let pos = sides.contains(&Sign::Positive);
+        let neg = sides.contains(&Sign::Negative);
+        if pos && neg {
+            return Err(format!("misses portal {q} ({sides:?})"));
+        }
+        if !pos && !neg {
+            return Err(format!("lies in the plane of portal {q}"));
+        }
+        let mut all: Vec<f64> = Vec::new();
+        for p in [a, b, poly[0], poly[1], poly[2]] {
+            all.extend_from_slice(&p);
+        }
+        let v = ints(&all);
+        let pt = |i: usize| -> [BigInt; 3] {
+            [v[3 * i].clone(), v[3 * i + 1].clone(), v[3 * i + 2].clone()]
+        };
+        let (ai, bi, p0, p1, p2) = (pt(0), pt(1), pt(2), pt(3), pt(4));
+        let sub = |x: &[BigInt; 3], y: &[BigInt; 3]| -> [BigInt; 3] {
+            [&x[0] - &y[0], &x[1] - &y[1], &x[2] - &y[2]]
+        };
+        let (e1, e2) = (sub(&p1, &p0), sub(&p2, &p0));
+        let n = [
+            &e1[1] * &e2[2] - &e1[2] * &e2[1],
+            &e1[2] * &e2[0] - &e1[0] * &e2[2],
+            &e1[0] * &e2[1] - &e1[1] * &e2[0],
+        ];
+        let dot = |x: &[BigInt; 3]| &n[0] * &x[0] + &n[1] * &x[1] + &n[2] * &x[2];
+        let mut num = dot(&sub(&p0, &ai));
+        let mut den = dot(&sub(&bi, &ai));
+        if den.is_zero() {
+            return Err(format!("parallel to portal {q}"));
+        }
+        if den.is_negative() {
+            num = -num;
+            den = -den;
+        }
+        if let Some((pn, pd)) = &last {
+            // t ≥ t_prev  ⟺  num·pd ≥ pn·den
+            if &num * pd < pn * &den {
+                return Err(format!("reaches portal {q} before the previous one"));
+            }
+        }
+        last = Some((num, den));
+    }
+    Ok(())
+}
+
+fn check_witnesses(m: &Model, p: &Pvs) -> (usize, usize) {
+    let mut exact = 0;
+    let mut pairs = 0;
+    for (a, vis) in p.visible.iter().enumerate() {
+        pairs += vis.len() - 1;
+        let _ = a;
+    }
+    assert_eq!(p.witnesses.len(), pairs, "one witness per visible pair");
+    for w in &p.witnesses {
+        assert!(p.sees(w.from, w.to) && w.from != w.to);
+        // The portals form a chain of distinct cells from `from` to `to`.
+        let mut cell = w.from;
+        let mut cells = vec![cell];
+        for &q in &w.portals {
+            let c = m.portals[q].cells;
+            assert!(c.contains(&cell), "portal {q} does not touch cell {cell}");
+            cell = m.portals[q].other(cell);
+            assert!(!cells.contains(&cell), "a cell repeats");
+            cells.push(cell);
+        }
+        assert_eq!(cell, w.to);
+        if w.exact {
+            exact += 1;
+            if let Err(e) = line_passes(m, &w.portals, w.line) {
+                panic!("witness {} -> {} via {:?}: {e}", w.from, w.to, w.portals);
+            }
+        }
+    }
+    (exact, pairs)
+}
+
+fn check_pvs(m: &Model, p: &Pvs) {
+    assert_eq!(p.visible.len(), m.cells);
+    for c in 0..m.cells {
+        let v = &p.visible[c];
+        assert!(v.windows(2).all(|w| w[0] < w[1]));
+        assert!(p.sees(c, c));
+        for &(_, o) in m.neighbors(c) {
+            assert!(p.sees(c, o));
+        }
+        for &o in v {
+            assert!(p.sees(o, c), "{c} sees {o} but not the other way round");
+        }
+    }
+}
+
+#[test]
+fn witnesses_pass_their_portals_exactly_and_pvs_is_symmetric() {
+    for (rooms, floors, seed) in [(120, 2, 1), (200, 3, 5)] {
+        let b = build(rooms, floors, seed);
+        let p = exact_pvs(&b.model, &exact(2, true));
+        check_pvs(&b.model, &p);
+        let (ex, pairs) = check_witnesses(&b.model, &p);
+        // Nearly every witness is an exact line.
+        assert!(ex * 100 >= pairs * 95, "{ex} of {pairs} witnesses exact");
+        let base = baseline_pvs(&b.model, &PvsOptions::default());
+        for c in 0..b.model.cells {
+            for &o in &p.visible[c] {
+                assert!(
+                    base.sees(c, o),
+                    "exact sees {c} -> {o}, the baseline does not"
+                );
+            }
+        }
+        assert!(p.totals().pairs <= base.totals().pairs);
+    }
+}
+
+#[test]
+fn exact_is_inside_the_baseline_without_pruning() {
+    let b = build(150, 2, 3);
+    let p = exact_pvs(&b.model, &exact(2, false));
+    let q = exact_pvs(&b.model, &exact(1, true));
+    assert_eq!(p.visible, q.visible, "pruning changes nothing");
+    let base = baseline_pvs(&b.model, &PvsOptions::default());
+    for c in 0..b.model.cells {
+        for &o in &p.visible[c] {
+            assert!(
+                base.sees(c, o),
+                "exact sees {c} -> {o}, the baseline does not"
+            );
+        }
+    }
+    // And the exact PVS is strictly smaller somewhere.
+    assert!(p.totals().pairs < base.totals().pairs);
+}
+
+#[test]
+fn results_do_not_depend_on_threads_or_runs() {
+    let b = build(150, 2, 4);
+    let one = exact_pvs(&b.model, &exact(1, true));
+    let two = exact_pvs(&b.model, &exact(2, true));
+    let again = exact_pvs(&b.model, &exact(2, true));
+    for other in [&two, &again] {
+        assert_eq!(other.visible, one.visible);
+        assert_eq!(other.witnesses, one.witnesses);
+        assert_eq!(other.sequences_explored, one.sequences_explored);
+    }
+    // Sources computed in shards give the same lists.
+    let sources: Vec<usize> = (0..b.model.cells).filter(|c| c % 3 == 1).collect();
+    let (part, _) = exact_pvs_of(&b.model, &exact(2, true), &sources);
+    for (i, &c) in sources.iter().enumerate() {
+        assert_eq!(part.visible[i], one.visible[c]);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Conservativeness: sampled sight lines.
+
+/// The cells a segment `a + t d` (`0 ≤ t ≤ 1`) from `start` enters through
+/// portal interiors (stops at walls, the end, or within `1e-7` of an edge).
+fn walk(b: &Building, start: usize, a: [f64; 3], d: [f64; 3]) -> Vec<usize> {
+    const EPS: f64 = 1e-7;
+    let mut out = Vec::new();
+    let mut cur = start;
+    loop {
+        let bx = b.boxes[cur];
+        let mut t_exit = f64::INFINITY;
+        let mut axis = 3;
+        let mut second = f64::INFINITY;
+        for k in 0..3 {
+            if d[k] == 0.0 {
+                continue;
+            }
+            let bound = if d[k] > 0.0 { bx[1][k] } else { bx[0][k] };
+            let t = (bound - a[k]) / d[k];
+            if t < t_exit {
+                second = t_exit;
+                t_exit = t;
+                axis = k;
+            } else if t < second {
+                second = t;
+            }
+        }
+        if t_exit >= 1.0 || axis == 3 || second - t_exit < EPS {
+            return out;
+        }
+        let q = [
+            a[0] + t_exit * d[0],
+            a[1] + t_exit * d[1],
+            a[2] + t_exit * d[2],
+        ];
+        let face = if d[axis] > 0.0 {
+            bx[1][axis]
+        } else {
+            bx[0][axis]
+        };
+        let mut next = None;
+        for &(p, other) in b.model.neighbors(cur) {
+            let poly = &b.model.portals[p].polygon;
+            if poly.iter().any(|v| v[axis] != face) {
+                continue;
+            }
+            let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+            let lo = |k: usize| poly.iter().map(|v| v[k]).fold(f64::INFINITY, f64::min);
+            let hi = |k: usize| poly.iter().map(|v| v[k]).fold(f64::NEG_INFINITY, f64::max);
+            let inside = lo(i) + EPS < q[i]
+                && q[i] < hi(i) - EPS
+                && lo(j) + EPS < q[j]
+                && q[j] < hi(j) - EPS;
+            let near = lo(i) - EPS <= q[i]
+                && q[i] <= hi(i) + EPS
+                && lo(j) - EPS <= q[j]
+                && q[j] <= hi(j) + EPS;
+            if inside {
+                next = Some(other);
+                break;
+            }
+            if near {
+                return out;
+            }
+        }
+        let Some(n) = next else {
+            return out;
+        };
+        out.push(n);
+        cur = n;
+    }
+}
+
+fn sample_sight_lines(b: &Building, seed: u64, count: usize) -> Vec<(usize, Vec<usize>)> {
+    let mut rng = SplitMix64::new(seed);
+    let mut out = Vec::new();
+    let mut tries = 0usize;
+    while out.len() < count && tries < 100 * count {
+        tries += 1;
+        let start = rng.range_inclusive(0, b.model.cells - 1);
+        let bx = b.boxes[start];
+        let a: [f64; 3] = std::array::from_fn(|k| rng.uniform(bx[0][k], bx[1][k]));
+        let nb = b.model.neighbors(start);
+        if nb.is_empty() {
+            continue;
+        }
+        let (mut port, mut via) = nb[rng.range_inclusive(0, nb.len() - 1)];
+        for _ in 0..rng.range_inclusive(0, 2) {
+            let further = b.model.neighbors(via);
+            let (q, o) = further[rng.range_inclusive(0, further.len() - 1)];
+            if o != start {
+                port = q;
+                via = o;
+            }
+        }
+        let poly = &b.model.portals[port].polygon;
+        let (s, t) = (rng.next_f64(), rng.next_f64());
+        let mut aim = [0.0; 3];
+        for k in 0..3 {
+            let lo = poly.iter().map(|v| v[k]).fold(f64::INFINITY, f64::min);
+            let hi = poly.iter().map(|v| v[k]).fold(f64::NEG_INFINITY, f64::max);
+            aim[k] = lo + (hi - lo) * if k % 2 == 0 { s } else { t };
+        }
+        let reach = rng.uniform(1.0, 30.0);
+        let d: [f64; 3] = std::array::from_fn(|k| (aim[k] - a[k]) * reach);
+        let cells = walk(b, start, a, d);
+        if !cells.is_empty() {
+            out.push((start, cells));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_sampled_sight_line_is_visible() {
+    for (rooms, floors, seed) in [(100, 1, 1), (250, 3, 2)] {
+        let b = build(rooms, floors, seed);
+        let p = exact_pvs(&b.model, &exact(2, true));
+        let lines = sample_sight_lines(&b, seed * 1000 + 17, 20_000);
+        assert!(lines.len() >= 5000, "only {} sight lines", lines.len());
+        assert!(lines.iter().map(|(_, c)| c.len()).max().unwrap() >= 4);
+        for (start, cells) in &lines {
+            for &c in cells {
+                assert!(
+                    p.sees(*start, c),
+                    "building {rooms}/{floors}/{seed}: a segment from {start} reaches {c} through {cells:?}; exact says hidden"
+                );
+            }
+        }
+    }
+}
+
+/// Three doorways whose only common sight lines lie in the plane y = 1.
+fn doorways(last: [f64; 2]) -> Model {
+    let wall =
+        |x: f64, y0: f64, y1: f64| vec![[x, y0, 0.0], [x, y1, 0.0], [x, y1, 1.0], [x, y0, 1.0]];
+    let portals = vec![
+        Portal::new([0, 1], wall(0.0, 0.0, 1.0)),
+        Portal::new([1, 2], wall(1.0, 1.0, 2.0)),
+        Portal::new([2, 3], wall(2.0, last[0], last[1])),
+    ];
+    Model::new(4, portals, None).unwrap()
+}
+
+#[test]
+fn grazing_lines_through_aligned_doorways_count() {
+    let m = doorways([0.0, 1.0]);
+    let p = exact_pvs(&m, &exact(1, true));
+    assert!(p.sees(0, 3) && p.sees(3, 0), "{:?}", p.visible);
+    check_witnesses(&m, &p);
+    // Touching only at y = 1 from below: still the plane y = 1.
+    let m = doorways([0.5, 1.0]);
+    assert!(exact_pvs(&m, &exact(1, false)).sees(0, 3));
+    // Moved below y = 1 by any amount: hidden (the baseline keeps slack).
+    let m = doorways([0.0, 0.999_999]);
+    let p = exact_pvs(&m, &exact(1, false));
+    assert!(!p.sees(0, 3) && !p.sees(3, 0), "{:?}", p.visible);
+    assert!(p.sees(0, 2) && p.sees(1, 3));
+}
+
+#[test]
+fn coplanar_doors_of_one_wall_do_not_see_through_each_other() {
+    // Cells 0 and 2 both open into cell 1 through doors in the wall x = 0.
+    let door = |y0: f64, y1: f64| {
+        vec![
+            [0.0, y0, 0.0],
+            [0.0, y1, 0.0],
+            [0.0, y1, 1.0],
+            [0.0, y0, 1.0],
+        ]
+    };
+    let m = Model::new(
+        3,
+        vec![
+            Portal::new([1, 0], door(0.0, 1.0)),
+            Portal::new([1, 2], door(2.0, 3.0)),
+        ],
+        None,
+    )
+    .unwrap();
+    let p = exact_pvs(&m, &exact(1, false));
+    assert!(!p.sees(0, 2), "{:?}", p.visible);
+    assert!(p.sees(0, 1) && p.sees(2, 1));
+}
