@@ -38,7 +38,7 @@ use anyhow::Context as _;
 use clap::{Subcommand, ValueEnum};
 
 use antipenumbra::cells::building::{self, BuildingOptions, PortalKind};
-use antipenumbra::cells::pvs::{self, PvsMethod, PvsOptions};
+use antipenumbra::cells::pvs::{self, Prune, PvsMethod, PvsOptions};
 use antipenumbra::cells::{Model, PrtFormat};
 
 use crate::InputError;
@@ -127,14 +127,27 @@ pub struct PvsArgs {
     #[arg(long)]
     pub threads: Option<usize>,
 
-    /// Do not prune the exact walk with the baseline first (same result;
-    /// faster where the baseline is slow, as on real portal files).
-    #[arg(long)]
-    pub no_prune: bool,
+    /// How the exact walk is pruned: `might` (the baseline's cheap
+    /// per-portal supersets, the default), `baseline` (the full baseline
+    /// first, tighter but slow on real portal files) or `none`. The result
+    /// is the same.
+    #[arg(long, value_enum, default_value_t = PruneArg::Might)]
+    pub prune: PruneArg,
 
     /// Output file (`-`: standard output).
     #[arg(short, long, value_name = "FILE", default_value = "-")]
     pub output: PathBuf,
+}
+
+/// The values of `--prune`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PruneArg {
+    /// No pruning.
+    None,
+    /// The baseline's cheap per-portal supersets.
+    Might,
+    /// The full baseline.
+    Baseline,
 }
 
 /// Subcommands of `pvs`.
@@ -340,7 +353,11 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
     let opts = PvsOptions {
         method,
         threads: args.threads,
-        prune: !args.no_prune,
+        prune: match args.prune {
+            PruneArg::None => Prune::None,
+            PruneArg::Might => Prune::Might,
+            PruneArg::Baseline => Prune::Baseline,
+        },
     };
     let mut doc;
     if method == PvsMethod::Baseline {
@@ -606,7 +623,7 @@ mod tests {
             compact: false,
             shard: None,
             threads: None,
-            no_prune: false,
+            prune: PruneArg::Might,
             output,
         }
     }

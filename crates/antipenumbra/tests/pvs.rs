@@ -4,7 +4,9 @@
 //! thread count, the baseline pruning or the run.
 
 use antipenumbra::cells::building::{self, Building, BuildingOptions};
-use antipenumbra::cells::pvs::{baseline_pvs, exact_pvs, exact_pvs_of, Pvs, PvsMethod, PvsOptions};
+use antipenumbra::cells::pvs::{
+    baseline_pvs, exact_pvs, exact_pvs_of, Prune, Pvs, PvsMethod, PvsOptions,
+};
 use antipenumbra::cells::{Model, Portal};
 use antipenumbra::generate::SplitMix64;
 use antipenumbra::kernel::exact::decompose;
@@ -25,7 +27,7 @@ fn exact(threads: usize, prune: bool) -> PvsOptions {
     PvsOptions {
         method: PvsMethod::Exact,
         threads: Some(threads),
-        prune,
+        prune: if prune { Prune::Might } else { Prune::None },
     }
 }
 
@@ -188,6 +190,16 @@ fn exact_is_inside_the_baseline_without_pruning() {
     let p = exact_pvs(&b.model, &exact(2, false));
     let q = exact_pvs(&b.model, &exact(1, true));
     assert_eq!(p.visible, q.visible, "pruning changes nothing");
+    let full = PvsOptions {
+        prune: Prune::Baseline,
+        ..exact(2, true)
+    };
+    let (r, base) = exact_pvs_of(&b.model, &full, &(0..b.model.cells).collect::<Vec<_>>());
+    assert_eq!(
+        p.visible, r.visible,
+        "pruning with the full baseline changes nothing"
+    );
+    assert!(base.is_some());
     let base = baseline_pvs(&b.model, &PvsOptions::default());
     for c in 0..b.model.cells {
         for &o in &p.visible[c] {

@@ -51,12 +51,14 @@
 //!    dimension, whose lines a rounded construction rarely hits), the
 //!    witness is kept as an `f64` construction and marked inexact.
 //!
-//! With `prune` (the default) the walk first computes the conservative
-//! baseline ([`super::pvs::baseline_pvs`]): it never enters a cell the
-//! baseline says `A` cannot see, never enters a portal whose baseline reach
-//! adds no cell not yet found, and stops when every cell of the baseline set
-//! is found. The baseline is conservative, so this prunes only what is truly
-//! hidden; the result is the same without it, only slower.
+//! With pruning ([`super::pvs::Prune`]; by default the baseline's cheap
+//! per-portal supersets `might`, or the full baseline) the walk never
+//! enters a cell outside the bound of `A`, never enters a portal whose
+//! bound adds no cell not yet found (a line through a sequence passes every
+//! suffix of it, so the subtree below a portal sees only what the portal
+//! reaches as a source), and stops when every cell of `A`'s bound is found.
+//! The bounds are conservative, so this prunes only what is truly hidden;
+//! the result is the same without it, only slower.
 //!
 //! Sources run in parallel (rayon); each source's walk is sequential and
 //! deterministic, so the result (and every witness) does not depend on the

@@ -120,9 +120,22 @@ pub struct PvsOptions {
     /// Worker threads (`None`: rayon's default). The result does not depend
     /// on it.
     pub threads: Option<usize>,
-    /// For [`PvsMethod::Exact`]: prune the walk with the conservative
-    /// baseline (the result is the same either way; only the time differs).
-    pub prune: bool,
+    /// For [`PvsMethod::Exact`]: how to prune the walk (the result is the
+    /// same either way; only the time differs).
+    pub prune: Prune,
+}
+
+/// Conservative bounds that prune the exact walk ([`PvsOptions::prune`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Prune {
+    /// No pruning: every sequence a line passes is followed.
+    None,
+    /// The baseline's cheap superset `might(S)` of what each directed
+    /// portal reaches (one flood state per directed portal).
+    Might,
+    /// The full baseline (tighter, but its floods can cost more than the
+    /// exact walk; its PVS comes back from [`exact_pvs_of`]).
+    Baseline,
 }
 
 impl Default for PvsOptions {
@@ -130,7 +143,7 @@ impl Default for PvsOptions {
         PvsOptions {
             method: PvsMethod::Baseline,
             threads: None,
-            prune: true,
+            prune: Prune::Might,
         }
     }
 }
@@ -219,26 +232,28 @@ pub fn exact_pvs_progress(
 ) -> (Pvs, Option<Pvs>) {
     let start = Instant::now();
     let run = || {
-        let base = if opts.prune {
-            let t = Instant::now();
-            let (visible, sequences, reach) = baseline_inner(model);
-            let pvs = Pvs {
-                method: PvsMethod::Baseline,
-                visible,
-                sequences_explored: sequences,
-                seconds: t.elapsed().as_secs_f64(),
-                witnesses: Vec::new(),
-            };
-            Some((pvs, reach))
-        } else {
-            None
+        let (bounds, base) = match opts.prune {
+            Prune::None => (None, None),
+            Prune::Might => (Some(might_bounds(model)), None),
+            Prune::Baseline => {
+                let t = Instant::now();
+                let (visible, sequences, reach) = baseline_inner(model);
+                let pvs = Pvs {
+                    method: PvsMethod::Baseline,
+                    visible,
+                    sequences_explored: sequences,
+                    seconds: t.elapsed().as_secs_f64(),
+                    witnesses: Vec::new(),
+                };
+                let b = Bounds {
+                    pvs: pvs.visible.clone(),
+                    reach,
+                };
+                (Some(b), Some(pvs))
+            }
         };
-        let bounds = base.as_ref().map(|(p, reach)| Bounds {
-            pvs: p.visible.clone(),
-            reach: reach.clone(),
-        });
         let r = super::exact_pvs::run(model, bounds.as_ref(), sources, Some(done));
-        (r, base.map(|b| b.0))
+        (r, base)
     };
     let (r, base) = match opts.threads {
         Some(t) => match rayon::ThreadPoolBuilder::new()
@@ -306,6 +321,52 @@ struct Directed {
     portal: usize,
     from: usize,
     to: usize,
+}
+
+/// The cheap `might` supersets as pruning bounds: per cell the union over
+/// its portals (and itself), per directed portal its set.
+fn might_bounds(model: &Model) -> Bounds {
+    let windings: Vec<Winding> = model.portals.iter().map(Winding::of_portal).collect();
+    let mut directed = Vec::with_capacity(2 * model.portals.len());
+    for (i, p) in model.portals.iter().enumerate() {
+        directed.push(Directed {
+            portal: i,
+            from: p.cells[0],
+            to: p.cells[1],
+        });
+        directed.push(Directed {
+            portal: i,
+            from: p.cells[1],
+            to: p.cells[0],
+        });
+    }
+    let reach: Vec<Vec<u32>> = (0..directed.len())
+        .into_par_iter()
+        .map(|d| {
+            let mut v = might_flood(model, &windings, directed[d]);
+            v.push(directed[d].to as u32);
+            v.sort_unstable();
+            v.dedup();
+            v
+        })
+        .collect();
+    let pvs = (0..model.cells)
+        .into_par_iter()
+        .map(|c| {
+            let mut v = vec![c];
+            for &(p, other) in model.neighbors(c) {
+                v.extend(
+                    reach[directed_index(model, p, other)]
+                        .iter()
+                        .map(|&x| x as usize),
+                );
+            }
+            v.sort_unstable();
+            v.dedup();
+            v
+        })
+        .collect();
+    Bounds { pvs, reach }
 }
 
 /// The baseline: every cell's PVS, the sequences followed, and the cells
