@@ -417,3 +417,56 @@ fn coplanar_doors_of_one_wall_do_not_see_through_each_other() {
     assert!(!p.sees(0, 2), "{:?}", p.visible);
     assert!(p.sees(0, 1) && p.sees(2, 1));
 }
+
+// ---------------------------------------------------------------------------
+// The shipped portal files (whole runs are far too slow for a test; see
+// BENCHMARKS.md): a few cheap source cells, witnesses checked exactly where
+// every portal of the sequence is an exactly planar convex winding.
+
+fn data_file(name: &str) -> Option<String> {
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/librequake"
+    );
+    [
+        format!("{dir}/{name}"),
+        format!("/work/shared/data/librequake/{name}"),
+    ]
+    .iter()
+    .find_map(|p| std::fs::read_to_string(p).ok())
+}
+
+#[test]
+fn exact_pvs_runs_on_the_shipped_portal_files() {
+    for (name, sources) in [("start.prt", vec![0usize]), ("lqdm13_a3.prt", vec![0, 7])] {
+        let text = data_file(name).unwrap_or_else(|| panic!("cannot find {name}"));
+        let m = Model::from_prt(&text).unwrap();
+        let (p, _) = exact_pvs_of(&m, &exact(2, false), &sources);
+        let mut checked = 0;
+        for (i, &s) in sources.iter().enumerate() {
+            let v = &p.visible[i];
+            assert!(v.binary_search(&s).is_ok());
+            for &(_, o) in m.neighbors(s) {
+                assert!(
+                    v.binary_search(&o).is_ok(),
+                    "{name}: {s} misses its neighbour {o}"
+                );
+            }
+        }
+        for w in &p.witnesses {
+            assert!(
+                w.exact,
+                "{name}: {} -> {} has no exact witness",
+                w.from, w.to
+            );
+            if w.portals.iter().all(|&q| m.portals[q].convex) {
+                line_passes(&m, &w.portals, w.line)
+                    .unwrap_or_else(|e| panic!("{name}: {} -> {}: {e}", w.from, w.to));
+                checked += 1;
+            }
+        }
+        assert!(checked > 0 || p.witnesses.is_empty());
+        // Deeper than the neighbours somewhere.
+        assert!(p.witnesses.iter().any(|w| w.portals.len() >= 2) || name == "start.prt");
+    }
+}
