@@ -470,3 +470,77 @@ fn exact_pvs_runs_on_the_shipped_portal_files() {
         assert!(p.witnesses.iter().any(|w| w.portals.len() >= 2) || name == "start.prt");
     }
 }
+
+/// The model turned by a rotation and shifted: its windings are no longer
+/// exactly planar in `f64`, so the ideal polygons and clipping are used.
+fn rotated(m: &Model, seed: u64) -> Model {
+    let mut rng = SplitMix64::new(seed);
+    let mut q = [0.0f64; 4];
+    for x in &mut q {
+        *x = rng.uniform(-1.0, 1.0);
+    }
+    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let [w, x, y, z] = q.map(|v| v / n);
+    let r = [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ];
+    let portals = m
+        .portals
+        .iter()
+        .map(|p| {
+            let poly = p
+                .polygon
+                .iter()
+                .map(|v| {
+                    std::array::from_fn(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2] + 10.0)
+                })
+                .collect();
+            Portal::new(p.cells, poly)
+        })
+        .collect();
+    Model::new(m.cells, portals, None).unwrap()
+}
+
+#[test]
+fn rotated_buildings_keep_every_sampled_sight_line() {
+    let b = build(100, 2, 3);
+    let m = rotated(&b.model, 5);
+    assert!(m.portals.iter().filter(|p| !p.convex).count() > m.portals.len() / 4);
+    let p = exact_pvs(&m, &exact(2, false));
+    check_pvs(&m, &p);
+    let base = baseline_pvs(&m, &PvsOptions::default());
+    for c in 0..m.cells {
+        for &o in &p.visible[c] {
+            assert!(
+                base.sees(c, o),
+                "rotated: exact sees {c} -> {o}, the baseline does not"
+            );
+        }
+    }
+    // Sight lines sampled in the axis-aligned building stay clear of edges
+    // by far more than the rotation's rounding.
+    let lines = sample_sight_lines(&b, 77, 5000);
+    assert!(lines.len() >= 1000);
+    for (start, cells) in &lines {
+        for &c in cells {
+            assert!(
+                p.sees(*start, c),
+                "rotated: {start} should see {c} (through {cells:?})"
+            );
+        }
+    }
+}
