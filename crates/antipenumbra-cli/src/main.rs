@@ -5,10 +5,11 @@
 //! antipenumbra stab    SCENE.json [--format text|json]
 //! antipenumbra view    SCENE.json --point X,Y,Z [--points FILE.json] [--format text|json]
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o MODEL]
-//! antipenumbra pvs      MODEL(.json|.prt) --baseline [--threads T] [-o PVS.json]
 //! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1] [--format text|json]
 //! antipenumbra export  SCENE.json -o OUT.glb|OUT.gltf|OUT.obj [--depth D]
 //! antipenumbra render   SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent ...] [--size WxH] -o FILE.png|FILE.svg
+//! antipenumbra pvs      MODEL(.json|.prt) [--baseline|--compare] [--witnesses] [--shard K/N] [-o PVS.json]
+//! antipenumbra pvs merge SHARD.json... [-o PVS.json]
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
