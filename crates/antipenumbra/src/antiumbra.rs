@@ -80,6 +80,7 @@ use rustc_hash::FxHashMap as HashMap;
 use crate::kernel::exact;
 use crate::kernel::predicates::{orient3d, Sign};
 use crate::scene::Scene;
+use crate::vec3::{cross, dot, sub};
 use crate::view::{arith, LightRing};
 
 /// One half-space bounding the antiumbra: the closed set of `x` with
@@ -716,22 +717,6 @@ impl Cone {
             face_halfspaces,
         }
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]

@@ -55,6 +55,7 @@ use std::collections::HashSet;
 
 use crate::plucker::{lines_through_four, FourLines, Plucker};
 use crate::scene::Scene;
+use crate::vec3::{cross, dot, norm};
 
 /// Side values `|x ⊙ ê| ≤ TIGHT_TOL` (unit-norm lines, scene scaled into
 /// `[-1, 1]^3`) count as meeting.
@@ -222,22 +223,6 @@ fn same_line(a: &[f64; 6], b: &[f64; 6]) -> bool {
     (0..6).all(|i| (a[i] - b[i]).abs() < SAME_LINE_TOL)
 }
 
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm3(a: [f64; 3]) -> f64 {
-    dot3(a, a).sqrt()
-}
-
 fn unit6(x: [f64; 6]) -> Option<[f64; 6]> {
     let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
     (n > 0.0 && n.is_finite()).then(|| x.map(|v| v / n))
@@ -276,13 +261,13 @@ impl Prepared {
             let mut g = [0.0; 3];
             for e in &scene.edges()[ids.clone()] {
                 let (a, b) = (local(e.from), local(e.to));
-                let c = cross3(a, b);
+                let c = cross(a, b);
                 for i in 0..3 {
                     nrm[i] += c[i];
                     g[i] += a[i] / k;
                 }
             }
-            let l = norm3(nrm);
+            let l = norm(nrm);
             let mut nrm = nrm.map(|v| v / l);
             // Forward is the direction in which a line through the centroid has
             // positive side products with the oriented edge lines.
@@ -320,8 +305,8 @@ impl Prepared {
     /// more than [`DIRECTION_TOL`].
     fn crosses_forward(&self, x: &[f64; 6]) -> bool {
         let d = Plucker(*x).direction();
-        let l = norm3(d);
-        l > 1e-9 && self.normals.iter().all(|&n| dot3(d, n) > DIRECTION_TOL * l)
+        let l = norm(d);
+        l > 1e-9 && self.normals.iter().all(|&n| dot(d, n) > DIRECTION_TOL * l)
     }
 
     /// Runs the search; with `stop_at_first`, returns as soon as one stabbing
@@ -365,7 +350,7 @@ impl Prepared {
             return (Verdict::Misses, x);
         };
         let d = Plucker(x).direction();
-        if dot3(d, self.normals[0]) < 0.0 {
+        if dot(d, self.normals[0]) < 0.0 {
             x = x.map(|v| -v);
         }
         if !self.crosses_forward(&x) {
@@ -600,8 +585,8 @@ impl Prepared {
         // every vector orthogonal to it on its boundary.
         for (oi, &i) in others.iter().enumerate() {
             for &j in &others[oi + 1..] {
-                let y = cross3(coef[i], coef[j]);
-                if norm3(y) <= 1e-12 * norm3(coef[i]) * norm3(coef[j]) {
+                let y = cross(coef[i], coef[j]);
+                if norm(y) <= 1e-12 * norm(coef[i]) * norm(coef[j]) {
                     continue;
                 }
                 gens_ext.truncate(n0);
@@ -616,7 +601,7 @@ impl Prepared {
             e[axis] = 1.0;
             gens_ext.truncate(n0);
             gens_ext.push(i);
-            self.consider(member(cross3(ci, e)), &gens_ext, true, found);
+            self.consider(member(cross(ci, e)), &gens_ext, true, found);
         }
     }
 

@@ -31,6 +31,7 @@
 //! for all practical purposes generic.
 
 use crate::scene::Scene;
+use crate::vec3::{cross, dot, sub};
 use std::f64::consts::PI;
 
 /// The SplitMix64 generator (Steele, Lea and Flood, 2014): a 64-bit counter
@@ -85,22 +86,6 @@ fn snap(x: f64, grid: f64) -> f64 {
     (x / grid).round() * grid
 }
 
-fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 /// An affine frame of a plane whose points `o + s·u + t·v` are computed exactly.
 #[derive(Debug, Clone, Copy)]
 struct Frame {
@@ -139,8 +124,8 @@ impl Frame {
 
     /// The unit normal `u × v` (pointing towards `+z` for tilts below 90°).
     fn normal(&self) -> [f64; 3] {
-        let n = cross3(self.u, self.v);
-        let l = dot3(n, n).sqrt();
+        let n = cross(self.u, self.v);
+        let l = dot(n, n).sqrt();
         n.map(|x| x / l)
     }
 }
@@ -190,8 +175,8 @@ fn separated(placed: &[(Frame, Vec<[f64; 3]>)], frame: &Frame, poly: &[[f64; 3]]
     let n = frame.normal();
     placed.iter().all(|(f, p)| {
         let m = f.normal();
-        poly.iter().all(|&x| dot3(m, sub3(x, f.o)) > MARGIN)
-            && p.iter().all(|&x| dot3(n, sub3(x, frame.o)) < -MARGIN)
+        poly.iter().all(|&x| dot(m, sub(x, f.o)) > MARGIN)
+            && p.iter().all(|&x| dot(n, sub(x, frame.o)) < -MARGIN)
     })
 }
 

@@ -79,6 +79,7 @@
 
 use crate::kernel::predicates::Sign;
 use crate::scene::Scene;
+use crate::vec3::{cross, dot, norm, sub};
 use crate::view::{view_from, View, ViewError};
 
 /// The irradiance at a point, with the view it was computed from.
@@ -236,26 +237,6 @@ fn check_radiance(radiance: f64) -> Result<(), IlluminationError> {
     } else {
         Err(IlluminationError::BadRadiance)
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 #[cfg(test)]

@@ -48,6 +48,7 @@ pub mod render;
 pub mod scene;
 pub mod stabbing;
 pub mod swath;
+mod vec3;
 pub mod view;
 
 pub use antiumbra::{antiumbra, Antiumbra, Halfspace, Polyhedron};

@@ -80,36 +80,9 @@ use crate::plucker::Plucker;
 use crate::scene::{Scene, MAX_COORDINATE, MIN_COORDINATE};
 use crate::stabbing::Computation;
 use crate::swath::{Swath, SwathArc, SwathClass, SwathKind};
+use crate::vec3::{add, cross, dot, norm, scale, sub};
 
 type V3 = [f64; 3];
-
-fn dot3(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross3(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn sub3(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn add3(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale3(a: V3, s: f64) -> V3 {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn norm3(a: V3) -> f64 {
-    dot3(a, a).sqrt()
-}
 
 /// A receiver plane: a point of it and a normal pointing away from the scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,15 +111,15 @@ impl PlaneFrame {
     /// The frame of a plane (see the [module documentation](self)); the normal
     /// must be nonzero and finite.
     pub fn new(plane: &ReceiverPlane) -> PlaneFrame {
-        let n = scale3(plane.normal, 1.0 / norm3(plane.normal));
+        let n = scale(plane.normal, 1.0 / norm(plane.normal));
         let k = (0..3)
             .min_by(|&i, &j| n[i].abs().total_cmp(&n[j].abs()))
             .unwrap_or(0);
         let mut a = [0.0; 3];
         a[k] = 1.0;
-        let u = sub3(a, scale3(n, dot3(a, n)));
-        let u = scale3(u, 1.0 / norm3(u));
-        let v = cross3(n, u);
+        let u = sub(a, scale(n, dot(a, n)));
+        let u = scale(u, 1.0 / norm(u));
+        let v = cross(n, u);
         PlaneFrame {
             origin: plane.point,
             u,
@@ -157,16 +130,13 @@ impl PlaneFrame {
 
     /// Plane coordinates of a 3D point (projected orthogonally).
     pub fn to_plane(&self, x: [f64; 3]) -> [f64; 2] {
-        let r = sub3(x, self.origin);
-        [dot3(r, self.u), dot3(r, self.v)]
+        let r = sub(x, self.origin);
+        [dot(r, self.u), dot(r, self.v)]
     }
 
     /// The 3D point of plane coordinates `p`.
     pub fn to_space(&self, p: [f64; 2]) -> [f64; 3] {
-        add3(
-            self.origin,
-            add3(scale3(self.u, p[0]), scale3(self.v, p[1])),
-        )
+        add(self.origin, add(scale(self.u, p[0]), scale(self.v, p[1])))
     }
 
     /// The linear map from Plücker coordinates to homogeneous plane
@@ -178,8 +148,8 @@ impl PlaneFrame {
         let o = self.origin;
         // m_o · a = m · a − (o × d) · a = m · a − d · (a × o)
         let row_m = |a: V3| -> [f64; 6] {
-            let b = cross3(a, o); // subtract d · b
-                                  // m · a = x3 a0 − x1 a1 + x0 a2 ; d · b = −x2 b0 + x5 b1 − x4 b2
+            let b = cross(a, o); // subtract d · b
+                                 // m · a = x3 a0 − x1 a1 + x0 a2 ; d · b = −x2 b0 + x5 b1 − x4 b2
             [a[2], -a[1], b[0], a[0], b[2], -b[1]]
         };
         let rv = row_m(self.v);
@@ -431,7 +401,7 @@ pub fn scene_size(scene: &Scene) -> f64 {
             hi[k] = hi[k].max(v[k]);
         }
     }
-    let d = norm3(sub3(hi, lo));
+    let d = norm(sub(hi, lo));
     if d > 0.0 && d.is_finite() {
         d
     } else {
@@ -518,7 +488,7 @@ fn trace_of(
     let cols: [V3; 3] = c.map(|ck| frame.crossing_h(rows, &Plucker(ck)));
     let m: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]));
     let circle = matches!(arc, SwathArc::Trig { c, .. } if c[0].iter().all(|&x| x == 0.0));
-    let colnorm: f64 = cols.iter().map(|&x| norm3(x)).product();
+    let colnorm: f64 = cols.iter().map(|&x| norm(x)).product();
     let singular =
         det3(&m).abs().partial_cmp(&(1e-12 * colnorm)) != Some(std::cmp::Ordering::Greater);
     let straight = circle || sw.kind == SwathKind::VE;

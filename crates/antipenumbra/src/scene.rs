@@ -63,6 +63,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, ErrorKind};
 use crate::kernel::predicates::{orient2d, orient3d, Sign};
+use crate::vec3::{cross, dot, sub};
 
 /// The largest allowed coordinate magnitude, `2^200`.
 pub const MAX_COORDINATE: f64 = f64::from_bits((1023 + 200) << 52);
@@ -336,11 +337,11 @@ impl Scene {
         let mut previous: Option<f64> = None;
         for p in 0..self.polygons.len() {
             let (a, n) = self.plane(p);
-            let nd = dot3(n, d);
+            let nd = dot(n, d);
             if nd == 0.0 {
                 return false;
             }
-            let t = dot3(n, sub3(a, o)) / nd;
+            let t = dot(n, sub(a, o)) / nd;
             if !t.is_finite() {
                 return false;
             }
@@ -369,14 +370,14 @@ impl Scene {
         let mut inside = true;
         for j in 0..k {
             let (a, b) = (v[j], v[(j + 1) % k]);
-            let w = cross3(sub3(b, a), n);
-            if dot3(sub3(x, a), w) < 0.0 {
+            let w = cross(sub(b, a), n);
+            if dot(sub(x, a), w) < 0.0 {
                 inside = false;
                 break;
             }
         }
         if inside {
-            return dot3(sub3(x, v[0]), n).abs();
+            return dot(sub(x, v[0]), n).abs();
         }
         (0..k)
             .map(|j| segment_distance(x, v[j], v[(j + 1) % k]))
@@ -462,7 +463,7 @@ fn check_polygon(p: usize, v: &[[f64; 3]]) -> Result<Shape, Error> {
     // term points the same way, so there is no cancellation between terms).
     let mut area = [0.0f64; 3];
     for i in 1..k - 1 {
-        let t = cross3(sub3(v[i], v[0]), sub3(v[i + 1], v[0]));
+        let t = cross(sub(v[i], v[0]), sub(v[i + 1], v[0]));
         for a in 0..3 {
             area[a] += t[a];
         }
@@ -875,24 +876,8 @@ mod exact {
     }
 }
 
-fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
 fn neg3(a: [f64; 3]) -> [f64; 3] {
     [-a[0], -a[1], -a[2]]
-}
-
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// Euclidean norm without overflow or underflow for finite input.
@@ -902,7 +887,7 @@ fn norm3(a: [f64; 3]) -> f64 {
         return m;
     }
     let s = a.map(|x| x / m);
-    m * dot3(s, s).sqrt()
+    m * dot(s, s).sqrt()
 }
 
 /// `a / |a|` (zero stays zero).
@@ -917,15 +902,15 @@ fn unit3(a: [f64; 3]) -> [f64; 3] {
 
 /// Distance from `x` to the segment `[a, b]`.
 fn segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
-    let e = sub3(b, a);
-    let ee = dot3(e, e);
+    let e = sub(b, a);
+    let ee = dot(e, e);
     let t = if ee > 0.0 {
-        (dot3(sub3(x, a), e) / ee).clamp(0.0, 1.0)
+        (dot(sub(x, a), e) / ee).clamp(0.0, 1.0)
     } else {
         0.0
     };
     let y = [a[0] + t * e[0], a[1] + t * e[1], a[2] + t * e[2]];
-    norm3(sub3(x, y))
+    norm3(sub(x, y))
 }
 
 #[cfg(test)]

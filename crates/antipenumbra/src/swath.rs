@@ -144,6 +144,7 @@ use crate::plucker::Plucker;
 use crate::polytope::{FaceLattice, Polytope};
 use crate::scene::Scene;
 use crate::stabbing::{through_points, ExtremalLine, FaceRef};
+use crate::vec3::{add, cross, dot, norm, scale, sub, unit};
 
 /// Number of sample lines reported along each swath (both ends included).
 pub const SAMPLES: usize = 9;
@@ -330,43 +331,6 @@ pub struct Component {
 
 type V3 = [f64; 3];
 
-fn dot3(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross3(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn sub3(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn add3(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale3(a: V3, s: f64) -> V3 {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn norm3(a: V3) -> f64 {
-    dot3(a, a).sqrt()
-}
-
-fn unit3(a: V3) -> V3 {
-    let n = norm3(a);
-    if n > 0.0 {
-        scale3(a, 1.0 / n)
-    } else {
-        a
-    }
-}
-
 fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -439,28 +403,28 @@ impl Frame {
 
     fn to_local(&self, x: &[f64; 6]) -> [f64; 6] {
         let d = direction(x);
-        let m = sub3(moment(x), cross3(self.c, d));
-        pack(scale3(d, 1.0 / self.s), scale3(m, 1.0 / (self.s * self.s)))
+        let m = sub(moment(x), cross(self.c, d));
+        pack(scale(d, 1.0 / self.s), scale(m, 1.0 / (self.s * self.s)))
     }
 
     /// The inverse of [`Frame::to_local`] (linear).
     fn to_scene(&self, x: &[f64; 6]) -> [f64; 6] {
-        let d = scale3(direction(x), self.s);
-        let m = add3(scale3(moment(x), self.s * self.s), cross3(self.c, d));
+        let d = scale(direction(x), self.s);
+        let m = add(scale(moment(x), self.s * self.s), cross(self.c, d));
         pack(d, m)
     }
 
     /// The scene line of local coordinates `x`: a point and a direction.
     fn line(&self, x: &[f64; 6]) -> Option<(V3, V3)> {
         let (p, d) = Plucker(*x).to_line()?;
-        Some((add3(self.c, scale3(p, self.s)), d))
+        Some((add(self.c, scale(p, self.s)), d))
     }
 
     /// The scene line of local coordinates `x` as unit Plücker coordinates and
     /// its crossings of the first and last polygon planes.
     fn sample(&self, scene: &Scene, x: &[f64; 6]) -> Option<(Plucker, [[f64; 3]; 2])> {
         let (p, d) = self.line(x)?;
-        let q = add3(p, scale3(unit3(d), self.s));
+        let q = add(p, scale(unit(d), self.s));
         let pl = Plucker::from_points(p, q).normalized();
         let through = through_points(scene, &pl);
         if through.iter().flatten().all(|v| v.is_finite()) {
@@ -666,18 +630,17 @@ impl Curve {
     /// `point(θ) = k[0] + cos θ k[1] + sin θ k[2]`.
     fn coefficients(&self) -> [V3; 3] {
         match *self {
-            Curve::Conic { o, a, b, sigma, .. } => [scale3(o, sigma), a, b],
+            Curve::Conic { o, a, b, sigma, .. } => [scale(o, sigma), a, b],
             Curve::Circle { g1, g2, .. } => [[0.0; 3], g1, g2],
         }
     }
 
     fn point(&self, t: f64) -> V3 {
         match *self {
-            Curve::Conic { o, a, b, sigma, .. } => add3(
-                scale3(o, sigma),
-                add3(scale3(a, t.cos()), scale3(b, t.sin())),
-            ),
-            Curve::Circle { g1, g2, .. } => add3(scale3(g1, t.cos()), scale3(g2, t.sin())),
+            Curve::Conic { o, a, b, sigma, .. } => {
+                add(scale(o, sigma), add(scale(a, t.cos()), scale(b, t.sin())))
+            }
+            Curve::Circle { g1, g2, .. } => add(scale(g1, t.cos()), scale(g2, t.sin())),
         }
     }
 
@@ -695,13 +658,13 @@ impl Curve {
                 sigma,
                 ..
             } => {
-                let al = dot3(u, eo) * ro;
-                let be = dot3(u, ea) * ra;
-                let ga = dot3(u, eb) * rb;
+                let al = dot(u, eo) * ro;
+                let be = dot(u, ea) * ra;
+                let ga = dot(u, eb) * rb;
                 let off = if al * sigma > 0.0 { 0.0 } else { 1.0 };
                 (ga.atan2(be), off)
             }
-            Curve::Circle { g1, g2, n } => (dot3(u, g2).atan2(dot3(u, g1)), dot3(u, n).abs()),
+            Curve::Circle { g1, g2, n } => (dot(u, g2).atan2(dot(u, g1)), dot(u, n).abs()),
         }
     }
 }
@@ -824,7 +787,7 @@ impl FaceGeom {
     fn inside(&self, u: V3) -> f64 {
         self.halfplanes
             .iter()
-            .map(|n| dot3(*n, u))
+            .map(|n| dot(*n, u))
             .fold(f64::INFINITY, f64::min)
     }
 }
@@ -881,9 +844,9 @@ fn face_swaths(
     let basis = [b0, b1, b2];
     let verts: Vec<V3> = local
         .iter()
-        .map(|x| unit3(basis.map(|b| dot6(&b, x))))
+        .map(|x| unit(basis.map(|b| dot6(&b, x))))
         .collect();
-    let centre = unit3(verts.iter().fold([0.0; 3], |a, &v| add3(a, v)));
+    let centre = unit(verts.iter().fold([0.0; 3], |a, &v| add(a, v)));
     let pos = |v: usize| face.vertices.binary_search(&v).ok();
     let mut halfplanes = Vec::new();
     for &(s, _) in edges {
@@ -891,9 +854,9 @@ fn face_swaths(
         let (Some(a), Some(b)) = (pos(ev[0]), pos(ev[1])) else {
             continue;
         };
-        let mut n = unit3(cross3(verts[a], verts[b]));
-        if dot3(n, centre) < 0.0 {
-            n = scale3(n, -1.0);
+        let mut n = unit(cross(verts[a], verts[b]));
+        if dot(n, centre) < 0.0 {
+            n = scale(n, -1.0);
         }
         halfplanes.push(n);
     }
@@ -946,9 +909,9 @@ fn face_swaths(
             [1.0, -1.0]
                 .iter()
                 .map(|&sigma| Curve::Conic {
-                    o: scale3(vecs[o], 1.0 / r(o)),
-                    a: scale3(vecs[a], 1.0 / r(a)),
-                    b: scale3(vecs[b], 1.0 / r(b)),
+                    o: scale(vecs[o], 1.0 / r(o)),
+                    a: scale(vecs[a], 1.0 / r(a)),
+                    b: scale(vecs[b], 1.0 / r(b)),
                     eo: vecs[o],
                     ea: vecs[a],
                     eb: vecs[b],
@@ -965,8 +928,8 @@ fn face_swaths(
             [1.0, -1.0]
                 .iter()
                 .map(|&k| {
-                    let n = unit3(sub3(scale3(ep, lp), scale3(en, k * ln)));
-                    let g2 = unit3(add3(scale3(ep, ln), scale3(en, k * lp)));
+                    let n = unit(sub(scale(ep, lp), scale(en, k * ln)));
+                    let g2 = unit(add(scale(ep, ln), scale(en, k * lp)));
                     Curve::Circle { g1: e0, g2, n }
                 })
                 .collect()
@@ -1008,7 +971,7 @@ fn face_swaths(
     // place the crossings on the curves
     let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::new(); curves.len()];
     for &l in ends {
-        let u = unit3(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0))));
+        let u = unit(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0))));
         let located: Vec<(f64, f64)> = curves.iter().map(|c| c.locate(u)).collect();
         let best = located.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
         for (ci, &(t, off)) in located.iter().enumerate() {
@@ -1032,7 +995,7 @@ fn face_swaths(
             if i + 1 == k {
                 tb += 2.0 * std::f64::consts::PI;
             }
-            let mid = unit3(curves[ci].point(0.5 * (ta + tb)));
+            let mid = unit(curves[ci].point(0.5 * (ta + tb)));
             // exactly on a rational line of the curve next to the midpoint;
             // the margin only when none is found
             let inside = frame
@@ -1143,14 +1106,14 @@ fn family_swath(
     out: &mut Vec<Swath>,
 ) {
     // vertices in cyclic order around the centre
-    let centre = unit3(geom.verts.iter().fold([0.0; 3], |a, &v| add3(a, v)));
-    let e1 = unit3(sub3(
+    let centre = unit(geom.verts.iter().fold([0.0; 3], |a, &v| add(a, v)));
+    let e1 = unit(sub(
         geom.verts[0],
-        scale3(centre, dot3(geom.verts[0], centre)),
+        scale(centre, dot(geom.verts[0], centre)),
     ));
-    let e2 = cross3(centre, e1);
+    let e2 = cross(centre, e1);
     let mut order: Vec<usize> = (0..geom.verts.len()).collect();
-    let ang = |i: usize| dot3(geom.verts[i], e2).atan2(dot3(geom.verts[i], e1));
+    let ang = |i: usize| dot(geom.verts[i], e2).atan2(dot(geom.verts[i], e1));
     order.sort_by(|&a, &b| ang(a).total_cmp(&ang(b)));
     // the vertex line of each vertex (every vertex of such a face is on the quadric)
     let vertex_line = |v: usize| -> Option<usize> {
@@ -1169,12 +1132,12 @@ fn family_swath(
             samples.push(lines[l].through);
             pls.push(lines[l].plucker);
         }
-        let mid = geom.embed(unit3(add3(geom.verts[i], geom.verts[next])));
+        let mid = geom.embed(unit(add(geom.verts[i], geom.verts[next])));
         if let Some((pl, th)) = frame.sample(scene, &mid) {
             samples.push(th);
             pls.push(pl);
         }
-        let inner = geom.embed(unit3(add3(geom.verts[i], centre)));
+        let inner = geom.embed(unit(add(geom.verts[i], centre)));
         if let Some((pl, th)) = frame.sample(scene, &inner) {
             samples.push(th);
             pls.push(pl);
@@ -1189,10 +1152,10 @@ fn family_swath(
     }
     // classify across the sub-family through the centre (a pencil sweeping the
     // family's plane when its lines are coplanar)
-    let a = unit3(add3(geom.verts[order[0]], centre));
-    let b = unit3(add3(geom.verts[order[k / 2]], centre));
+    let a = unit(add(geom.verts[order[0]], centre));
+    let b = unit(add(geom.verts[order[k / 2]], centre));
     let line_at = |t: f64| -> Option<(V3, V3)> {
-        let u = unit3(add3(scale3(a, 1.0 - t), scale3(b, t)));
+        let u = unit(add(scale(a, 1.0 - t), scale(b, t)));
         let (_, th) = frame.sample(scene, &geom.embed(u))?;
         Some((th[0], th[1]))
     };
@@ -1388,23 +1351,23 @@ fn numeric_class(scene: &Scene, line_at: &dyn Fn(f64) -> Option<(V3, V3)>) -> Sw
         let (Some(l0), Some(lm), Some(l1)) = (line_at(t - h), line_at(t), line_at(t + h)) else {
             continue;
         };
-        let beyond = |(p0, p1): (V3, V3)| add3(p1, scale3(sub3(p1, p0), 0.25));
-        let d = sub3(lm.1, lm.0);
-        let n = cross3(d, sub3(beyond(l1), beyond(l0)));
-        let len = norm3(n);
+        let beyond = |(p0, p1): (V3, V3)| add(p1, scale(sub(p1, p0), 0.25));
+        let d = sub(lm.1, lm.0);
+        let n = cross(d, sub(beyond(l1), beyond(l0)));
+        let len = norm(n);
         if len.is_nan() || len <= 0.0 {
             continue;
         }
-        let n = scale3(n, 1.0 / len);
+        let n = scale(n, 1.0 / len);
         let x = beyond(lm);
         // Both sides lit at some displacement: internal; otherwise (one side
         // or neither side lit: on the boundary) penumbral. Several sizes,
         // because the lit side of an internal swath can be very thin near the
         // holes.
         let both = [1e-6, 1e-8, 1e-10].iter().any(|rel| {
-            let delta = rel * norm3(d);
-            lit_fraction(scene, add3(x, scale3(n, delta))) > 0.0
-                && lit_fraction(scene, sub3(x, scale3(n, delta))) > 0.0
+            let delta = rel * norm(d);
+            lit_fraction(scene, add(x, scale(n, delta))) > 0.0
+                && lit_fraction(scene, sub(x, scale(n, delta))) > 0.0
         });
         if both {
             int += 1;
@@ -1428,18 +1391,15 @@ fn lit_fraction(scene: &Scene, x: V3) -> f64 {
     let area = |poly: &[V3]| -> f64 {
         let mut s = [0.0; 3];
         for i in 1..poly.len().saturating_sub(1) {
-            s = add3(
-                s,
-                cross3(sub3(poly[i], poly[0]), sub3(poly[i + 1], poly[0])),
-            );
+            s = add(s, cross(sub(poly[i], poly[0]), sub(poly[i + 1], poly[0])));
         }
-        0.5 * norm3(s)
+        0.5 * norm(s)
     };
     let total = area(&light);
     let mut poly = light;
     for e in &scene.edges()[scene.polygon_edges(1).start..] {
-        let n = cross3(sub3(e.from, x), sub3(e.to, x));
-        let f = |p: V3| dot3(n, sub3(p, x));
+        let n = cross(sub(e.from, x), sub(e.to, x));
+        let f = |p: V3| dot(n, sub(p, x));
         let mut next = Vec::with_capacity(poly.len() + 1);
         for i in 0..poly.len() {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
@@ -1449,7 +1409,7 @@ fn lit_fraction(scene: &Scene, x: V3) -> f64 {
             }
             if (fp >= 0.0) != (fq >= 0.0) {
                 let t = fp / (fp - fq);
-                next.push(add3(p, scale3(sub3(q, p), t)));
+                next.push(add(p, scale(sub(q, p), t)));
             }
         }
         poly = next;
@@ -1589,30 +1549,30 @@ fn cyclic_pairs(
         }
     };
     let ([p, q], _) = near(ss[0]);
-    let d = unit3(sub3(q, p));
-    let x = add3(q, scale3(sub3(q, p), 0.25));
+    let d = unit(sub(q, p));
+    let x = add(q, scale(sub(q, p), 0.25));
     let helper = if d[0].abs() < 0.6 {
         [1.0, 0.0, 0.0]
     } else {
         [0.0, 1.0, 0.0]
     };
-    let e1 = unit3(cross3(d, helper));
-    let e2 = cross3(d, e1);
+    let e1 = unit(cross(d, helper));
+    let e2 = cross(d, e1);
     let mut dirs: Vec<(f64, f64, usize)> = Vec::with_capacity(ss.len());
     for &s in ss {
         let (_, [a, b]) = near(s);
-        let dir = sub3(b, a);
-        let den = dot3(dir, d);
+        let dir = sub(b, a);
+        let den = dot(dir, d);
         if den.abs() <= 0.0 || !den.is_finite() {
             return None;
         }
-        let y = add3(a, scale3(dir, dot3(sub3(x, a), d) / den));
-        let v = sub3(y, x);
-        let r = norm3(v);
+        let y = add(a, scale(dir, dot(sub(x, a), d) / den));
+        let v = sub(y, x);
+        let r = norm(v);
         if !(r > 0.0 && r.is_finite()) {
             return None;
         }
-        dirs.push((dot3(v, e2).atan2(dot3(v, e1)), r, s));
+        dirs.push((dot(v, e2).atan2(dot(v, e1)), r, s));
     }
     dirs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     // bundles of swaths leaving in the same direction (coplanar pencils that
@@ -1647,9 +1607,9 @@ fn cyclic_pairs(
         }
         let mid = 0.5 * (a0 + a1);
         let rho = 0.1 * r0.min(r1);
-        let z = add3(
+        let z = add(
             x,
-            add3(scale3(e1, rho * mid.cos()), scale3(e2, rho * mid.sin())),
+            add(scale(e1, rho * mid.cos()), scale(e2, rho * mid.sin())),
         );
         let v = crate::view::view_from(scene, z).ok()?;
         dark.push(v.region == crate::view::Region::Umbra);
@@ -1778,8 +1738,8 @@ mod tests {
         let (la, lb) = (f.to_local(&a.0), f.to_local(&b.0));
         assert!((side6(&la, &lb) * 64.0 - a.side(&b)).abs() < 1e-9);
         let (p, d) = f.line(&la).unwrap();
-        let back = Plucker::from_points(p, add3(p, d));
+        let back = Plucker::from_points(p, add(p, d));
         assert!(back.side(&a).abs() < 1e-9);
-        assert!(dot3(d, a.direction()) > 0.0);
+        assert!(dot(d, a.direction()) > 0.0);
     }
 }

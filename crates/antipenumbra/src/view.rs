@@ -117,6 +117,7 @@ use num_bigint::BigInt;
 use crate::kernel::filter::Ball;
 use crate::kernel::predicates::{orient3d, Sign};
 use crate::scene::{Scene, MAX_COORDINATE, MIN_COORDINATE};
+use crate::vec3::{cross, dot, sub};
 
 /// Where a point lies with respect to the light seen through the holes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -697,22 +698,6 @@ fn dot_ball(a: &[Ball; 3], b: &[Ball; 3]) -> Ball {
     a[0].times(b[0])
         .plus(a[1].times(b[1]))
         .plus(a[2].times(b[2]))
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// The area of a planar polygon with unit normal `n`.

@@ -55,6 +55,7 @@ use std::fmt;
 use crate::scene::Scene;
 use crate::stabbing::{Computation, LineKind};
 use crate::swath::{Swath, SwathClass, SwathKind};
+use crate::vec3::{add, cross, dot, scale, sub, unit};
 
 /// Options of the export; [`ExportOptions::default`] gives the documented
 /// defaults.
@@ -552,38 +553,5 @@ impl Mesh {
                 self.triangle(at(k, j), at(k1, j + 1), at(k, j + 1));
             }
         }
-    }
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn unit(a: [f64; 3]) -> [f64; 3] {
-    let n = dot(a, a).sqrt();
-    if n > 0.0 {
-        scale(a, 1.0 / n)
-    } else {
-        a
     }
 }

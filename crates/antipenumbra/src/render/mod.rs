@@ -52,6 +52,7 @@ use rayon::prelude::*;
 use crate::illumination::{polygon_irradiance, unoccluded_irradiance};
 use crate::kernel::predicates::Sign;
 use crate::scene::Scene;
+use crate::vec3::{cross, dot, norm, sub};
 use crate::view::{view_from, Region};
 
 /// The largest width or height accepted by [`render`].
@@ -513,26 +514,6 @@ pub fn default_extent(
         max: [hi[0] + pad, hi[1] + pad],
     };
     e.with_aspect(aspect)
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 #[cfg(test)]
