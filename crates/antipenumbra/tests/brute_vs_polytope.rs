@@ -19,6 +19,9 @@ use antipenumbra::plucker::Plucker;
 use antipenumbra::polytope::FaceLattice;
 use antipenumbra::{compute, stab, Computation, Scene};
 
+mod common;
+use common::sub;
+
 /// Normalised side values of named edges must be below this.
 const MEET_TOL: f64 = 1e-8;
 /// `Scene::stabs_closed` tolerance (relative to the scene's scale).
@@ -27,10 +30,6 @@ const STAB_TOL: f64 = 1e-9;
 const TWIN_TOL: f64 = 1e-6;
 /// At most this many failures are collected before a test gives up.
 const MAX_FAILURES: usize = 10;
-
-fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
 
 /// Distance between two lines given by unit-norm Plücker coordinates, up to
 /// orientation.
@@ -57,7 +56,7 @@ fn check_reported_lines(scene: &Scene, comp: &Computation) -> Result<(), String>
             return Err(format!("line {i} names edges {:?}", l.edges));
         }
         let [a, b] = l.through;
-        if !scene.stabs_closed(a, sub3(b, a), STAB_TOL) {
+        if !scene.stabs_closed(a, sub(b, a), STAB_TOL) {
             return Err(format!("line {i} does not stab every polygon: {l:?}"));
         }
         let from_through = Plucker::from_points(a, b).normalized();

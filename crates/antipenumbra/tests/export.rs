@@ -16,6 +16,9 @@ use antipenumbra::export::{obj, ExportOptions, Model, PartKind};
 use antipenumbra::{compute, generate, Computation, Plucker, Scene, SwathClass};
 use base64::Engine as _;
 
+mod common;
+use common::{dot, sub, unit};
+
 fn examples() -> Vec<(&'static str, Scene)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     [
@@ -443,19 +446,6 @@ fn obj_parses_back_with_the_right_counts() {
 
 // ---------------------------------------------------------------------------
 // geometry
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn unit(a: [f64; 3]) -> [f64; 3] {
-    let n = dot(a, a).sqrt();
-    [a[0] / n, a[1] / n, a[2] / n]
-}
 
 /// `Swath::line_at` reproduces the stored samples and gives, at dense
 /// parameters, stabbing lines that meet every generator.

@@ -28,25 +28,8 @@ use antipenumbra::stabbing::exact_stabs;
 use antipenumbra::view::{view_from, Region, ViewError};
 use antipenumbra::Scene;
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
+mod common;
+use common::{cross, dot, norm, sub, unit};
 
 fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     std::array::from_fn(|i| a[i] + t * (b[i] - a[i]))
@@ -165,11 +148,6 @@ fn facing_normal(scene: &Scene, x: [f64; 3], rng: &mut SplitMix64) -> Option<[f6
         .iter()
         .all(|&v| dot(n, sub(v, x)) > 1e-3 * norm(n) * norm(sub(v, x)))
         .then_some(n)
-}
-
-fn unit(n: [f64; 3]) -> [f64; 3] {
-    let l = norm(n);
-    n.map(|c| c / l)
 }
 
 #[test]

@@ -12,26 +12,8 @@ use antipenumbra::receiver::{
 use antipenumbra::view::{view_from, Region};
 use antipenumbra::{compute, generate, Computation, Scene, SwathClass, SwathKind};
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn mul(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn example(name: &str) -> Scene {
-    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    Scene::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+mod common;
+use common::{add, dot, example, mul, sub};
 
 /// A receiver plane parallel to the last hole, `depth` scene sizes beyond its
 /// farthest vertex.

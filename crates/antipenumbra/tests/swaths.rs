@@ -11,29 +11,8 @@ use antipenumbra::{
     compute, generate, Component, Computation, Plucker, Scene, SwathClass, SwathKind,
 };
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn mul(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
+mod common;
+use common::{add, cross, dot, example, mul, norm, sub};
 
 /// How strictly to check a scene.
 #[derive(Clone, Copy, PartialEq)]
@@ -356,10 +335,6 @@ fn view_check(scene: &Scene, c: &Computation, si: usize, stats: &mut ViewStats) 
     }
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
 /// Boundary curves of the lit set on a receiver plane parallel to the last
 /// hole, `depth` times the distance from the light's plane beyond it: an
 /// `n × n` grid over the box of the swath samples' crossings (enlarged by
@@ -507,11 +482,6 @@ fn nine_polygons_have_one_loop() {
     let c = check(&generate::nine_polygons(), Mode::Generic, &mut stats);
     assert_eq!(c.components.len(), 1);
     println!("nine polygons: {stats:?}");
-}
-
-fn example(name: &str) -> Scene {
-    let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    Scene::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap()
 }
 
 /// Connected pieces of the lit region on the plane `z = z0` beyond the last
