@@ -13,10 +13,13 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 
 use serde::Deserialize;
 use serde_json::Value;
+
+mod common;
+use common::{bin, cross, dot, norm, run, sub};
 
 // ---------------------------------------------------------------------------
 // Scenes made here, so the tests do not depend on anyone else's files.
@@ -64,19 +67,6 @@ const EXAMPLES: [&str; 4] = [
 
 // ---------------------------------------------------------------------------
 // Running the binary.
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_antipenumbra"))
-}
-
-/// Runs the binary with no standard input.
-fn run(args: &[&str]) -> Output {
-    bin()
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("cannot run the antipenumbra binary")
-}
 
 /// Runs the binary with `input` on standard input.
 fn run_with_stdin(args: &[&str], input: &str) -> Output {
@@ -254,26 +244,6 @@ fn parse<T: for<'de> Deserialize<'de>>(out: &Output, keys: &[&str], what: &str) 
 
 // ---------------------------------------------------------------------------
 // Geometry for checking what the documents say.
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
 
 /// A unit normal of a (planar, non-degenerate) polygon, by Newell's method.
 fn normal(poly: &[[f64; 3]]) -> [f64; 3] {

@@ -3,7 +3,10 @@
 //! rejects bad arguments with exit status 2.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
+
+mod common;
+use common::run;
 
 /// No two planes parallel, no common line.
 const GENERIC: &str = r#"{"polygons": [
@@ -17,14 +20,6 @@ fn dir() -> PathBuf {
         .join(format!("antipenumbra-export-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_antipenumbra"))
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("cannot run the antipenumbra binary")
 }
 
 fn scene(dir: &Path) -> String {

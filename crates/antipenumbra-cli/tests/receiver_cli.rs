@@ -3,18 +3,12 @@
 //! `compute --format json` of the same scene, the OBJ mesh, and bad planes.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
 
 use serde::Deserialize;
 use serde_json::Value;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_antipenumbra"))
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("cannot run the antipenumbra binary")
-}
+mod common;
+use common::{dot, run};
 
 fn example(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -91,10 +85,6 @@ struct FaceDoc {
 struct AspectDoc {
     edge: usize,
     polygon: usize,
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[test]

@@ -2,26 +2,17 @@
 //! the pixels against the library's irradiance.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use antipenumbra::illumination::unoccluded_irradiance;
 use antipenumbra::render::{self, Extent, Receiver, RenderSettings};
 use antipenumbra::view::Region;
 use antipenumbra::Scene;
 
+mod common;
+use common::run;
+
 const EXTENT: [f64; 4] = [-1.5, -1.5, 1.6, 1.6];
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_antipenumbra"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin()
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("cannot run the antipenumbra binary")
-}
 
 fn fig16() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fig16-triangle-three-quads.json")
