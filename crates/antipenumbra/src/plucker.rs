@@ -103,6 +103,27 @@ pub fn side(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a[0] * b[4] + a[1] * b[5] + a[2] * b[3] + a[4] * b[0] + a[5] * b[1] + a[3] * b[2]
 }
 
+/// `a ⊙ b` on interval six-tuples (a filter for the exact sign).
+pub(crate) fn side_ball(
+    a: &[crate::kernel::filter::Ball; 6],
+    b: &[crate::kernel::filter::Ball; 6],
+) -> crate::kernel::filter::Ball {
+    a[0].times(b[4])
+        .plus(a[1].times(b[5]))
+        .plus(a[2].times(b[3]))
+        .plus(a[4].times(b[0]))
+        .plus(a[5].times(b[1]))
+        .plus(a[3].times(b[2]))
+}
+
+/// `a ⊙ b` on integer six-tuples, exactly.
+pub(crate) fn side_exact(
+    a: &[num_bigint::BigInt; 6],
+    b: &[num_bigint::BigInt; 6],
+) -> num_bigint::BigInt {
+    &a[0] * &b[4] + &a[1] * &b[5] + &a[2] * &b[3] + &a[4] * &b[0] + &a[5] * &b[1] + &a[3] * &b[2]
+}
+
 /// The permutation `J` with `x ⊙ y = x · J y`.
 pub fn permute(p: &[f64; 6]) -> [f64; 6] {
     [p[4], p[5], p[3], p[2], p[0], p[1]]
@@ -275,14 +296,7 @@ pub fn count_lines_through_four(lines: [([f64; 3], [f64; 3]); 4]) -> Transversal
         }
     }
     let (u, w) = (&basis[0], &basis[1]);
-    let side = |a: &[BigInt; 6], b: &[BigInt; 6]| -> BigInt {
-        &a[0] * &b[4]
-            + &a[1] * &b[5]
-            + &a[2] * &b[3]
-            + &a[4] * &b[0]
-            + &a[5] * &b[1]
-            + &a[3] * &b[2]
-    };
+    let side = side_exact;
     let (a, b, c) = (side(u, u), side(u, w), side(w, w));
     if a.is_zero() && b.is_zero() && c.is_zero() {
         return TransversalCount::Family;

@@ -2,11 +2,9 @@
 //!
 //! (Skeleton: implemented by the core work package.)
 
-use num_bigint::BigInt;
-
-use crate::kernel::filter::{self, Ball};
+use crate::kernel::filter;
 use crate::kernel::{exact, predicates, small, Sign};
-use crate::plucker::Plucker;
+use crate::plucker::{self, side_ball, side_exact, Plucker};
 use crate::polytope::{FaceLattice, Polytope};
 use crate::scene::Scene;
 
@@ -135,19 +133,6 @@ fn enclosure(p: &Polytope, v: usize) -> Enclosure {
     (b.map(|x| x.m), b.map(|x| x.r))
 }
 
-fn side_ball(a: &[Ball; 6], b: &[Ball; 6]) -> Ball {
-    a[0].times(b[4])
-        .plus(a[1].times(b[5]))
-        .plus(a[2].times(b[3]))
-        .plus(a[4].times(b[0]))
-        .plus(a[5].times(b[1]))
-        .plus(a[3].times(b[2]))
-}
-
-fn side_exact(a: &[BigInt; 6], b: &[BigInt; 6]) -> BigInt {
-    &a[0] * &b[4] + &a[1] * &b[5] + &a[2] * &b[3] + &a[4] * &b[0] + &a[5] * &b[1] + &a[3] * &b[2]
-}
-
 /// Exact sign of `(u⊙w)² − (u⊙u)(w⊙w)`.
 fn disc_sign(p: &Polytope, u: usize, w: usize) -> Sign {
     let (a, b) = (p.balls(u), p.balls(w));
@@ -183,10 +168,6 @@ fn lineality_side_sign(p: &Polytope, u: usize) -> Sign {
     }
     let l = p.lineality_exact().expect("lineality");
     exact::sign(&side_exact(&p.exact_full(u), &l))
-}
-
-fn approx_side(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    crate::plucker::side(a, b)
 }
 
 /// Working-scale unit approximations of a vertex's full coordinates.
@@ -332,7 +313,7 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
                 continue; // no genuine line meets L (see the module docs)
             }
             let r = unit(polytope, v);
-            let t = -(approx_side(&r, &r)) / (2.0 * approx_side(&r, &l));
+            let t = -(plucker::side(&r, &r)) / (2.0 * plucker::side(&r, &l));
             let x: [f64; 6] = std::array::from_fn(|j| r[j] + t * l[j]);
             let tight = polytope.vertices()[v].tight.clone();
             out.push(make_line(scene, polytope, x, tight, FaceRef::Vertex(v)));
@@ -391,13 +372,13 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
         let a = if sa == Sign::Zero {
             0.0
         } else {
-            approx_side(&ru, &ru)
+            plucker::side(&ru, &ru)
         };
-        let b = approx_side(&ru, &rw);
+        let b = plucker::side(&ru, &rw);
         let c = if sc == Sign::Zero {
             0.0
         } else {
-            approx_side(&rw, &rw)
+            plucker::side(&rw, &rw)
         };
         let tight = intersect_usize(&polytope.vertices()[u].tight, &polytope.vertices()[w].tight);
         for (s, t) in edge_roots(a, b, c, count) {

@@ -140,7 +140,7 @@ use crate::containment::{exact_inside, probe_class, Curve as ExactCurve, ExactSc
 use crate::kernel::filter::Ball;
 use crate::kernel::predicates::{orient3d, side_sign};
 use crate::kernel::{exact, Sign};
-use crate::plucker::Plucker;
+use crate::plucker::{self, side_ball, side_exact, Plucker};
 use crate::polytope::{FaceLattice, Polytope};
 use crate::scene::Scene;
 use crate::stabbing::{through_points, ExtremalLine, FaceRef};
@@ -344,10 +344,6 @@ fn unit6(a: [f64; 6]) -> [f64; 6] {
     }
 }
 
-fn side6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    crate::plucker::side(a, b)
-}
-
 /// Direction `q − p` of a Plücker six-tuple.
 fn direction(x: &[f64; 6]) -> V3 {
     [-x[2], x[5], -x[4]]
@@ -438,19 +434,6 @@ impl Frame {
 // ---------------------------------------------------------------------------
 // exact inertia of the quadric on a face
 
-fn side_ball(a: &[Ball; 6], b: &[Ball; 6]) -> Ball {
-    a[0].times(b[4])
-        .plus(a[1].times(b[5]))
-        .plus(a[2].times(b[3]))
-        .plus(a[4].times(b[0]))
-        .plus(a[5].times(b[1]))
-        .plus(a[3].times(b[2]))
-}
-
-fn side_big(a: &[BigInt; 6], b: &[BigInt; 6]) -> BigInt {
-    &a[0] * &b[4] + &a[1] * &b[5] + &a[2] * &b[3] + &a[4] * &b[0] + &a[5] * &b[1] + &a[3] * &b[2]
-}
-
 /// Signs of the invariants `c1 = tr G`, `c2` (sum of principal 2-minors) and
 /// `c3 = det G` of a symmetric 3×3 matrix, generic over the number type.
 macro_rules! invariants {
@@ -507,7 +490,7 @@ fn inertia(polytope: &Polytope, vs: [usize; 3]) -> (usize, usize) {
         _ => {
             let e = vs.map(|v| polytope.exact_full(v));
             let g: [[BigInt; 3]; 3] =
-                std::array::from_fn(|i| std::array::from_fn(|j| side_big(&e[i], &e[j])));
+                std::array::from_fn(|i| std::array::from_fn(|j| side_exact(&e[i], &e[j])));
             let (c1, c2, c3) = invariants!(
                 g,
                 |x: BigInt, y: BigInt| x + y,
@@ -891,7 +874,7 @@ fn face_swaths(
         return;
     }
     let m: [[f64; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| side6(&basis[i], &basis[j])));
+        std::array::from_fn(|i| std::array::from_fn(|j| plucker::side(&basis[i], &basis[j])));
     let (mut vals, vecs) = eigen_sym3(m);
     // impose the exact inertia: the p largest positive, the q smallest negative
     for (k, val) in vals.iter_mut().enumerate() {
@@ -1196,7 +1179,7 @@ fn lineality_swaths(
         );
         let at = |t: f64| -> [f64; 6] {
             let x: [f64; 6] = std::array::from_fn(|j| (1.0 - t) * ru[j] + t * rw[j]);
-            let s = -side6(&x, &x) / (2.0 * side6(&x, &ll));
+            let s = -plucker::side(&x, &x) / (2.0 * plucker::side(&x, &ll));
             std::array::from_fn(|j| x[j] + s * ll[j])
         };
         let generators: Vec<usize> = pv[u]
@@ -1208,8 +1191,12 @@ fn lineality_swaths(
         let kind = swath_kind(scene, &generators);
         // at(t) ∝ 2 (x⊙L) x − (x⊙x) L with x = ru + t (rw − ru): quadratic in t
         let x1: [f64; 6] = std::array::from_fn(|j| rw[j] - ru[j]);
-        let (a0, a1) = (side6(&ru, &ll), side6(&x1, &ll));
-        let (b0, b01, b11) = (side6(&ru, &ru), side6(&ru, &x1), side6(&x1, &x1));
+        let (a0, a1) = (plucker::side(&ru, &ll), plucker::side(&x1, &ll));
+        let (b0, b01, b11) = (
+            plucker::side(&ru, &ru),
+            plucker::side(&ru, &x1),
+            plucker::side(&x1, &x1),
+        );
         let c: [[f64; 6]; 3] = [
             std::array::from_fn(|j| 2.0 * a0 * ru[j] - b0 * ll[j]),
             std::array::from_fn(|j| 2.0 * a0 * x1[j] + 2.0 * a1 * ru[j] - 2.0 * b01 * ll[j]),
@@ -1736,7 +1723,7 @@ mod tests {
         let a = Plucker::from_points([1.0, 2.0, 3.0], [0.5, -1.0, 7.0]);
         let b = Plucker::from_points([-1.0, 0.0, 2.0], [2.0, 1.0, -3.0]);
         let (la, lb) = (f.to_local(&a.0), f.to_local(&b.0));
-        assert!((side6(&la, &lb) * 64.0 - a.side(&b)).abs() < 1e-9);
+        assert!((plucker::side(&la, &lb) * 64.0 - a.side(&b)).abs() < 1e-9);
         let (p, d) = f.line(&la).unwrap();
         let back = Plucker::from_points(p, add(p, d));
         assert!(back.side(&a).abs() < 1e-9);
