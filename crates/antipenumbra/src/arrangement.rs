@@ -420,9 +420,9 @@ fn boundary_loops(triangles: &[[usize; 3]], tris: &[usize]) -> Vec<Vec<usize>> {
     loops
 }
 
-/// The part of the chord `a b` inside the closed rectangle (Liang–Barsky);
-/// end points inside are kept exactly.
-fn clip_chord(a: [f64; 2], b: [f64; 2], e: [f64; 4]) -> Option<([f64; 2], [f64; 2])> {
+/// The parameter range `[t0, t1] ⊆ [0, 1]` of the chord `a + t (b − a)` inside
+/// the closed rectangle `e = [xmin, ymin, xmax, ymax]` (Liang–Barsky), if any.
+pub(crate) fn clip_params(a: [f64; 2], b: [f64; 2], e: [f64; 4]) -> Option<(f64, f64)> {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for (p, q) in [
@@ -444,9 +444,14 @@ fn clip_chord(a: [f64; 2], b: [f64; 2], e: [f64; 4]) -> Option<([f64; 2], [f64; 
             }
         }
     }
-    if t0 > t1 {
-        return None;
-    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
+/// The part of the chord `a b` inside the closed rectangle (Liang–Barsky);
+/// end points inside are kept exactly.
+fn clip_chord(a: [f64; 2], b: [f64; 2], e: [f64; 4]) -> Option<([f64; 2], [f64; 2])> {
+    let (t0, t1) = clip_params(a, b, e)?;
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let at = |t: f64| {
         if t == 0.0 {
             a

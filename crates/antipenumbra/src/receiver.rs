@@ -802,36 +802,14 @@ fn clip(frame: &PlaneFrame, t: Trace, e: [f64; 4]) -> Vec<Trace> {
     let mut cur: Vec<[f64; 2]> = Vec::new();
     for w in t.plane_points.windows(2) {
         let (a, b) = (w[0], w[1]);
-        // Liang–Barsky
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        let mut keep = true;
-        for (p, q) in [
-            (-dx, a[0] - e[0]),
-            (dx, e[2] - a[0]),
-            (-dy, a[1] - e[1]),
-            (dy, e[3] - a[1]),
-        ] {
-            if p == 0.0 {
-                if q < 0.0 {
-                    keep = false;
-                }
-            } else {
-                let r = q / p;
-                if p < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-            }
-        }
-        if !keep || t0 > t1 {
+        let Some((t0, t1)) = crate::arrangement::clip_params(a, b, e) else {
             if cur.len() >= 2 {
                 pieces.push(std::mem::take(&mut cur));
             }
             cur.clear();
             continue;
-        }
+        };
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let pa = [a[0] + t0 * dx, a[1] + t0 * dy];
         let pb = [a[0] + t1 * dx, a[1] + t1 * dy];
         if cur.is_empty() || t0 > 0.0 {
