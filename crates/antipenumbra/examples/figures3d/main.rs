@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use antipenumbra::export::{ExportOptions, Model, PartKind, MATERIALS};
 use antipenumbra::{compute, Computation, Scene, SwathClass};
-use raster::{Camera, Tri};
+use raster::{add, cross, norm, sub, unit, Camera, Tri};
 
 const SUPERSAMPLE: usize = 3;
 
@@ -111,27 +111,6 @@ fn prism(a: [f64; 3], b: [f64; 3], w: f64, color: [f32; 4], out: &mut Vec<Tri>) 
             });
         }
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-fn unit(a: [f64; 3]) -> [f64; 3] {
-    let n = norm(a);
-    [a[0] / n, a[1] / n, a[2] / n]
 }
 
 /// A camera looking at the triangles' bounding box centre from direction
