@@ -17,6 +17,8 @@
 //! Types here are `f64` *constructions*. Exact signs of side products of lines
 //! given by `f64` points are [`crate::kernel::predicates::side_sign`].
 
+use crate::vec3::{cross, dot};
+
 /// A point of oriented projective five-space: the Plücker coordinates of a
 /// directed line (if on the quadric) or of an imaginary line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,24 +68,24 @@ impl Plucker {
     pub fn to_line(&self) -> Option<([f64; 3], [f64; 3])> {
         let d = self.direction();
         let m = self.moment();
-        let dd = dot3(&d, &d);
+        let dd = dot(d, d);
         if !(dd.is_finite() && dd > 0.0) {
             return None;
         }
         // m = p × d for any point p of the line; d × m / |d|² is the foot of the
         // perpendicular from the origin.
-        let c = cross3(&d, &m);
+        let c = cross(d, m);
         Some(([c[0] / dd, c[1] / dd, c[2] / dd], d))
     }
 
     /// Where the line crosses the plane `n · x = n · o`; `None` when parallel.
     pub fn cross_plane(&self, o: [f64; 3], n: [f64; 3]) -> Option<[f64; 3]> {
         let (p, d) = self.to_line()?;
-        let nd = dot3(&n, &d);
+        let nd = dot(n, d);
         if nd == 0.0 || !nd.is_finite() {
             return None;
         }
-        let s = (dot3(&n, &o) - dot3(&n, &p)) / nd;
+        let s = (dot(n, o) - dot(n, p)) / nd;
         Some([p[0] + s * d[0], p[1] + s * d[1], p[2] + s * d[2]])
     }
 
@@ -132,18 +134,6 @@ pub fn permute(p: &[f64; 6]) -> [f64; 6] {
 /// Index `j` such that the permutation `J` maps coordinate `i` to `PERM[i]`:
 /// `(J y)[i] = y[PERM[i]]`.
 pub const PERM: [usize; 6] = [4, 5, 3, 2, 0, 1];
-
-pub(crate) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub(crate) fn cross3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
 
 /// What [`lines_through_four`] found.
 #[derive(Debug, Clone, PartialEq)]
@@ -471,10 +461,10 @@ mod tests {
         let (o, d) = l.to_line().unwrap();
         // o is on the line: (o − p) × d = 0
         let op = [o[0] - p[0], o[1] - p[1], o[2] - p[2]];
-        let c = cross3(&op, &d);
+        let c = cross(op, d);
         assert!(c.iter().all(|v| v.abs() < 1e-9));
         let dir = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-        assert!(dot3(&d, &dir) > 0.0);
+        assert!(dot(d, dir) > 0.0);
         let x = l.cross_plane([0.0, 0.0, 7.0], [0.0, 0.0, 1.0]).unwrap();
         assert!((x[0] + 4.0).abs() < 1e-12 && (x[1] - 0.5).abs() < 1e-12);
     }
