@@ -219,10 +219,12 @@ pub fn generate(cmd: GenerateCommand) -> anyhow::Result<Vec<u8>> {
     }
     let count = |k: PortalKind| b.portal_kinds.iter().filter(|&&x| x == k).count();
     eprintln!(
-        "building: {} rooms on {} floors, {} courtyards, {} cells, {} portals ({} doors, {} windows, {} stairwells), {:.3} s",
+        "building: {} rooms on {} floor{}, {} courtyard{}, {} cells, {} portals ({} doors, {} windows, {} stairwells), {:.3} s",
         b.rooms,
         b.floors,
+        if b.floors == 1 { "" } else { "s" },
         b.model.cells - b.rooms,
+        if b.model.cells - b.rooms == 1 { "" } else { "s" },
         b.model.cells,
         b.model.portals.len(),
         count(PortalKind::Door),
