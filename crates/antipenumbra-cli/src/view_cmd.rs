@@ -79,21 +79,7 @@ pub fn parse_depth(s: &str) -> Result<f64, String> {
 /// The default depth of the clipped antiumbra: twice the scene's extent along
 /// the last hole's normal.
 pub fn default_depth(scene: &Scene) -> f64 {
-    let n = scene.plane(scene.polygon_count() - 1).1;
-    let (lo, hi) = scene
-        .polygons()
-        .iter()
-        .flatten()
-        .map(|p| n[0] * p[0] + n[1] * p[1] + n[2] * p[2])
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
-            (lo.min(d), hi.max(d))
-        });
-    let extent = hi - lo;
-    if extent > 0.0 && extent.is_finite() {
-        2.0 * extent
-    } else {
-        1.0
-    }
+    antipenumbra::export::default_depth(scene)
 }
 
 /// Runs `view`: the bytes to print.
