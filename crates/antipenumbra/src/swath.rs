@@ -123,11 +123,20 @@
 //! ([`crate::stabbing`]); the inertia of each face's conic; the kind; the class
 //! of VE, EEE and degenerate swaths; whether the piece of a curve between two
 //! consecutive crossings lies inside the face (decided on an exact line of the
-//! curve). Approximate: the placement of the crossings on the curve (angles
-//! from rounded coordinates: two crossings closer than rounding could be
-//! ordered wrongly, which the tests would see as an extremal line ending the
-//! wrong number of swaths), the assignment of a crossing to one of the two
-//! loops of a conic or lines of a line pair (a `10⁻⁷` tolerance), the choice of
+//! curve); the pairing of the crossings of a curve with two or three of them
+//! (every cyclic order of two or three points pairs them alike). Checked, not
+//! certified: for four or more crossings the `f64` cyclic order is confirmed
+//! by a separation check — each crossing's angle as an interval (ball
+//! arithmetic from its `f64` Plücker coordinates through the frame and the
+//! face's parametrisation, taken as exact), the intervals pairwise disjoint in
+//! that order — and the loop assignment by the crossing being certainly off
+//! every curve it was not assigned to; the rounding of the extremal lines'
+//! coordinates and of the eigen-decomposition are *not* bounded, so this is a
+//! filter, and when it fails the `f64` order is used anyway (counted in
+//! [`arc_order_stats`]). Approximate: the placement of the crossings on the
+//! curve (angles from rounded coordinates), the assignment of a crossing to
+//! one of the two loops of a conic or lines of a line pair (a `10⁻⁷`
+//! tolerance; a crossing at a line pair's intersection goes to both), the choice of
 //! the exact line next to a midpoint (`10⁻⁶`), the sample lines, and the class
 //! of two-parameter families (and of the rare degenerate swath no probe
 //! certifies, flagged by [`Swath::exact_class`]).
@@ -963,11 +972,19 @@ fn face_swaths(
             }
         }
     }
+    let assigned: usize = on.iter().map(|p| p.len()).sum();
+    let loops_certified = assigned == ends.len()
+        && ends
+            .iter()
+            .all(|&l| loop_certified(&curves, &geom, frame, lines, l, &on));
     for (ci, pts) in on.iter_mut().enumerate() {
         if pts.len() < 2 {
             continue;
         }
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        record_order(loops_certified, || {
+            order_certified(&curves[ci], &geom, frame, lines, pts)
+        });
         let k = pts.len();
         for i in 0..k {
             let (ta, la) = pts[i];
@@ -1020,6 +1037,197 @@ fn face_swaths(
                 out.push(sw);
             }
         }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// the separation check of the crossing order (see "What is exact")
+
+/// How often the order of a curve's crossings was confirmed by the separation
+/// check of [`swaths`] on this thread (see the module documentation, "What is
+/// exact"): counts of curves with at least two crossings.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ArcOrderStats {
+    /// Curves with two or three crossings: every cyclic order pairs the same
+    /// crossings, so the pairing is independent of the angles.
+    pub trivial: usize,
+    /// Curves with four or more crossings whose angle intervals are disjoint
+    /// and whose loop assignment is separated.
+    pub separated: usize,
+    /// Curves where the check failed: the `f64` order (and loop assignment)
+    /// was used unconfirmed.
+    pub fallback: usize,
+    /// Of those, the curves where the loop assignment was not separated (a
+    /// crossing not certainly off a curve it was not assigned to, or assigned
+    /// to two: for a line pair, typically a line at the pair's intersection).
+    pub fallback_loop: usize,
+}
+
+thread_local! {
+    static ORDER_STATS: std::cell::Cell<ArcOrderStats> =
+        const { std::cell::Cell::new(ArcOrderStats { trivial: 0, separated: 0, fallback: 0, fallback_loop: 0 }) };
+}
+
+/// The [`ArcOrderStats`] accumulated by [`swaths`] on the calling thread
+/// since it started (or since the last [`reset_arc_order_stats`]).
+pub fn arc_order_stats() -> ArcOrderStats {
+    ORDER_STATS.with(|c| c.get())
+}
+
+/// Resets this thread's [`ArcOrderStats`] to zero.
+pub fn reset_arc_order_stats() {
+    ORDER_STATS.with(|c| c.set(ArcOrderStats::default()));
+}
+
+/// The outcome of the separation check on one curve.
+enum Order {
+    Trivial,
+    Separated,
+    Fallback,
+}
+
+fn record_order(loops_certified: bool, order: impl FnOnce() -> Order) {
+    // the loop assignment matters even for two or three crossings
+    let order = if loops_certified {
+        order()
+    } else {
+        Order::Fallback
+    };
+    ORDER_STATS.with(|c| {
+        let mut s = c.get();
+        s.fallback_loop += usize::from(!loops_certified);
+        match order {
+            Order::Trivial => s.trivial += 1,
+            Order::Separated => s.separated += 1,
+            Order::Fallback => s.fallback += 1,
+        }
+        c.set(s);
+    });
+}
+
+/// The crossing's coordinates in the face basis as balls, from its `f64`
+/// Plücker coordinates taken as given (positive scalings dropped: they change
+/// neither angles nor signs).
+fn crossing_ball(geom: &FaceGeom, frame: &Frame, x: &[f64; 6]) -> [Ball; 3] {
+    let e = Ball::exact;
+    let c = frame.c.map(e);
+    let d = [e(x[0]), e(x[1]), e(x[2])];
+    // m − c × d, and the direction scaled by s (a common factor 1/s² dropped)
+    let cxd = [
+        c[1].times(d[2]).minus(c[2].times(d[1])),
+        c[2].times(d[0]).minus(c[0].times(d[2])),
+        c[0].times(d[1]).minus(c[1].times(d[0])),
+    ];
+    let y: [Ball; 6] = [
+        d[0].times(e(frame.s)),
+        d[1].times(e(frame.s)),
+        d[2].times(e(frame.s)),
+        e(x[3]).minus(cxd[0]),
+        e(x[4]).minus(cxd[1]),
+        e(x[5]).minus(cxd[2]),
+    ];
+    geom.basis
+        .map(|b| (0..6).fold(e(0.0), |acc, j| acc.plus(e(b[j]).times(y[j]))))
+}
+
+fn dot_ball(v: V3, c: &[Ball; 3]) -> Ball {
+    (0..3).fold(Ball::exact(0.0), |acc, k| {
+        acc.plus(Ball::exact(v[k]).times(c[k]))
+    })
+}
+
+/// The curve's two angle coordinates of a crossing, as balls.
+fn angle_coords(curve: &Curve, c: &[Ball; 3]) -> (Ball, Ball) {
+    match *curve {
+        Curve::Conic { ea, eb, ra, rb, .. } => (
+            dot_ball(ea, c).times(Ball::exact(ra)),
+            dot_ball(eb, c).times(Ball::exact(rb)),
+        ),
+        Curve::Circle { g1, g2, .. } => (dot_ball(g1, c), dot_ball(g2, c)),
+    }
+}
+
+/// Whether the crossing `l` is certainly off every curve it was not assigned
+/// to (a conic loop: the sign of `u · ô`; a great circle: `u · n ≠ 0`), and
+/// assigned to exactly one.
+fn loop_certified(
+    curves: &[Curve],
+    geom: &FaceGeom,
+    frame: &Frame,
+    lines: &[ExtremalLine],
+    l: usize,
+    on: &[Vec<(f64, usize)>],
+) -> bool {
+    if curves.len() < 2 {
+        return true;
+    }
+    let c = crossing_ball(geom, frame, &lines[l].plucker.0);
+    let mut mine = 0;
+    for (ci, curve) in curves.iter().enumerate() {
+        let assigned = on[ci].iter().any(|&(_, k)| k == l);
+        mine += usize::from(assigned);
+        if assigned {
+            continue;
+        }
+        let off = match *curve {
+            Curve::Conic { eo, sigma, .. } => {
+                let s = dot_ball(eo, &c);
+                (sigma > 0.0 && s.m < -s.r) || (sigma < 0.0 && s.m > s.r)
+            }
+            Curve::Circle { n, .. } => dot_ball(n, &c).sign().is_some_and(|s| s != Sign::Zero),
+        };
+        if !off {
+            return false;
+        }
+    }
+    mine == 1
+}
+
+/// Whether the cyclic order of the crossings `pts` (sorted by `f64` angle) on
+/// `curve` is confirmed: two or three crossings (any cyclic order pairs them
+/// alike), or angle intervals from ball arithmetic that are pairwise disjoint
+/// in that cyclic order.
+fn order_certified(
+    curve: &Curve,
+    geom: &FaceGeom,
+    frame: &Frame,
+    lines: &[ExtremalLine],
+    pts: &[(f64, usize)],
+) -> Order {
+    if pts.len() <= 3 {
+        return Order::Trivial;
+    }
+    let mut ang = Vec::with_capacity(pts.len());
+    for &(_, l) in pts {
+        let c = crossing_ball(geom, frame, &lines[l].plucker.0);
+        let (x, y) = angle_coords(curve, &c);
+        let rho = x.m.hypot(y.m);
+        let r = x.r + y.r;
+        let clear = r < 0.25 * rho; // false for NaN too
+        if !clear {
+            return Order::Fallback;
+        }
+        // |Δθ| ≤ asin(r/ρ) ≤ (π/2)·r/ρ, plus the rounding of atan2 and ρ
+        ang.push((y.m.atan2(x.m), 1.6 * r / rho + 1e-14));
+    }
+    let tau = 2.0 * std::f64::consts::PI;
+    let k = ang.len();
+    let mut total = 0.0;
+    for i in 0..k {
+        let (a, da) = ang[i];
+        let (b, db) = ang[(i + 1) % k];
+        let gap = (b - a).rem_euclid(tau);
+        let apart = gap > da + db; // false for NaN too
+        if !apart {
+            return Order::Fallback;
+        }
+        total += gap;
+    }
+    // one turn: the f64 order is the intervals' cyclic order
+    if total < 1.5 * tau {
+        Order::Separated
+    } else {
+        Order::Fallback
     }
 }
 
