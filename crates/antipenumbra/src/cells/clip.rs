@@ -258,7 +258,14 @@ impl Plane {
     /// `g ≥ theta`; `None` if that part is certainly empty. (A point `x + e`
     /// of `Q + C(thick)` with `g ≥ theta` has `g(x) ≥ theta − |n|₁ thick`, so
     /// `Q` is clipped at that lower threshold and `thick` kept.)
+    #[cfg(test)]
     pub fn clip(&self, w: &Winding, theta: f64) -> Option<Winding> {
+        self.clip_owned(w.clone(), theta)
+    }
+
+    /// [`Plane::clip`] taking the winding by value, so that a winding kept
+    /// whole is returned without a copy.
+    pub fn clip_owned(&self, w: Winding, theta: f64) -> Option<Winding> {
         let theta = if w.thick == 0.0 {
             theta
         } else {
@@ -279,7 +286,7 @@ impl Plane {
             return None;
         }
         if kept == n {
-            return Some(w.clone());
+            return Some(w);
         }
         let keep = |i: usize| upper[i] >= theta;
         // The kept vertices must form one cyclic run; else keep everything.
@@ -287,7 +294,7 @@ impl Plane {
             .filter(|&i| keep(i) && !keep((i + n - 1) % n))
             .collect();
         if starts.len() != 1 {
-            return Some(w.clone());
+            return Some(w);
         }
         let s = starts[0];
         let mut out = Pts::new();
@@ -509,7 +516,7 @@ impl Separation {
             if !theta.is_finite() {
                 continue;
             }
-            w = s.plane.clip(&w, theta)?;
+            w = s.plane.clip_owned(w, theta)?;
         }
         Some(w)
     }

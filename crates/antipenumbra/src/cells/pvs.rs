@@ -711,14 +711,13 @@ fn merged_flood(model: &Model, windings: &[Winding], d: Directed, seeds: &[Seed]
             if q == p || y == d.from || y == d.to {
                 continue;
             }
+            let f = directed_index(model, q, y);
+            if st.states.get(&f).is_some_and(|s| s.growth > MAX_GROWTH) {
+                // Widened for good: `grow` would ignore whatever the clip gives.
+                continue;
+            }
             if let Some(t) = sep.clip(&windings[q]) {
-                st.grow(
-                    directed_index(model, q, y),
-                    src,
-                    t.bbox(),
-                    windings,
-                    original_box,
-                );
+                st.grow(f, src, t.bbox(), windings, original_box);
             }
         }
     }
