@@ -32,6 +32,7 @@ use rustc_hash::FxHashMap as HashMap;
 use smallvec::SmallVec;
 
 use crate::polytope::{Face, FaceLattice, Vertex};
+use crate::sorted::{intersect_with, is_subset};
 
 /// The face lattice of a polytope of projective dimension `dim ≥ 3` with these
 /// vertices, graph edges (`(a, b)`, `a < b`, ascending: the 1-faces) and `n`
@@ -376,18 +377,7 @@ fn intersect(a: &[usize], b: &[usize]) -> Vec<usize> {
 }
 
 fn intersect_into(a: &[usize], b: &[usize], out: &mut Vec<usize>) {
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].cmp(&b[j]) {
-            std::cmp::Ordering::Less => i += 1,
-            std::cmp::Ordering::Greater => j += 1,
-            std::cmp::Ordering::Equal => {
-                out.push(a[i]);
-                i += 1;
-                j += 1;
-            }
-        }
-    }
+    intersect_with(a, b, |x| out.push(x));
 }
 
 fn merge(a: &[usize], b: &[usize]) -> Vec<usize> {
@@ -403,23 +393,6 @@ fn merge(a: &[usize], b: &[usize]) -> Vec<usize> {
         }
     }
     out
-}
-
-fn is_subset(small: &[usize], big: &[usize]) -> bool {
-    if small.len() > big.len() {
-        return false;
-    }
-    let mut j = 0;
-    for &x in small {
-        while j < big.len() && big[j] < x {
-            j += 1;
-        }
-        if j == big.len() || big[j] != x {
-            return false;
-        }
-        j += 1;
-    }
-    true
 }
 
 #[cfg(test)]

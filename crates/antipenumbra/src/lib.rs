@@ -46,6 +46,7 @@ pub mod polytope;
 pub mod receiver;
 pub mod render;
 pub mod scene;
+mod sorted;
 pub mod stabbing;
 pub mod swath;
 mod vec3;

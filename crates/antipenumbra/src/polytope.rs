@@ -46,6 +46,7 @@ use crate::kernel::filter::{self, Ball};
 use crate::kernel::small;
 use crate::kernel::Sign;
 use crate::scene::Scene;
+use crate::sorted::{intersect_with, is_subset};
 
 /// One vertex (extreme ray) of the polytope.
 #[derive(Debug, Clone)]
@@ -618,33 +619,8 @@ pub struct Polytope {
 
 fn intersect(a: &[u32], b: &[u32]) -> Tight {
     let mut out = Tight::new();
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].cmp(&b[j]) {
-            std::cmp::Ordering::Less => i += 1,
-            std::cmp::Ordering::Greater => j += 1,
-            std::cmp::Ordering::Equal => {
-                out.push(a[i]);
-                i += 1;
-                j += 1;
-            }
-        }
-    }
+    intersect_with(a, b, |x| out.push(x));
     out
-}
-
-fn is_subset(small: &[u32], big: &[u32]) -> bool {
-    let mut j = 0;
-    for &x in small {
-        while j < big.len() && big[j] < x {
-            j += 1;
-        }
-        if j == big.len() || big[j] != x {
-            return false;
-        }
-        j += 1;
-    }
-    true
 }
 
 fn insert_sorted(v: &mut Tight, x: u32) {
