@@ -31,6 +31,7 @@
 #![deny(missing_docs)]
 
 pub mod antiumbra;
+mod arcorder;
 pub mod arrangement;
 pub mod brute;
 pub mod cells;

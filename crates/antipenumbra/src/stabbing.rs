@@ -59,7 +59,8 @@ pub struct ExtremalLine {
     pub through: [[f64; 3]; 2],
     /// Whether it bounds a continuous family of extremal lines (degenerate input).
     pub bounds_family: bool,
-    /// Where it lies on the polytope.
+    /// Where it lies on the polytope. Of the two lines inside one polytope
+    /// edge `(u, w)`, the one nearer `u` is listed first (decided exactly).
     pub face: FaceRef,
 }
 
@@ -381,7 +382,14 @@ pub fn extremal_lines(scene: &Scene, polytope: &Polytope) -> Vec<ExtremalLine> {
             plucker::side(&rw, &rw)
         };
         let tight = intersect_usize(&polytope.vertices()[u].tight, &polytope.vertices()[w].tight);
-        for (s, t) in edge_roots(a, b, c, count) {
+        let mut roots = edge_roots(a, b, c, count);
+        if roots.len() == 2 && (b.signum() > 0.0) == (sa == Sign::Positive) {
+            // The first root is `(−B − sgn(b)√D)/A` (`A = u⊙u`, `b` the `f64`
+            // value of `B`), the one nearer `u` exactly when `sgn(b) ≠ sgn(A)`:
+            // list the root nearer `u` first (the swaths rely on it).
+            roots.swap(0, 1);
+        }
+        for (s, t) in roots {
             let x: [f64; 6] = std::array::from_fn(|j| s * ru[j] + t * rw[j]);
             out.push(make_line(
                 scene,

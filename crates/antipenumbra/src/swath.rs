@@ -145,6 +145,7 @@ use rustc_hash::FxHashMap as HashMap;
 
 use num_bigint::BigInt;
 
+use crate::arcorder::{self, Shape};
 use crate::containment::{exact_inside, probe_class, Curve as ExactCurve, ExactScene};
 use crate::kernel::filter::Ball;
 use crate::kernel::predicates::{orient3d, side_sign};
@@ -751,7 +752,7 @@ pub fn swaths(
             }
         }
         face_swaths(
-            scene, polytope, lattice, lines, &frame, fi, &edges, &ends, &mut out,
+            scene, polytope, lattice, lines, &frame, &inc, fi, &edges, &ends, &mut out,
         );
     }
     out
@@ -791,6 +792,7 @@ fn face_swaths(
     lattice: &FaceLattice,
     lines: &[ExtremalLine],
     frame: &Frame,
+    inc: &Incidence,
     fi: usize,
     edges: &[(usize, usize)],
     ends: &[usize],
@@ -960,10 +962,169 @@ fn face_swaths(
                 .find(|h| generators.binary_search(h).is_err())
         })
         .collect();
-    // place the crossings on the curves
+    let us: Vec<(usize, V3)> = ends
+        .iter()
+        .map(|&l| {
+            (
+                l,
+                unit(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0)))),
+            )
+        })
+        .collect();
+    let u_of = |l: usize| -> V3 {
+        us.iter().find(|x| x.0 == l).map_or_else(
+            || unit(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0)))),
+            |x| x.1,
+        )
+    };
+    let build = |curve: &Curve, [la, lb]: [usize; 2], ta: f64, tb: f64, out: &mut Vec<Swath>| {
+        let curve = *curve;
+        let at = |t: f64| -> [f64; 6] { geom.embed(curve.point(ta + (tb - ta) * t)) };
+        let arc = SwathArc::Trig {
+            c: curve.coefficients().map(|k| frame.to_scene(&geom.embed(k))),
+            from: ta,
+            to: tb,
+        };
+        if let Some(sw) = arc_swath(
+            scene,
+            lines,
+            frame,
+            SwathFace::Face(fi),
+            kind,
+            generators.clone(),
+            [la, lb],
+            Some(&facets),
+            &at,
+            arc,
+        ) {
+            out.push(sw);
+        }
+    };
+    // the exact pairing by the walk along the face's boundary
+    let shape = match (kind, p, q) {
+        (SwathKind::VE, _, _) | (_, 1, 0) | (_, 0, 1) => Some(Shape::Circle),
+        (_, 2, 1) => Some(Shape::Conic {
+            odd: Sign::Negative,
+        }),
+        (_, 1, 2) => Some(Shape::Conic {
+            odd: Sign::Positive,
+        }),
+        (_, 1, 1) => Some(Shape::LinePair),
+        _ => None,
+    };
+    let pairing = shape
+        .zip(face_cycle(polytope, &face.vertices, edges))
+        .and_then(|(sh, (cyc, ce))| {
+            arcorder::pair(
+                polytope,
+                &cyc,
+                &ce,
+                &|v| inc.by_vertex.get(&v).cloned().unwrap_or_default(),
+                &|e| inc.by_edge.get(&e).cloned().unwrap_or_default(),
+                sh,
+            )
+        })
+        .filter(|pg| {
+            // every crossing placed
+            let mut got: Vec<usize> = pg.groups.iter().flatten().copied().collect();
+            got.sort_unstable();
+            got.dedup();
+            let mut want = ends.to_vec();
+            want.sort_unstable();
+            want.dedup();
+            got == want
+        });
+    if let Some(pairing) = pairing {
+        let mut stats = ArcOrderStats::default();
+        // each loop or circle on one of the f64 curves (a construction)
+        let mut curve_of = Vec::with_capacity(pairing.groups.len());
+        let mut taken = vec![false; curves.len()];
+        for g in &pairing.groups {
+            let located: Vec<Vec<(f64, f64)>> = g
+                .iter()
+                .map(|&l| {
+                    let u = u_of(l);
+                    curves.iter().map(|c| c.locate(u)).collect()
+                })
+                .collect();
+            let score = |ci: usize| -> f64 { located.iter().map(|x| x[ci].1).sum() };
+            let best = (0..curves.len())
+                .filter(|&ci| !taken[ci] || taken.iter().all(|&t| t))
+                .min_by(|&a, &b| score(a).total_cmp(&score(b)))
+                .unwrap_or(0);
+            taken[best] = true;
+            curve_of.push(best);
+            if g.len() >= 2 {
+                stats.exact += 1;
+                stats.exact_four_or_more += usize::from(g.len() >= 4);
+                // the f64 angles in the exact order, up to rotation and reversal
+                let th: Vec<f64> = located.iter().map(|x| x[best].0).collect();
+                let tau = 2.0 * std::f64::consts::PI;
+                let wind = |sgn: f64| -> f64 {
+                    (0..th.len())
+                        .map(|i| (sgn * (th[(i + 1) % th.len()] - th[i])).rem_euclid(tau))
+                        .sum()
+                };
+                let off = located.iter().any(|x| x[best].1 > 1e-7);
+                if off || (th.len() >= 3 && wind(1.0).min(wind(-1.0)) > 1.5 * tau) {
+                    stats.f64_differs += 1;
+                }
+            }
+        }
+        let tau = 2.0 * std::f64::consts::PI;
+        for piece in &pairing.pieces {
+            let g = &pairing.groups[piece.group];
+            let curve = &curves[curve_of[piece.group]];
+            let [a, b] = piece.ends;
+            let (ta, tb) = (curve.locate(u_of(a)).0, curve.locate(u_of(b)).0);
+            let fwd = (ta, ta + (tb - ta).rem_euclid(tau));
+            let bwd = (tb, tb + (ta - tb).rem_euclid(tau));
+            let within = |(lo, hi): (f64, f64), t: f64| {
+                let x = lo + (t - lo).rem_euclid(tau);
+                x > lo && x < hi
+            };
+            let others: Vec<f64> = g
+                .iter()
+                .filter(|&&l| l != a && l != b)
+                .map(|&l| curve.locate(u_of(l)).0)
+                .collect();
+            let count = |arc: (f64, f64)| others.iter().filter(|&&t| within(arc, t)).count();
+            let depth = |(lo, hi): (f64, f64)| geom.inside(unit(curve.point(0.5 * (lo + hi))));
+            let both = g.len() == 2
+                && pairing
+                    .pieces
+                    .iter()
+                    .filter(|p| p.group == piece.group)
+                    .count()
+                    == 2;
+            let use_fwd = match curve {
+                // the arc inside the face is the cone over its ends: under π
+                Curve::Circle { .. } => fwd.1 - fwd.0 < bwd.1 - bwd.0,
+                Curve::Conic { .. } if both => true,
+                Curve::Conic { .. } => match (count(fwd), count(bwd)) {
+                    (0, n) if n > 0 => true,
+                    (n, 0) if n > 0 => false,
+                    _ => depth(fwd) > depth(bwd),
+                },
+            };
+            let (from, to, ends2) = if use_fwd {
+                (fwd.0, fwd.1, [a, b])
+            } else {
+                (bwd.0, bwd.1, [b, a])
+            };
+            build(curve, ends2, from, to, out);
+        }
+        add_stats(stats);
+        return;
+    }
+    // no exact pairing (never expected): the f64 angle order
+    add_stats(ArcOrderStats {
+        fallback: 1,
+        ..Default::default()
+    });
     let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::new(); curves.len()];
     for &l in ends {
-        let u = unit(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0))));
+        let u = u_of(l);
         let located: Vec<(f64, f64)> = curves.iter().map(|c| c.locate(u)).collect();
         let best = located.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
         for (ci, &(t, off)) in located.iter().enumerate() {
@@ -972,19 +1133,11 @@ fn face_swaths(
             }
         }
     }
-    let assigned: usize = on.iter().map(|p| p.len()).sum();
-    let loops_certified = assigned == ends.len()
-        && ends
-            .iter()
-            .all(|&l| loop_certified(&curves, &geom, frame, lines, l, &on));
     for (ci, pts) in on.iter_mut().enumerate() {
         if pts.len() < 2 {
             continue;
         }
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        record_order(loops_certified, || {
-            order_certified(&curves[ci], &geom, frame, lines, pts)
-        });
         let k = pts.len();
         for i in 0..k {
             let (ta, la) = pts[i];
@@ -1012,60 +1165,75 @@ fn face_swaths(
                     )
                 })
                 .unwrap_or_else(|| geom.inside(mid) > INSIDE_MARGIN);
-            if !inside {
-                continue;
-            }
-            let curve = curves[ci];
-            let at = |t: f64| -> [f64; 6] { geom.embed(curve.point(ta + (tb - ta) * t)) };
-            let arc = SwathArc::Trig {
-                c: curve.coefficients().map(|k| frame.to_scene(&geom.embed(k))),
-                from: ta,
-                to: tb,
-            };
-            if let Some(sw) = arc_swath(
-                scene,
-                lines,
-                frame,
-                SwathFace::Face(fi),
-                kind,
-                generators.clone(),
-                [la, lb],
-                Some(&facets),
-                &at,
-                arc,
-            ) {
-                out.push(sw);
+            if inside {
+                build(&curves[ci], [la, lb], ta, tb, out);
             }
         }
     }
 }
 
-// ---------------------------------------------------------------------------
-// the separation check of the crossing order (see "What is exact")
+/// The vertex cycle of a 2-face (polytope vertices in boundary order) and the
+/// polytope edge from each to the next; `None` if `edges` is not one cycle
+/// through `vertices`.
+fn face_cycle(
+    polytope: &Polytope,
+    vertices: &[usize],
+    edges: &[(usize, usize)],
+) -> Option<(Vec<usize>, Vec<usize>)> {
+    let pe = polytope.edges();
+    let mut adj: HashMap<usize, Vec<(usize, usize)>> = HashMap::default();
+    for &(_, e) in edges {
+        let (u, w) = pe[e];
+        adj.entry(u).or_default().push((w, e));
+        adj.entry(w).or_default().push((u, e));
+    }
+    if adj.len() != vertices.len() || adj.values().any(|n| n.len() != 2) {
+        return None;
+    }
+    let start = *vertices.first()?;
+    let (mut cyc, mut ce) = (vec![start], Vec::new());
+    let (mut prev, mut cur) = (usize::MAX, start);
+    loop {
+        let &(next, e) = adj.get(&cur)?.iter().find(|&&(_, e)| e != prev)?;
+        ce.push(e);
+        if next == start {
+            break;
+        }
+        if cyc.len() >= vertices.len() {
+            return None;
+        }
+        cyc.push(next);
+        prev = e;
+        cur = next;
+    }
+    (cyc.len() == vertices.len()).then_some((cyc, ce))
+}
 
-/// How often the order of a curve's crossings was confirmed by the separation
-/// check of [`swaths`] on this thread (see the module documentation, "What is
-/// exact"): counts of curves with at least two crossings.
+// ---------------------------------------------------------------------------
+// statistics of the exact pairing (see "What is exact")
+
+/// How the crossings of the faces' curves were paired by [`swaths`] on this
+/// thread (see the module documentation, "What is exact"): counts of loops or
+/// great circles carrying at least two crossings, and of faces.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ArcOrderStats {
-    /// Curves with two or three crossings: every cyclic order pairs the same
-    /// crossings, so the pairing is independent of the angles.
-    pub trivial: usize,
-    /// Curves with four or more crossings whose angle intervals are disjoint
-    /// and whose loop assignment is separated.
-    pub separated: usize,
-    /// Curves where the check failed: the `f64` order (and loop assignment)
-    /// was used unconfirmed.
+    /// Curves whose crossings were paired exactly by the walk along the
+    /// face's boundary (`arcorder`).
+    pub exact: usize,
+    /// Of those, curves with four or more crossings.
+    pub exact_four_or_more: usize,
+    /// Of those, curves on which the `f64` angles of the crossings disagree
+    /// with the exact order or loop (the old numerical pairing would have
+    /// differed there; the swaths follow the exact one).
+    pub f64_differs: usize,
+    /// Faces the exact walk declined (an inconsistency it rules out), where
+    /// the `f64` angle order and the midpoint test decided.
     pub fallback: usize,
-    /// Of those, the curves where the loop assignment was not separated (a
-    /// crossing not certainly off a curve it was not assigned to, or assigned
-    /// to two: for a line pair, typically a line at the pair's intersection).
-    pub fallback_loop: usize,
 }
 
 thread_local! {
     static ORDER_STATS: std::cell::Cell<ArcOrderStats> =
-        const { std::cell::Cell::new(ArcOrderStats { trivial: 0, separated: 0, fallback: 0, fallback_loop: 0 }) };
+        const { std::cell::Cell::new(ArcOrderStats { exact: 0, exact_four_or_more: 0, f64_differs: 0, fallback: 0 }) };
 }
 
 /// The [`ArcOrderStats`] accumulated by [`swaths`] on the calling thread
@@ -1079,156 +1247,16 @@ pub fn reset_arc_order_stats() {
     ORDER_STATS.with(|c| c.set(ArcOrderStats::default()));
 }
 
-/// The outcome of the separation check on one curve.
-enum Order {
-    Trivial,
-    Separated,
-    Fallback,
-}
-
-fn record_order(loops_certified: bool, order: impl FnOnce() -> Order) {
-    // the loop assignment matters even for two or three crossings
-    let order = if loops_certified {
-        order()
-    } else {
-        Order::Fallback
-    };
+fn add_stats(d: ArcOrderStats) {
     ORDER_STATS.with(|c| {
-        let mut s = c.get();
-        s.fallback_loop += usize::from(!loops_certified);
-        match order {
-            Order::Trivial => s.trivial += 1,
-            Order::Separated => s.separated += 1,
-            Order::Fallback => s.fallback += 1,
-        }
-        c.set(s);
+        let s = c.get();
+        c.set(ArcOrderStats {
+            exact: s.exact + d.exact,
+            exact_four_or_more: s.exact_four_or_more + d.exact_four_or_more,
+            f64_differs: s.f64_differs + d.f64_differs,
+            fallback: s.fallback + d.fallback,
+        });
     });
-}
-
-/// The crossing's coordinates in the face basis as balls, from its `f64`
-/// Plücker coordinates taken as given (positive scalings dropped: they change
-/// neither angles nor signs).
-fn crossing_ball(geom: &FaceGeom, frame: &Frame, x: &[f64; 6]) -> [Ball; 3] {
-    let e = Ball::exact;
-    let c = frame.c.map(e);
-    let d = [e(x[0]), e(x[1]), e(x[2])];
-    // m − c × d, and the direction scaled by s (a common factor 1/s² dropped)
-    let cxd = [
-        c[1].times(d[2]).minus(c[2].times(d[1])),
-        c[2].times(d[0]).minus(c[0].times(d[2])),
-        c[0].times(d[1]).minus(c[1].times(d[0])),
-    ];
-    let y: [Ball; 6] = [
-        d[0].times(e(frame.s)),
-        d[1].times(e(frame.s)),
-        d[2].times(e(frame.s)),
-        e(x[3]).minus(cxd[0]),
-        e(x[4]).minus(cxd[1]),
-        e(x[5]).minus(cxd[2]),
-    ];
-    geom.basis
-        .map(|b| (0..6).fold(e(0.0), |acc, j| acc.plus(e(b[j]).times(y[j]))))
-}
-
-fn dot_ball(v: V3, c: &[Ball; 3]) -> Ball {
-    (0..3).fold(Ball::exact(0.0), |acc, k| {
-        acc.plus(Ball::exact(v[k]).times(c[k]))
-    })
-}
-
-/// The curve's two angle coordinates of a crossing, as balls.
-fn angle_coords(curve: &Curve, c: &[Ball; 3]) -> (Ball, Ball) {
-    match *curve {
-        Curve::Conic { ea, eb, ra, rb, .. } => (
-            dot_ball(ea, c).times(Ball::exact(ra)),
-            dot_ball(eb, c).times(Ball::exact(rb)),
-        ),
-        Curve::Circle { g1, g2, .. } => (dot_ball(g1, c), dot_ball(g2, c)),
-    }
-}
-
-/// Whether the crossing `l` is certainly off every curve it was not assigned
-/// to (a conic loop: the sign of `u · ô`; a great circle: `u · n ≠ 0`), and
-/// assigned to exactly one.
-fn loop_certified(
-    curves: &[Curve],
-    geom: &FaceGeom,
-    frame: &Frame,
-    lines: &[ExtremalLine],
-    l: usize,
-    on: &[Vec<(f64, usize)>],
-) -> bool {
-    if curves.len() < 2 {
-        return true;
-    }
-    let c = crossing_ball(geom, frame, &lines[l].plucker.0);
-    let mut mine = 0;
-    for (ci, curve) in curves.iter().enumerate() {
-        let assigned = on[ci].iter().any(|&(_, k)| k == l);
-        mine += usize::from(assigned);
-        if assigned {
-            continue;
-        }
-        let off = match *curve {
-            Curve::Conic { eo, sigma, .. } => {
-                let s = dot_ball(eo, &c);
-                (sigma > 0.0 && s.m < -s.r) || (sigma < 0.0 && s.m > s.r)
-            }
-            Curve::Circle { n, .. } => dot_ball(n, &c).sign().is_some_and(|s| s != Sign::Zero),
-        };
-        if !off {
-            return false;
-        }
-    }
-    mine == 1
-}
-
-/// Whether the cyclic order of the crossings `pts` (sorted by `f64` angle) on
-/// `curve` is confirmed: two or three crossings (any cyclic order pairs them
-/// alike), or angle intervals from ball arithmetic that are pairwise disjoint
-/// in that cyclic order.
-fn order_certified(
-    curve: &Curve,
-    geom: &FaceGeom,
-    frame: &Frame,
-    lines: &[ExtremalLine],
-    pts: &[(f64, usize)],
-) -> Order {
-    if pts.len() <= 3 {
-        return Order::Trivial;
-    }
-    let mut ang = Vec::with_capacity(pts.len());
-    for &(_, l) in pts {
-        let c = crossing_ball(geom, frame, &lines[l].plucker.0);
-        let (x, y) = angle_coords(curve, &c);
-        let rho = x.m.hypot(y.m);
-        let r = x.r + y.r;
-        let clear = r < 0.25 * rho; // false for NaN too
-        if !clear {
-            return Order::Fallback;
-        }
-        // |Δθ| ≤ asin(r/ρ) ≤ (π/2)·r/ρ, plus the rounding of atan2 and ρ
-        ang.push((y.m.atan2(x.m), 1.6 * r / rho + 1e-14));
-    }
-    let tau = 2.0 * std::f64::consts::PI;
-    let k = ang.len();
-    let mut total = 0.0;
-    for i in 0..k {
-        let (a, da) = ang[i];
-        let (b, db) = ang[(i + 1) % k];
-        let gap = (b - a).rem_euclid(tau);
-        let apart = gap > da + db; // false for NaN too
-        if !apart {
-            return Order::Fallback;
-        }
-        total += gap;
-    }
-    // one turn: the f64 order is the intervals' cyclic order
-    if total < 1.5 * tau {
-        Order::Separated
-    } else {
-        Order::Fallback
-    }
 }
 
 /// Builds the swath of an arc `at(t)`, `t ∈ [0, 1]` (local coordinates) from

@@ -757,5 +757,7 @@ fn near_ties_in_the_crossing_order() {
     let all = arc_order_stats();
     println!("near ties: {scenes} near-copy scenes, order {generic:?}; with examples and doorways {all:?}; view {stats:?}");
     assert!(scenes >= 60, "{scenes} near-copy scenes");
-    assert!(generic.trivial + generic.separated + generic.fallback > 0);
+    // every curve paired by the exact walk along its face's boundary
+    assert!(generic.exact > 0 && all.exact_four_or_more > 0, "{all:?}");
+    assert_eq!(all.fallback, 0, "{all:?}");
 }
