@@ -761,3 +761,94 @@ fn near_ties_in_the_crossing_order() {
     assert!(generic.exact > 0 && all.exact_four_or_more > 0, "{all:?}");
     assert_eq!(all.fallback, 0, "{all:?}");
 }
+
+/// Axis-aligned squares `[x0, x1] × [y0, y1]` at height `z`, counter-clockwise
+/// seen from below.
+fn square(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Vec<[f64; 3]> {
+    vec![[x0, y0, z], [x1, y0, z], [x1, y1, z], [x0, y1, z]]
+}
+
+/// Degenerate architectural scenes (doorways in parallel and perpendicular
+/// walls, shared heights, coplanar and parallel edges, identical holes, a
+/// tilted hole): every face's crossings are paired by the exact boundary
+/// walk (no `f64` fallback), and the swaths pass every structural and view
+/// check; where the receiver grid resolves the lit set, the components match
+/// its boundary curves.
+#[test]
+fn exact_pairing_on_architectural_scenes() {
+    use antipenumbra::swath::{arc_order_stats, reset_arc_order_stats};
+    reset_arc_order_stats();
+    let mut scenes: Vec<Scene> = Vec::new();
+    for walls in 1..=4 {
+        for shift in [0.0, 0.25, 0.5, 1.0] {
+            scenes.push(generate::doorways_parallel(walls, shift));
+        }
+    }
+    for shift in [0.0, 0.25, 0.5, 1.0, 1.5] {
+        scenes.push(generate::doorways_perpendicular(shift));
+    }
+    let stacks: Vec<Vec<Vec<[f64; 3]>>> = vec![
+        // a corridor of identical doorways (every edge coplanar with three others)
+        vec![
+            square(0.0, 1.0, 0.0, 1.0, 0.0),
+            square(0.0, 1.0, 0.0, 1.0, 1.0),
+            square(0.0, 1.0, 0.0, 1.0, 2.0),
+        ],
+        // shared x and y edges, shifted doorways
+        vec![
+            square(0.0, 2.0, 0.0, 1.0, 0.0),
+            square(0.5, 2.0, 0.0, 1.0, 1.0),
+            square(1.0, 2.5, 0.0, 1.0, 2.0),
+            square(1.0, 3.0, 0.5, 1.0, 3.0),
+        ],
+        // a narrowing stack, all edges parallel to the axes
+        vec![
+            square(0.0, 4.0, 0.0, 4.0, 0.0),
+            square(1.0, 3.0, 1.0, 3.0, 1.0),
+            square(1.5, 2.5, 0.5, 3.5, 2.0),
+        ],
+        // the README's tilted scene
+        vec![
+            vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]],
+            vec![
+                [1.0, 0.0, 1.0],
+                [2.0, 1.0, 1.0],
+                [1.0, 2.0, 1.0],
+                [0.0, 1.0, 1.0],
+            ],
+            vec![
+                [0.0, 0.0, 2.0],
+                [2.0, 0.0, 2.5],
+                [2.0, 2.0, 2.5],
+                [0.0, 2.0, 2.0],
+            ],
+        ],
+    ];
+    for polys in stacks {
+        scenes.push(Scene::from_polygons(polys).unwrap());
+    }
+    let mut stats = ViewStats::default();
+    let (mut with_lines, mut received) = (0, 0);
+    for scene in &scenes {
+        let c = check(scene, Mode::Degenerate, &mut stats);
+        if c.extremal_lines.is_empty() {
+            continue;
+        }
+        with_lines += 1;
+        assert!(!c.components.is_empty());
+        let (pieces, holes, cells) = receiver_curves(scene, &c, 0.5, 40);
+        if cells >= 100 {
+            assert_eq!(pieces + holes, c.components.len(), "{:?}", scene.polygons());
+            received += 1;
+        }
+    }
+    let order = arc_order_stats();
+    println!(
+        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, pairing {order:?}, view {stats:?}",
+        scenes.len()
+    );
+    assert_eq!(order.fallback, 0, "{order:?}");
+    assert!(order.exact > 100, "{order:?}");
+    assert!(received * 2 >= with_lines, "{received} of {with_lines}");
+    assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
+}
