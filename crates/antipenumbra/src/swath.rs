@@ -27,8 +27,7 @@
 //!   `σ = ±1` (EEE faces);
 //! * inertia (1,1): a line pair, two great circles (VE faces: the lines through
 //!   the vertex `v` meeting edge `C`, and the lines in `v`'s polygon plane; the
-//!   latter never reach the relative interior of `F` and are dropped by the
-//!   midpoint test below);
+//!   latter hold no stabbing line, see below);
 //! * inertia (1,0) or (0,1): one great circle;
 //! * definite, or rank 2 semidefinite: at most one point, no arc;
 //! * rank 0: all of `W` is on the quadric — a two-parameter family (all lines in
@@ -38,23 +37,33 @@
 //! The curve crosses the boundary of `F` exactly at the extremal lines on `F`'s
 //! edges ([`FaceRef::Edge`]) and at `F`'s vertices on the quadric
 //! ([`FaceRef::Vertex`]); those crossings were decided exactly by
-//! [`crate::stabbing::extremal_lines`]. Each crossing is placed on its curve by
-//! its angle (`θ` or the great-circle angle), the crossings of a curve are sorted
-//! cyclically, and each pair of cyclically consecutive crossings bounds a piece
-//! of the curve that, containing no further boundary crossing, lies entirely
-//! inside or entirely outside `F`; the piece is an arc of the swath when its
-//! midpoint lies strictly inside `F`. That test is **exact**: the midpoint's
-//! line is replaced by a rational line *of the curve* next to it (within
-//! `10⁻⁶`), and that line is tested exactly against the face's facet
-//! inequalities (one constraint per edge of `F`, strictly positive in the
-//! relative interior). The rational curves: for EEE the regulus parametrised by
-//! a point of the first generator (the line through it meeting the other two);
-//! for VE the pencil of lines through `v` and a point of `C`; for degenerate
-//! rank-2 faces the pencil found by the `containment` module. Only when no
-//! such line is found (never in the regular tests; 3 curve pieces in the
-//! 3060 scenes of the ignored stress test) does the old numerical test
-//! decide (every edge half-plane of the spherical polygon positive with a
-//! relative margin of `1e-11`). A face can thus carry
+//! [`crate::stabbing::extremal_lines`]. Which crossings bound an arc inside
+//! `F` is decided **exactly** by a walk along the boundary of `F` (the private
+//! `arcorder` module, documented there): the crossings' order along `∂F` is
+//! combinatorial (the face's vertex cycle; on an edge with two crossings,
+//! `stabbing` lists the one nearer the edge's first vertex first), and for a
+//! proper conic the crossings of one loop have the same cyclic order along the
+//! loop as along `∂F` (both bound the convex set `F ∩ N`, `N` the loop's
+//! nappe); the piece of the loop between two consecutive crossings is inside
+//! `F` exactly when the arc of `∂F` between them is outside `N` (it holds a
+//! crossing of the other loop, or `x ⊙ x` has the even sign there, read off a
+//! vertex or the edge's quadratic), and two crossings are on one loop when
+//! exact rational points of their nappes (vertices, extrema of an edge's
+//! quadratic, tangencies) have a side product of the odd sign. A great circle
+//! (VE faces: only the circle of lines through `v` holds stabbing lines; rank 2
+//! faces: two rational circles, told apart by `x ⊙ y = 0` on their rational
+//! crossings; rank 1) meets the convex `F` in one arc at most, inside exactly
+//! when its two crossings are not on one closed edge of `F`. The `f64` angles
+//! `θ` only parametrise the arcs (constructions): of the two arcs of the curve
+//! between an exact pair, the one containing no other crossing of its loop (a
+//! circle: the one under `π`; two crossings: the one whose midpoint is deeper
+//! inside `F`). If the walk meets an inconsistency it rules out, the old
+//! numerical pairing decides (sorted angles, each piece's midpoint tested
+//! exactly on a rational line *of the curve* next to it: for EEE the regulus
+//! parametrised by a point of the first generator, for VE the pencil through
+//! `v`, for degenerate rank-2 faces the pencil of the `containment` module);
+//! counted by [`arc_order_stats`], and never seen in the tests.
+//! A face can thus carry
 //! several arcs (a conic crossing it more than once), arcs meeting at a shared
 //! vertex line, or none. A closed loop cannot lie inside a face: its lines would
 //! have to meet every point of a generator edge's line.
@@ -121,24 +130,13 @@
 //! Exact: which faces, vertices and edges exist and are tight where
 //! ([`crate::polytope`]); which extremal lines exist and where
 //! ([`crate::stabbing`]); the inertia of each face's conic; the kind; the class
-//! of VE, EEE and degenerate swaths; whether the piece of a curve between two
-//! consecutive crossings lies inside the face (decided on an exact line of the
-//! curve); the pairing of the crossings of a curve with two or three of them
-//! (every cyclic order of two or three points pairs them alike). Checked, not
-//! certified: for four or more crossings the `f64` cyclic order is confirmed
-//! by a separation check — each crossing's angle as an interval (ball
-//! arithmetic from its `f64` Plücker coordinates through the frame and the
-//! face's parametrisation, taken as exact), the intervals pairwise disjoint in
-//! that order — and the loop assignment by the crossing being certainly off
-//! every curve it was not assigned to; the rounding of the extremal lines'
-//! coordinates and of the eigen-decomposition are *not* bounded, so this is a
-//! filter, and when it fails the `f64` order is used anyway (counted in
-//! [`arc_order_stats`]). Approximate: the placement of the crossings on the
-//! curve (angles from rounded coordinates), the assignment of a crossing to
-//! one of the two loops of a conic or lines of a line pair (a `10⁻⁷`
-//! tolerance; a crossing at a line pair's intersection goes to both), the choice of
-//! the exact line next to a midpoint (`10⁻⁶`), the sample lines, and the class
-//! of two-parameter families (and of the rare degenerate swath no probe
+//! of VE, EEE and degenerate swaths; which crossings of a face's curve bound an
+//! arc inside the face, on which loop or circle, and in which order (the
+//! boundary walk above, with its counts in [`arc_order_stats`]). Approximate:
+//! the parametrisation of each arc (`f64` angles from rounded coordinates and
+//! an `f64` eigen-decomposition; `ArcOrderStats::f64_differs` counts the curves
+//! where those angles disagree with the exact order), the sample lines, and the
+//! class of two-parameter families (and of the rare degenerate swath no probe
 //! certifies, flagged by [`Swath::exact_class`]).
 
 use rustc_hash::FxHashMap as HashMap;
