@@ -251,6 +251,49 @@ impl ExactScene {
         }
     }
 
+    /// Whether every stabbing line meeting all the edges `gens` lies in one
+    /// plane, decided exactly: two of them are distinct parallel lines (a
+    /// line meeting both lies in their plane or is parallel to them, hence to
+    /// a polygon's plane, and stabs nothing), or three are coplanar and not
+    /// concurrent (independent Plücker coordinates), all in exact integers.
+    pub(crate) fn planar_family(&self, gens: &[usize]) -> bool {
+        let l = &self.lines;
+        for (i, &a) in gens.iter().enumerate() {
+            for &b in &gens[i + 1..] {
+                if !side(&l[a], &l[b]).is_zero() {
+                    continue;
+                }
+                // parallel and distinct: d_a × d_b = 0, and b's moment not a's
+                if is_zero3(&cross(&l[a].d, &l[b].d)) && !proportional6(&as6(&l[a]), &as6(&l[b])) {
+                    return true;
+                }
+            }
+        }
+        // c in the plane of the intersecting, non-parallel a and b:
+        // n = d_a × d_b, n·x = m_a·d_b, and n·p_c |d_c|² = n·(d_c × m_c)
+        let coplanar = |a: usize, b: usize, c: usize| {
+            let n = cross(&l[a].d, &l[b].d);
+            if is_zero3(&n) || !side(&l[a], &l[b]).is_zero() {
+                return false;
+            }
+            let lc = &l[c];
+            dot(&n, &lc.d).is_zero()
+                && dot(&n, &cross(&lc.d, &lc.m)) == dot(&l[a].m, &l[b].d) * dot(&lc.d, &lc.d)
+        };
+        for (i, &a) in gens.iter().enumerate() {
+            for (j, &b) in gens.iter().enumerate().skip(i + 1) {
+                for &c in &gens[j + 1..] {
+                    if (coplanar(a, b, c) || coplanar(a, c, b) || coplanar(b, c, a))
+                        && pivots(&as6(&l[a]), &as6(&l[b]), &as6(&l[c])).is_some()
+                    {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
     /// A finite `f64` point as a homogeneous point in the scene's units.
     fn point(&self, p: [f64; 3]) -> Option<Point> {
         if !p.iter().all(|x| x.is_finite()) {

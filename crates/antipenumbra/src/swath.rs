@@ -332,6 +332,11 @@ pub struct Component {
     /// exactly two consecutive swaths; when `false` (degenerate input) the
     /// order is breadth-first and only connectivity is meaningful.
     pub closed: bool,
+    /// Penumbral swaths of the component that the walk does not follow: the
+    /// second half of the ring of pencils around a planar piece of the
+    /// boundary (see [`components_in`]), which covers the same piece as the
+    /// half in [`Component::swaths`]. Empty for generic input.
+    pub inner: Vec<usize>,
 }
 
 // ---------------------------------------------------------------------------
@@ -1664,11 +1669,28 @@ pub fn components(swaths: &[Swath]) -> Vec<Component> {
 /// lit and dark (each sector decided exactly by [`crate::view::view_from`] at a
 /// point on its bisector), and the two swaths bounding each dark sector are
 /// paired, so that the walk follows the outline of the lit set. Closed walks
-/// of one component that meet at a line are spliced there. Otherwise (an odd
-/// number, for instance two coplanar penumbral pencils overlapping along a
-/// line, or directions that cannot be told apart) the component is
-/// `closed: false` and listed breadth-first. A scene without stabbing lines
-/// has none.
+/// of one component that meet at a line are spliced there.
+///
+/// *Planar pieces.* Where the stabbing lines in one plane `V` form a
+/// two-parameter family (three collinear-in-plan doorway jambs, two parallel
+/// edges: `V` is forced by edges every line of the family meets), the boundary
+/// contains a planar piece of `V`, and the family's boundary in line space is a
+/// ring of penumbral pencils lying in `V` that covers the piece **twice** (on
+/// any receiver plane, the two halves of the ring trace the same segment). The
+/// rest of the boundary attaches at the two lines where the halves meet, which
+/// then end three penumbral swaths: no closed walk can use every swath once.
+/// The walk crosses the piece once, along one half of the ring (the one with
+/// the smaller least swath index); the other half is listed in
+/// [`Component::inner`]. Rings are recognised exactly: two chains of swaths
+/// between the same two lines of odd degree, through lines of degree two,
+/// whose swaths all meet two distinct parallel edges or three coplanar,
+/// non-concurrent ones (exact integers).
+///
+/// Otherwise (an odd number left, for instance a line bounding a
+/// one-parameter family on a polytope edge that lies entirely on the quadric,
+/// which is not made a swath, or directions that cannot be told apart) the
+/// component is `closed: false` and listed breadth-first. A scene without
+/// stabbing lines has none.
 pub fn components_in(scene: &Scene, swaths: &[Swath]) -> Vec<Component> {
     link(Some(scene), swaths)
 }
@@ -1708,19 +1730,118 @@ fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
                 }
             }
         }
-        let looped = loop_order(scene, swaths, &at, &comp);
+        let mut looped = loop_order(scene, swaths, &at, &comp).map(|o| (o, Vec::new()));
+        if looped.is_none() {
+            if let Some(scene) = scene {
+                // planar pieces: walk one half of each ring of pencils
+                let inner = planar_rings(scene, swaths, &at, &comp);
+                if !inner.is_empty() {
+                    let walk: Vec<usize> = comp
+                        .iter()
+                        .copied()
+                        .filter(|s| !inner.contains(s))
+                        .collect();
+                    let mut at2 = at.clone();
+                    for v in at2.values_mut() {
+                        v.retain(|s| !inner.contains(s));
+                    }
+                    looped = loop_order(Some(scene), swaths, &at2, &walk).map(|o| (o, inner));
+                }
+            }
+        }
         out.push(match looped {
-            Some(order) => Component {
+            Some((order, inner)) => Component {
                 swaths: order,
                 closed: true,
+                inner,
             },
             None => Component {
                 swaths: comp,
                 closed: false,
+                inner: Vec::new(),
             },
         });
     }
     out
+}
+
+/// The swaths of a component to leave off its walk at planar pieces of the
+/// boundary (see [`components_in`]): between two lines of odd degree, two
+/// chains of penumbral swaths through lines of degree two whose swaths all
+/// meet edges that force their lines into one plane
+/// (`ExactScene::planar_family`); the chain with the larger least swath index
+/// is returned. Empty when there is none.
+fn planar_rings(
+    scene: &Scene,
+    swaths: &[Swath],
+    at: &HashMap<usize, Vec<usize>>,
+    comp: &[usize],
+) -> Vec<usize> {
+    if comp
+        .iter()
+        .any(|&s| swaths[s].ends.len() != 2 || swaths[s].ends[0] == swaths[s].ends[1])
+    {
+        return Vec::new();
+    }
+    let degree = |l: usize| at.get(&l).map_or(0, |v| v.len());
+    let other = |s: usize, l: usize| {
+        let e = &swaths[s].ends;
+        if e[0] == l {
+            e[1]
+        } else {
+            e[0]
+        }
+    };
+    let mut lines: Vec<usize> = comp.iter().flat_map(|&s| swaths[s].ends.clone()).collect();
+    lines.sort_unstable();
+    lines.dedup();
+    let odd: Vec<usize> = lines
+        .iter()
+        .copied()
+        .filter(|&l| degree(l) % 2 == 1)
+        .collect();
+    // chains (a, b, swaths) from each odd line, a < b
+    let mut chains: Vec<(usize, usize, Vec<usize>)> = Vec::new();
+    for &a in &odd {
+        for &s0 in &at[&a] {
+            let (mut path, mut cur) = (vec![s0], other(s0, a));
+            while degree(cur) == 2 && cur != a && path.len() <= comp.len() {
+                let last = *path.last().expect("non-empty");
+                let Some(&next) = at[&cur].iter().find(|&&t| t != last) else {
+                    break;
+                };
+                path.push(next);
+                cur = other(next, cur);
+            }
+            if cur != a && a < cur && degree(cur) % 2 == 1 {
+                chains.push((a, cur, path));
+            }
+        }
+    }
+    let ex = ExactScene::new(scene);
+    let mut inner: Vec<usize> = Vec::new();
+    let mut used = vec![false; chains.len()];
+    for i in 0..chains.len() {
+        for j in i + 1..chains.len() {
+            if used[i] || used[j] || chains[i].0 != chains[j].0 || chains[i].1 != chains[j].1 {
+                continue;
+            }
+            let mut common: Vec<usize> = swaths[chains[i].2[0]].edges.clone();
+            for &s in chains[i].2.iter().chain(&chains[j].2) {
+                common.retain(|g| swaths[s].edges.contains(g));
+            }
+            if !ex.planar_family(&common) {
+                continue;
+            }
+            used[i] = true;
+            used[j] = true;
+            let min = |k: usize| chains[k].2.iter().copied().min().unwrap_or(usize::MAX);
+            let k = if min(i) < min(j) { j } else { i };
+            inner.extend_from_slice(&chains[k].2);
+        }
+    }
+    inner.sort_unstable();
+    inner
 }
 
 /// The partner of each swath at each end line of a component: `(line, swath)

@@ -142,7 +142,11 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
     let penumbral: Vec<usize> = (0..c.swaths.len())
         .filter(|&s| c.swaths[s].class == SwathClass::Penumbral)
         .collect();
-    let mut listed: Vec<usize> = c.components.iter().flat_map(|k| k.swaths.clone()).collect();
+    let mut listed: Vec<usize> = c
+        .components
+        .iter()
+        .flat_map(|k| k.swaths.iter().chain(&k.inner).copied())
+        .collect();
     listed.sort_unstable();
     assert_eq!(
         listed, penumbral,
@@ -153,6 +157,7 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
     }
     for k in &c.components {
         check_walk(&c, k);
+        check_inner(scene, &c, k);
     }
     if mode == Mode::Generic || mode == Mode::NearTie {
         assert!(lines.iter().all(|l| !l.bounds_family));
@@ -181,9 +186,12 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
 /// component as often as half the number of its penumbral swaths. An open one
 /// has an end line shared by an odd number of penumbral swaths.
 fn check_walk(c: &Computation, k: &Component) {
+    // the swaths walked (a planar piece's second half-ring is left off)
+    let inner: Vec<usize> = c.components.iter().flat_map(|k| k.inner.clone()).collect();
     let degree = |l: usize| {
-        c.swaths
-            .iter()
+        (0..c.swaths.len())
+            .filter(|i| !inner.contains(i))
+            .map(|i| &c.swaths[i])
             .filter(|w| w.class == SwathClass::Penumbral && w.ends.contains(&l))
             .count()
     };
@@ -222,6 +230,54 @@ fn check_walk(c: &Computation, k: &Component) {
     for l in lines {
         let times = passed.iter().filter(|&&x| x == l).count();
         assert_eq!(times * 2, degree(l), "line {l} in walk {:?}", k.swaths);
+    }
+}
+
+/// The swaths a closed walk leaves off (the second half of the ring around a
+/// planar piece of the boundary) cover, on a receiver plane beyond the last
+/// hole, only what the walked swaths cover: every sample of an inner swath
+/// lies on the trace polyline of some walked swath (pencils in one plane give
+/// straight traces, so the polylines through the samples are exact up to
+/// rounding).
+fn check_inner(scene: &Scene, c: &Computation, k: &Component) {
+    if k.inner.is_empty() {
+        return;
+    }
+    assert!(k.closed);
+    let last = scene.polygon_count() - 1;
+    let (o, nrm) = scene.plane(last);
+    let (o0, _) = scene.plane(0);
+    let gap = dot(sub(o, o0), nrm).abs();
+    let origin = add(o, mul(nrm, 0.5 * gap));
+    let hit = |[p, q]: [[f64; 3]; 2]| {
+        let d = sub(q, p);
+        add(p, mul(d, dot(sub(origin, p), nrm) / dot(d, nrm)))
+    };
+    let walked: Vec<Vec<[f64; 3]>> = k
+        .swaths
+        .iter()
+        .map(|&s| c.swaths[s].samples.iter().map(|&sm| hit(sm)).collect())
+        .collect();
+    let tol = 1e-7 * gap.max(1.0);
+    for &s in &k.inner {
+        assert_eq!(c.swaths[s].class, SwathClass::Penumbral);
+        for &sm in &c.swaths[s].samples {
+            let x = hit(sm);
+            let on = walked.iter().any(|poly| {
+                poly.windows(2).any(|w| {
+                    let (a, b) = (w[0], w[1]);
+                    let ab = sub(b, a);
+                    let len2 = dot(ab, ab);
+                    let t = if len2 > 0.0 {
+                        (dot(sub(x, a), ab) / len2).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    norm(sub(x, add(a, mul(ab, t)))) <= tol
+                })
+            });
+            assert!(on, "inner swath {s} leaves the walked traces at {x:?}");
+        }
     }
 }
 
@@ -654,6 +710,9 @@ fn doorways() {
         if c.polytope.lineality().is_some() {
             assert!(c.components.iter().all(|k| k.closed), "{:?}", c.components);
         }
+        // perpendicular walls: planar pieces of the boundary (their rings of
+        // pencils cover them twice) are crossed once by a closed walk
+        assert!(c.components.iter().all(|k| k.closed), "{:?}", c.components);
     }
     println!("doorways: {stats:?}");
     assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
@@ -828,12 +887,37 @@ fn exact_pairing_on_architectural_scenes() {
         scenes.push(Scene::from_polygons(polys).unwrap());
     }
     let mut stats = ViewStats::default();
-    let (mut with_lines, mut received) = (0, 0);
+    let (mut with_lines, mut received, mut open, mut rings) = (0, 0, 0, 0);
     for scene in &scenes {
         let c = check(scene, Mode::Degenerate, &mut stats);
         if c.extremal_lines.is_empty() {
             continue;
         }
+        open += c.components.iter().filter(|k| !k.closed).count();
+        // what is left open: a line ending an odd number of walked swaths
+        // bounds a one-parameter family on a polytope edge (an edge entirely
+        // on the quadric), which is not made a swath yet
+        for k in c.components.iter().filter(|k| !k.closed) {
+            let odd_family = k
+                .swaths
+                .iter()
+                .flat_map(|&s| c.swaths[s].ends.clone())
+                .any(|l| {
+                    let n = k
+                        .swaths
+                        .iter()
+                        .filter(|&&s| c.swaths[s].ends.contains(&l))
+                        .count();
+                    n % 2 == 1 && c.extremal_lines[l].bounds_family
+                });
+            assert!(
+                odd_family,
+                "open component {:?} of {:?}",
+                k.swaths,
+                scene.polygons()
+            );
+        }
+        rings += c.components.iter().filter(|k| !k.inner.is_empty()).count();
         with_lines += 1;
         assert!(!c.components.is_empty());
         let (pieces, holes, cells) = receiver_curves(scene, &c, 0.5, 40);
@@ -844,7 +928,7 @@ fn exact_pairing_on_architectural_scenes() {
     }
     let order = arc_order_stats();
     println!(
-        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, pairing {order:?}, view {stats:?}",
+        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, {open} open components, {rings} walked across planar pieces, pairing {order:?}, view {stats:?}",
         scenes.len()
     );
     assert_eq!(order.fallback, 0, "{order:?}");
