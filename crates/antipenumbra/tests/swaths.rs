@@ -827,6 +827,57 @@ fn square(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> Vec<[f64; 3]> {
     vec![[x0, y0, z], [x1, y0, z], [x1, y1, z], [x0, y1, z]]
 }
 
+/// The (numerical) class of a planar two-parameter family against the view
+/// from points beyond the last hole just off its plane, on the line through
+/// its centre: 0 agree, 1 not planar or undecided, 2 disagree.
+fn family_view(scene: &Scene, s: &antipenumbra::Swath) -> usize {
+    let centre = *s.samples.last().expect("samples");
+    let d0 = sub(centre[1], centre[0]);
+    // the plane of the family: the centre line and another sample line
+    let Some(normal) = s.samples.iter().find_map(|[p, q]| {
+        let n = cross(d0, sub(*q, *p));
+        let n = if norm(n) > 1e-9 * norm(d0) * norm(sub(*q, *p)) {
+            n
+        } else {
+            cross(d0, sub(*p, centre[0]))
+        };
+        (norm(n) > 1e-9 * norm(d0)).then(|| mul(n, 1.0 / norm(n)))
+    }) else {
+        return 1;
+    };
+    let planar = s.samples.iter().all(|[p, q]| {
+        dot(sub(*p, centre[0]), normal).abs() < 1e-9 * norm(d0)
+            && dot(sub(*q, centre[0]), normal).abs() < 1e-9 * norm(d0)
+    });
+    if !planar {
+        return 1;
+    }
+    let x = add(centre[1], mul(d0, 0.5));
+    let mut verdict = None;
+    for rel in [1e-7, 1e-9] {
+        let delta = rel * norm(d0);
+        let lit = |y: [f64; 3]| view_from(scene, y).unwrap().region != Region::Umbra;
+        let (a, b) = (
+            lit(add(x, mul(normal, delta))),
+            lit(sub(x, mul(normal, delta))),
+        );
+        let v = match (a, b) {
+            (true, true) => Some(SwathClass::Internal),
+            (true, false) | (false, true) => Some(SwathClass::Penumbral),
+            (false, false) => None,
+        };
+        if v.is_some() && verdict.is_some() && v != verdict {
+            return 1;
+        }
+        verdict = verdict.or(v);
+    }
+    match verdict {
+        None => 1,
+        Some(v) if v == s.class => 0,
+        Some(_) => 2,
+    }
+}
+
 /// Degenerate architectural scenes (doorways in parallel and perpendicular
 /// walls, shared heights, coplanar and parallel edges, identical holes, a
 /// tilted hole): every face's crossings are paired by the exact boundary
@@ -888,12 +939,20 @@ fn exact_pairing_on_architectural_scenes() {
     }
     let mut stats = ViewStats::default();
     let (mut with_lines, mut received, mut open, mut rings) = (0, 0, 0, 0);
+    let (mut families, mut numeric) = (0, 0);
+    // family classes against the view: [agree, not planar or undecided, disagree]
+    let mut family_views = [0usize; 3];
     for scene in &scenes {
         let c = check(scene, Mode::Degenerate, &mut stats);
         if c.extremal_lines.is_empty() {
             continue;
         }
         open += c.components.iter().filter(|k| !k.closed).count();
+        families += c.swaths.iter().filter(|s| s.family).count();
+        numeric += c.swaths.iter().filter(|s| !s.exact_class).count();
+        for s in c.swaths.iter().filter(|s| s.family) {
+            family_views[family_view(scene, s)] += 1;
+        }
         // what is left open: a line ending an odd number of walked swaths
         // bounds a one-parameter family on a polytope edge (an edge entirely
         // on the quadric), which is not made a swath yet
@@ -928,11 +987,15 @@ fn exact_pairing_on_architectural_scenes() {
     }
     let order = arc_order_stats();
     println!(
-        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, {open} open components, {rings} walked across planar pieces, pairing {order:?}, view {stats:?}",
+        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, {open} open components, {rings} walked across planar pieces, {families} two-parameter families (views agree / undecided / disagree {family_views:?}), {numeric} classes not exact, pairing {order:?}, view {stats:?}",
         scenes.len()
     );
     assert_eq!(order.fallback, 0, "{order:?}");
     assert!(order.exact > 100, "{order:?}");
+    assert!(
+        family_views[0] > 0 && family_views[2] == 0,
+        "{family_views:?}"
+    );
     assert!(received * 2 >= with_lines, "{received} of {with_lines}");
     assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
 }
