@@ -731,6 +731,8 @@ fn no_stabbing_line_no_swath() {
 #[test]
 #[ignore]
 fn stress() {
+    use antipenumbra::swath::{arc_order_stats, reset_arc_order_stats};
+    reset_arc_order_stats();
     let mut stats = ViewStats::default();
     for seed in 1000..4000u64 {
         let polygons = 2 + (seed % 9) as usize;
@@ -750,8 +752,10 @@ fn stress() {
             );
         }
     }
-    println!("stress: {stats:?}");
+    let order = arc_order_stats();
+    println!("stress: {stats:?}, pairing {order:?}");
     assert_eq!(stats.skipped, 0);
+    assert_eq!(order.fallback, 0, "{order:?}");
 }
 
 /// A random triangle scene with a near-copy of one hole inserted just behind
