@@ -755,7 +755,7 @@ pub fn swaths(
             }
         }
         face_swaths(
-            scene, polytope, lattice, lines, &frame, fi, &edges, &ends, &mut out,
+            scene, polytope, lattice, lines, &frame, &inc, fi, &edges, &ends, &mut out,
         );
     }
     out
@@ -795,6 +795,7 @@ fn face_swaths(
     lattice: &FaceLattice,
     lines: &[ExtremalLine],
     frame: &Frame,
+    inc: &Incidence,
     fi: usize,
     edges: &[(usize, usize)],
     ends: &[usize],
@@ -1014,12 +1015,6 @@ fn face_swaths(
         (_, 1, 1) => Some(Shape::LinePair),
         _ => None,
     };
-    let at_face = |f: FaceRef| -> Vec<usize> {
-        ends.iter()
-            .copied()
-            .filter(|&l| lines[l].face == f)
-            .collect()
-    };
     let pairing = shape
         .zip(face_cycle(polytope, &face.vertices, edges))
         .and_then(|(sh, (cyc, ce))| {
@@ -1027,10 +1022,8 @@ fn face_swaths(
                 polytope,
                 &cyc,
                 &ce,
-                // the face's crossings at a vertex, inside an edge (in the
-                // order `stabbing` lists them)
-                &|v| at_face(FaceRef::Vertex(v)),
-                &|e| at_face(FaceRef::Edge(e)),
+                &|v| inc.by_vertex.get(&v).cloned().unwrap_or_default(),
+                &|e| inc.by_edge.get(&e).cloned().unwrap_or_default(),
                 sh,
             )
         })
@@ -1132,10 +1125,9 @@ fn face_swaths(
         fallback: 1,
         ..Default::default()
     });
-    // place the crossings on the curves
     let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::new(); curves.len()];
     for &l in ends {
-        let u = unit(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0))));
+        let u = u_of(l);
         let located: Vec<(f64, f64)> = curves.iter().map(|c| c.locate(u)).collect();
         let best = located.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
         for (ci, &(t, off)) in located.iter().enumerate() {
