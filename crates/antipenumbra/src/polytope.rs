@@ -347,8 +347,10 @@ impl Space {
     /// is positive on it.
     fn make_ray(&self, basis: &[u32], kref: u32, tight: Tight) -> Ray {
         let d = self.d;
-        let rows: Vec<&[f64; 6]> = basis.iter().map(|&b| &self.rows[b as usize]).collect();
-        let mags: Vec<&[f64; 6]> = basis.iter().map(|&b| &self.mags[b as usize]).collect();
+        let rows: SmallVec<[&[f64; 6]; 5]> =
+            basis.iter().map(|&b| &self.rows[b as usize]).collect();
+        let mags: SmallVec<[&[f64; 6]; 5]> =
+            basis.iter().map(|&b| &self.mags[b as usize]).collect();
         let (c, p) = filter::cross(&rows, &mags, d);
         let mut b = [u32::MAX; 5];
         b[..basis.len()].copy_from_slice(basis);
@@ -1055,6 +1057,22 @@ struct Dd<'s> {
     /// Breadth-first search marks (by epoch).
     visit: Vec<u32>,
     epoch: u32,
+    /// Scratch space reused by every insertion (no allocation per insert).
+    scratch: Scratch,
+}
+
+/// Buffers of [`Dd::insert`], kept between insertions.
+#[derive(Default)]
+struct Scratch {
+    neg: Vec<u32>,
+    zero: Vec<u32>,
+    queue: Vec<u32>,
+    created: Vec<(Ray, u32, u32)>,
+    on_h: Vec<u32>,
+    rest: Vec<u32>,
+    /// Rays removed by the current insertion (by epoch).
+    removed: Vec<u32>,
+    seen: HashSet<(u32, u32)>,
 }
 
 impl<'s> Dd<'s> {
@@ -1091,6 +1109,7 @@ impl<'s> Dd<'s> {
             stamp: vec![0; n],
             visit: vec![0; n],
             epoch: 0,
+            scratch: Scratch::default(),
         };
         for r in rays {
             dd.wval.push(dot6(&dd.w, &r.approx));
@@ -1149,11 +1168,19 @@ impl<'s> Dd<'s> {
 
     /// Inserts constraint `h`; returns `false` when the cone becomes `{0}`.
     fn insert(&mut self, h: u32) -> bool {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let ok = self.insert_with(h, &mut scratch);
+        self.scratch = scratch;
+        ok
+    }
+
+    fn insert_with(&mut self, h: u32, sc: &mut Scratch) -> bool {
         let hu = h as usize;
         self.epoch = self.epoch.wrapping_add(1);
         if self.epoch == 0 {
             self.stamp.iter_mut().for_each(|s| *s = u32::MAX);
             self.visit.iter_mut().for_each(|s| *s = u32::MAX);
+            sc.removed.iter_mut().for_each(|s| *s = u32::MAX);
             self.epoch = 1;
         }
         // Walk to a minimiser of h / w.
@@ -1180,8 +1207,10 @@ impl<'s> Dd<'s> {
             cur_val = best_val;
         }
         // Collect the rays on or beyond h.
-        let mut neg: Vec<u32> = Vec::new();
-        let mut zero: Vec<u32> = Vec::new();
+        let neg = &mut sc.neg;
+        let zero = &mut sc.zero;
+        neg.clear();
+        zero.clear();
         if self.sign_of(hu, cur) == Sign::Positive {
             if self.certainly_optimal(hu, cur) {
                 return true; // every ray is strictly inside: h is redundant
@@ -1196,7 +1225,9 @@ impl<'s> Dd<'s> {
                 }
             }
         } else {
-            let mut queue = vec![cur];
+            let queue = &mut sc.queue;
+            queue.clear();
+            queue.push(cur);
             self.visit.resize(self.rays.len(), 0);
             self.visit[cur as usize] = self.epoch;
             while let Some(x) = queue.pop() {
@@ -1215,7 +1246,7 @@ impl<'s> Dd<'s> {
             }
         }
         if neg.is_empty() {
-            for &z in &zero {
+            for &z in zero.iter() {
                 insert_sorted(&mut self.rays[z as usize].tight, h);
             }
             return true;
@@ -1225,8 +1256,9 @@ impl<'s> Dd<'s> {
         }
         // New rays on the cut edges (negative x, positive y).
         let d = self.space.d;
-        let mut created: Vec<(Ray, u32, u32)> = Vec::new(); // (ray, positive end, negative end)
-        for &x in &neg {
+        let created = &mut sc.created; // (ray, positive end, negative end)
+        created.clear();
+        for &x in neg.iter() {
             for k in 0..self.adj[x as usize].len() {
                 let y = self.adj[x as usize][k];
                 if self.sign_of(hu, y) != Sign::Positive {
@@ -1250,15 +1282,22 @@ impl<'s> Dd<'s> {
             }
         }
         // Remove the negative rays.
-        let negset: HashSet<u32> = neg.iter().copied().collect();
-        for &z in &zero {
-            self.adj[z as usize].retain(|y| !negset.contains(y));
+        let removed = &mut sc.removed;
+        removed.resize(self.rays.len(), 0);
+        for &x in neg.iter() {
+            removed[x as usize] = self.epoch;
+        }
+        let epoch = self.epoch;
+        for &z in zero.iter() {
+            self.adj[z as usize].retain(|y| removed[*y as usize] != epoch);
             insert_sorted(&mut self.rays[z as usize].tight, h);
         }
         // Place the new rays and link them to their positive ends (slots
         // freed by this insertion are reused only by later ones).
-        let mut on_h: Vec<u32> = zero.clone();
-        for (ray, y, x) in created {
+        let on_h = &mut sc.on_h;
+        on_h.clear();
+        on_h.extend_from_slice(zero);
+        for (ray, y, x) in created.drain(..) {
             let wv = dot6(&self.w, &ray.approx);
             let id = match self.free.pop() {
                 Some(id) => {
@@ -1289,7 +1328,7 @@ impl<'s> Dd<'s> {
             on_h.push(id);
             self.last = id;
         }
-        for &x in &neg {
+        for &x in neg.iter() {
             self.alive[x as usize] = false;
             self.adj[x as usize].clear();
             self.free.push(x);
@@ -1298,10 +1337,12 @@ impl<'s> Dd<'s> {
         // Edges of the new facet: rays on h sharing d − 3 further constraints
         // are candidates; confirm with the combinatorial test.
         let t = d - 3;
+        // (a fresh map: its iteration order, hence the edge order, is that of
+        // a map of this capacity)
         let mut buckets: HashMap<[u32; 3], SmallVec<[u32; 2]>> =
             HashMap::with_capacity_and_hasher(on_h.len() * (d - 2), Default::default());
-        let mut rest: Vec<u32> = Vec::new();
-        for &x in &on_h {
+        let rest = &mut sc.rest;
+        for &x in on_h.iter() {
             rest.clear();
             rest.extend(
                 self.rays[x as usize]
@@ -1310,13 +1351,14 @@ impl<'s> Dd<'s> {
                     .copied()
                     .filter(|&c| c != h),
             );
-            for_subsets(&rest, t, &mut |s| {
+            for_subsets(rest, t, &mut |s| {
                 let mut key = [u32::MAX; 3];
                 key[..t].copy_from_slice(s);
                 buckets.entry(key).or_default().push(x);
             });
         }
-        let mut seen: HashSet<(u32, u32)> = HashSet::default();
+        let seen = &mut sc.seen;
+        seen.clear();
         for list in buckets.values() {
             if list.len() < 2 {
                 continue;
@@ -1384,9 +1426,9 @@ fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 
 /// A basis for a new ray on `h`: `d − 2` independent constraints of `common`
 /// (which has rank exactly `d − 2`) plus `h`.
-fn choose_basis(space: &Space, common: &[u32], h: u32, d: usize) -> Vec<u32> {
+fn choose_basis(space: &Space, common: &[u32], h: u32, d: usize) -> SmallVec<[u32; 6]> {
     if common.len() == d - 2 {
-        let mut b = common.to_vec();
+        let mut b: SmallVec<[u32; 6]> = common.iter().copied().collect();
         b.push(h);
         return b;
     }
@@ -1394,7 +1436,7 @@ fn choose_basis(space: &Space, common: &[u32], h: u32, d: usize) -> Vec<u32> {
     // exactly.
     let rows: Vec<[f64; 6]> = common.iter().map(|&c| space.rows[c as usize]).collect();
     let order = greedy_order(&rows);
-    let mut b: Vec<u32> = Vec::with_capacity(d - 1);
+    let mut b: SmallVec<[u32; 6]> = SmallVec::new();
     for &i in order.iter().take(6) {
         b.push(common[i]);
         if b.len() == d - 2 {
@@ -1405,7 +1447,8 @@ fn choose_basis(space: &Space, common: &[u32], h: u32, d: usize) -> Vec<u32> {
     if b.len() == d - 1 && cross_nonzero(space, &b) {
         return b;
     }
-    let mut chosen: Vec<u32> = vec![h];
+    let mut chosen: SmallVec<[u32; 6]> = SmallVec::new();
+    chosen.push(h);
     for &c in common {
         chosen.push(c);
         if !space.independent(&chosen) {

@@ -566,15 +566,11 @@ fn eigen_sym3(m: [[f64; 3]; 3]) -> ([f64; 3], [V3; 3]) {
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
             // rotation R = I with R[p][p] = R[q][q] = c, R[p][q] = s, R[q][p] = −s;
-            // a ← Rᵀ a R, v ← v R
-            let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-            r[p][p] = c;
-            r[q][q] = c;
-            r[p][q] = s;
-            r[q][p] = -s;
-            let ar = matmul(&a, &r);
-            a = matmul(&transpose(&r), &ar);
-            v = matmul(&v, &r);
+            // a ← Rᵀ a R, v ← v R, applied to the two affected columns and
+            // rows only (the same roundings as the full products)
+            rotate_columns(&mut a, p, q, c, s);
+            rotate_rows(&mut a, p, q, c, s);
+            rotate_columns(&mut v, p, q, c, s);
         }
     }
     let mut idx = [0usize, 1, 2];
@@ -584,12 +580,20 @@ fn eigen_sym3(m: [[f64; 3]; 3]) -> ([f64; 3], [V3; 3]) {
     (vals, vecs)
 }
 
-fn matmul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+/// `m ← m R` for the rotation `R` of [`eigen_sym3`] in the plane `(p, q)`.
+fn rotate_columns(m: &mut [[f64; 3]; 3], p: usize, q: usize, c: f64, s: f64) {
+    for row in m.iter_mut() {
+        let (x, y) = (row[p], row[q]);
+        row[p] = x * c + y * -s;
+        row[q] = x * s + y * c;
+    }
 }
 
-fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+/// `m ← Rᵀ m` for the rotation `R` of [`eigen_sym3`] in the plane `(p, q)`.
+fn rotate_rows(m: &mut [[f64; 3]; 3], p: usize, q: usize, c: f64, s: f64) {
+    let (rp, rq) = (m[p], m[q]);
+    m[p] = std::array::from_fn(|j| c * rp[j] + -s * rq[j]);
+    m[q] = std::array::from_fn(|j| s * rp[j] + c * rq[j]);
 }
 
 // ---------------------------------------------------------------------------
@@ -664,23 +668,34 @@ impl Curve {
 // ---------------------------------------------------------------------------
 // the swaths
 
-/// Extremal lines by vertex and by polytope edge.
+/// Extremal lines by vertex and by polytope edge (indexed directly: most
+/// entries are empty and cost no allocation).
 struct Incidence {
-    by_vertex: HashMap<usize, Vec<usize>>,
-    by_edge: HashMap<usize, Vec<usize>>,
+    by_vertex: Vec<Vec<usize>>,
+    by_edge: Vec<Vec<usize>>,
 }
 
 impl Incidence {
-    fn new(lines: &[ExtremalLine]) -> Incidence {
-        let mut by_vertex: HashMap<usize, Vec<usize>> = HashMap::default();
-        let mut by_edge: HashMap<usize, Vec<usize>> = HashMap::default();
+    fn new(lines: &[ExtremalLine], vertices: usize, edges: usize) -> Incidence {
+        let mut by_vertex: Vec<Vec<usize>> = vec![Vec::new(); vertices];
+        let mut by_edge: Vec<Vec<usize>> = vec![Vec::new(); edges];
         for (i, l) in lines.iter().enumerate() {
             match l.face {
-                FaceRef::Vertex(v) => by_vertex.entry(v).or_default().push(i),
-                FaceRef::Edge(e) => by_edge.entry(e).or_default().push(i),
+                FaceRef::Vertex(v) => by_vertex[v].push(i),
+                FaceRef::Edge(e) => by_edge[e].push(i),
             }
         }
         Incidence { by_vertex, by_edge }
+    }
+
+    /// The extremal lines at vertex `v` (empty when none).
+    fn vertex(&self, v: usize) -> &[usize] {
+        self.by_vertex.get(v).map_or(&[], |l| l.as_slice())
+    }
+
+    /// The extremal lines inside polytope edge `e` (empty when none).
+    fn edge(&self, e: usize) -> &[usize] {
+        self.by_edge.get(e).map_or(&[], |l| l.as_slice())
     }
 }
 
@@ -698,57 +713,52 @@ pub fn swaths(
         return Vec::new();
     }
     let frame = Frame::new(scene);
-    let inc = Incidence::new(lines);
+    let inc = Incidence::new(lines, polytope.vertices().len(), polytope.edges().len());
     if let Some(l) = polytope.lineality() {
         return lineality_swaths(scene, polytope, lines, &inc, &frame, l);
     }
     let Some(faces2) = lattice.faces.get(2) else {
         return Vec::new();
     };
-    let edge_index: HashMap<(usize, usize), usize> = polytope
-        .edges()
-        .iter()
-        .enumerate()
-        .map(|(i, &(u, w))| ((u.min(w), u.max(w)), i))
-        .collect();
+    // the polytope edge of each lattice 1-face (the edge list is sorted)
+    let pedges = polytope.edges();
     let lattice_edges: Vec<Option<usize>> = lattice.faces[1]
         .iter()
         .map(|f| {
             let (u, w) = (f.vertices[0], f.vertices[1]);
-            edge_index.get(&(u.min(w), u.max(w))).copied()
+            pedges.binary_search(&(u.min(w), u.max(w))).ok()
         })
         .collect();
     let mut out = Vec::new();
+    let mut ends: Vec<usize> = Vec::new();
+    let mut edges: Vec<(usize, usize)> = Vec::new();
     for (fi, face) in faces2.iter().enumerate() {
-        // most faces miss the quadric: count their crossings before allocating
+        // most faces miss the quadric: count their crossings before collecting
         let crossings: usize = face
             .vertices
             .iter()
-            .map(|v| inc.by_vertex.get(v).map_or(0, |l| l.len()))
-            .chain(face.subfaces.iter().map(|&s| {
-                lattice_edges[s]
-                    .and_then(|e| inc.by_edge.get(&e))
-                    .map_or(0, |l| l.len())
-            }))
+            .map(|&v| inc.vertex(v).len())
+            .chain(
+                face.subfaces
+                    .iter()
+                    .map(|&s| lattice_edges[s].map_or(0, |e| inc.edge(e).len())),
+            )
             .sum();
         if crossings < 2 || face.vertices.len() < 3 {
             continue;
         }
-        let mut ends: Vec<usize> = Vec::with_capacity(crossings);
-        for v in &face.vertices {
-            if let Some(ls) = inc.by_vertex.get(v) {
-                ends.extend_from_slice(ls);
-            }
+        ends.clear();
+        for &v in &face.vertices {
+            ends.extend_from_slice(inc.vertex(v));
         }
-        let edges: Vec<(usize, usize)> = face
-            .subfaces
-            .iter()
-            .filter_map(|&s| Some((s, lattice_edges[s]?)))
-            .collect();
+        edges.clear();
+        edges.extend(
+            face.subfaces
+                .iter()
+                .filter_map(|&s| Some((s, lattice_edges[s]?))),
+        );
         for &(_, e) in &edges {
-            if let Some(ls) = inc.by_edge.get(&e) {
-                ends.extend_from_slice(ls);
-            }
+            ends.extend_from_slice(inc.edge(e));
         }
         face_swaths(
             scene, polytope, lattice, lines, &frame, fi, &edges, &ends, &mut out,
@@ -1378,9 +1388,10 @@ fn lineality_swaths(
     let ll = frame.to_local(&l);
     let mut out = Vec::new();
     for (ei, &(u, w)) in polytope.edges().iter().enumerate() {
-        let (Some(lu), Some(lw)) = (inc.by_vertex.get(&u), inc.by_vertex.get(&w)) else {
+        let (lu, lw) = (inc.vertex(u), inc.vertex(w));
+        if lu.is_empty() || lw.is_empty() {
             continue;
-        };
+        }
         let (ru, rw) = (
             unit6(frame.to_local(&pv[u].approx)),
             unit6(frame.to_local(&pv[w].approx)),
