@@ -162,7 +162,7 @@ fn cross(a: &V3, b: &V3) -> V3 {
     ]
 }
 
-fn build_cone(steps: &[&Step], grid: i64) -> Option<Cone> {
+pub(crate) fn build_cone(steps: &[&Step], grid: i64) -> Option<Cone> {
     let mut rows: Vec<Arc<Row>> = Vec::new();
     let mut tags = Vec::new();
     for (i, s) in steps.iter().enumerate() {

@@ -11,6 +11,8 @@
 //!   [`Model::neighbors`];
 //! * [`building`]: a deterministic generator of axis-aligned buildings
 //!   (rooms, doors, courtyards, windows, stairwells) of up to 100,000 rooms;
+//! * [`region`]: exact visibility of a box in a cell from a cell (or a box in
+//!   it), with witnesses;
 //! * [`pvs`]: potentially visible sets, today the conservative Quake-`vis`
 //!   style baseline ([`pvs::baseline_pvs`]).
 //!
@@ -79,6 +81,7 @@ mod exact_pvs;
 mod json;
 mod prt;
 pub mod pvs;
+pub mod region;
 mod sight;
 
 use std::fmt;
