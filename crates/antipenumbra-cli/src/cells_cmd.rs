@@ -575,7 +575,7 @@ fn merge(args: MergeArgs) -> anyhow::Result<Vec<u8>> {
 }
 
 /// Reads a model file (or standard input for `-`).
-fn load_model(path: &Path) -> Result<(String, Model), InputError> {
+pub(crate) fn load_model(path: &Path) -> Result<(String, Model), InputError> {
     if path.as_os_str() == "-" {
         let mut text = String::new();
         std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
@@ -599,7 +599,7 @@ fn has_extension(path: &Path, ext: &str) -> bool {
 
 /// Writes `bytes` to `path`, or returns them for standard output if `path`
 /// is `-`.
-fn emit(path: &Path, bytes: Vec<u8>) -> anyhow::Result<Vec<u8>> {
+pub(crate) fn emit(path: &Path, bytes: Vec<u8>) -> anyhow::Result<Vec<u8>> {
     if path.as_os_str() == "-" {
         return Ok(bytes);
     }

@@ -10,6 +10,7 @@
 //! antipenumbra render   SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent ...] [--size WxH] -o FILE.png|FILE.svg
 //! antipenumbra pvs      MODEL(.json|.prt) [--baseline|--compare] [--witnesses] [--shard K/N] [-o PVS.json]
 //! antipenumbra pvs merge SHARD.json... [-o PVS.json]
+//! antipenumbra region   MODEL --from A --cell B --box X0,Y0,Z0,X1,Y1,Z1 [--from-box ...] | --queries Q.json
 //! ```
 //!
 //! `compute` also reports the antiumbra, clipped to `--depth D` beyond the last
@@ -34,6 +35,7 @@ mod cells_cmd;
 mod export_cmd;
 mod json;
 mod receiver_cmd;
+mod region_cmd;
 mod render_cmd;
 mod text;
 mod view_cmd;
@@ -75,6 +77,9 @@ enum Command {
     },
     /// Potentially visible sets of a cell/portal model ([`cells_cmd`]).
     Pvs(cells_cmd::PvsArgs),
+    /// Exact cell-to-region visibility: does a cell (or a box in it) see any
+    /// point of a box in another cell? ([`region_cmd`]).
+    Region(region_cmd::RegionArgs),
     /// The traces of every extremal swath on a receiver plane beyond the last
     /// hole: segments (VE) and conic arcs (EEE), penumbral and internal.
     Receiver(receiver_cmd::ReceiverArgs),
@@ -199,6 +204,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::View(args) => view_cmd::run(&args)?,
         Command::Generate { what } => cells_cmd::generate(what)?,
         Command::Pvs(args) => cells_cmd::pvs(args)?,
+        Command::Region(args) => region_cmd::run(args)?,
         Command::Receiver(args) => receiver_cmd::run(&args)?,
         Command::Export(args) => export_cmd::run(&args)?,
         Command::Render(args) => render_cmd::run(&args)?,
