@@ -977,8 +977,19 @@ impl Ctx<'_> {
         let portals =
             |levels: &[Level]| -> Vec<usize> { levels.iter().filter_map(|l| l.portal).collect() };
         let n = levels.len();
+        let last_verts = &self.geom.portals[levels[n - 1].step.portal].verts;
         for (f, face) in prep.target_faces.iter().enumerate() {
             let Some(face) = face else { continue };
+            // The line is on the closed outer side of the face's plane
+            // until it crosses it, so where it crosses the last portal
+            // too: skip faces with the whole portal strictly inside.
+            let (ng, cg) = &prep.target.planes[f];
+            if last_verts
+                .iter()
+                .all(|v| (sight::dot3(ng, v) - cg).is_positive())
+            {
+                continue;
+            }
             let Some(clipped) = clip_step(self.geom, &levels[n - 1].step, face) else {
                 continue;
             };
