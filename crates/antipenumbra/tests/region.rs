@@ -736,3 +736,89 @@ fn hidden_boxes_in_visible_cells_are_never_hit_by_sampled_segments() {
     assert!(hidden >= 20, "only {hidden} hidden boxes in visible cells");
     assert!(visible >= 20, "only {visible} visible corner boxes");
 }
+
+// ---------------------------------------------------------------------------
+// A shipped Quake portal file (windings not all exactly planar and convex).
+
+fn data_file(name: &str) -> Option<String> {
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/librequake"
+    );
+    [
+        format!("{dir}/{name}"),
+        format!("/work/shared/data/librequake/{name}"),
+    ]
+    .iter()
+    .find_map(|p| std::fs::read_to_string(p).ok())
+}
+
+#[test]
+fn boxes_on_exact_pvs_witness_lines_of_a_portal_file_are_visible() {
+    let text = data_file("lqdm13_a3.prt").expect("cannot find lqdm13_a3.prt");
+    let m = Model::from_prt(&text).unwrap();
+    let sources = [0usize, 7];
+    let opts_none = PvsOptions {
+        method: PvsMethod::Exact,
+        threads: Some(2),
+        prune: Prune::None,
+    };
+    let (p, _) = antipenumbra::cells::pvs::exact_pvs_of(&m, &opts_none, &sources);
+    let unit = |v: [f64; 3]| {
+        let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        v.map(|x| x / l)
+    };
+    // Where the line a → b crosses the plane of a portal's first three points.
+    let crossing = |q: usize, a: [f64; 3], b: [f64; 3]| -> [f64; 3] {
+        let poly = &m.portals[q].polygon;
+        let (p0, p1, p2) = (poly[0], poly[1], poly[2]);
+        let e1: [f64; 3] = std::array::from_fn(|k| p1[k] - p0[k]);
+        let e2: [f64; 3] = std::array::from_fn(|k| p2[k] - p0[k]);
+        let n = [
+            e1[1] * e2[2] - e1[2] * e2[1],
+            e1[2] * e2[0] - e1[0] * e2[2],
+            e1[0] * e2[1] - e1[1] * e2[0],
+        ];
+        let d: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+        let t = (0..3).map(|k| n[k] * (p0[k] - a[k])).sum::<f64>()
+            / (0..3).map(|k| n[k] * d[k]).sum::<f64>();
+        std::array::from_fn(|k| a[k] + t * d[k])
+    };
+    let around = |c: [f64; 3]| Aabb::new(c.map(|x| x - 0.5), c.map(|x| x + 0.5));
+    let mut qs = Vec::new();
+    for w in p.witnesses.iter().filter(|w| w.exact) {
+        let [a, b] = w.line;
+        let u = unit(std::array::from_fn(|k| b[k] - a[k]));
+        let x_last = crossing(*w.portals.last().unwrap(), a, b);
+        let x_first = crossing(w.portals[0], a, b);
+        let target = around(std::array::from_fn(|k| x_last[k] + 2.0 * u[k]));
+        let source = around(std::array::from_fn(|k| x_first[k] - 2.0 * u[k]));
+        for from_box in [None, Some(source)] {
+            qs.push(RegionQuery {
+                from: w.from,
+                from_box,
+                cell: w.to,
+                region: target,
+            });
+        }
+    }
+    assert!(qs.len() >= 20, "only {} queries", qs.len());
+    let ans = region_visibility(&m, &qs, &opts(Prune::None, 2))
+        .unwrap()
+        .answers;
+    for (q, a) in qs.iter().zip(&ans) {
+        assert!(
+            a.visible,
+            "a box on a witness line is reported hidden: {q:?}"
+        );
+        let w = a.witness.as_ref().unwrap();
+        let mut cell = q.from;
+        for &pp in &w.portals {
+            cell = m.portals[pp].other(cell);
+        }
+        assert_eq!(cell, q.cell);
+        if w.exact && w.portals.iter().all(|&pp| m.portals[pp].convex) {
+            check_witness(&m, q, a);
+        }
+    }
+}
