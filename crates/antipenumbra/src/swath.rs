@@ -1027,8 +1027,8 @@ fn face_swaths(
                 polytope,
                 &cyc,
                 &ce,
-                &|v| inc.by_vertex.get(&v).cloned().unwrap_or_default(),
-                &|e| inc.by_edge.get(&e).cloned().unwrap_or_default(),
+                &|v| inc.vertex(v).to_vec(),
+                &|e| inc.edge(e).to_vec(),
                 sh,
             )
         })
