@@ -24,8 +24,10 @@ const CORRIDOR: &str = r#"{"cells": 3, "portals": [
   {"cells": [1, 2], "polygon": [[20, 7, 2], [20, 9, 2], [20, 9, 8], [20, 7, 8]]}
 ]}"#;
 
-fn model_file() -> PathBuf {
-    let p = tmp("corridor.json");
+/// The corridor model in a file of its own per test (tests run in parallel
+/// threads of one process, so a shared name would race).
+fn model_file(test: &str) -> PathBuf {
+    let p = tmp(&format!("{test}-corridor.json"));
     std::fs::write(&p, CORRIDOR).unwrap();
     p
 }
@@ -42,7 +44,7 @@ fn stdout(o: &std::process::Output) -> String {
 
 #[test]
 fn single_queries_in_text_and_json() {
-    let m = model_file();
+    let m = model_file("single_queries_in_text_and_json");
     let m = m.to_str().unwrap();
     let hidden = stdout(&run(&[
         "region",
@@ -100,7 +102,7 @@ fn single_queries_in_text_and_json() {
 
 #[test]
 fn query_files_match_the_library() {
-    let m = model_file();
+    let m = model_file("query_files_match_the_library");
     let boxes = [
         ([22.0, 0.5, 1.0], [29.0, 5.0, 9.0]),
         ([21.0, 8.5, 4.0], [23.0, 9.8, 6.0]),
@@ -157,7 +159,7 @@ fn query_files_match_the_library() {
 
 #[test]
 fn bad_input_exits_2_and_names_the_query() {
-    let m = model_file();
+    let m = model_file("bad_input_exits_2_and_names_the_query");
     let m = m.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (
