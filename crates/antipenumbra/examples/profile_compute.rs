@@ -5,7 +5,8 @@
 //! doorways in `W` parallel walls, shift 0.75), where `PHASES` is a subset of
 //! `p` (polytope), `l` (extremal lines), `f` (face lattice), `s` (swaths), `F` (the
 //! reference face lattice instead of the fast one), `x` (vertex statistics
-//! only), default `plfs`.
+//! only), `c` (the whole `compute`, with the loops, timed as one), default
+//! `plfs`.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -39,6 +40,17 @@ fn main() {
             *dh.entry(*d).or_insert(0) += 1;
         }
         println!("tight sizes {th:?}\ndegrees {dh:?}");
+        return;
+    }
+    if phases.contains('c') {
+        let s = Instant::now();
+        for _ in 0..reps {
+            black_box(antipenumbra::compute(black_box(&scene)));
+        }
+        println!(
+            "{which}: compute {:.1} us",
+            s.elapsed().as_secs_f64() / reps as f64 * 1e6
+        );
         return;
     }
     let mut t = [0f64; 4];

@@ -96,13 +96,22 @@ pub(crate) fn bottom_up(
                     at[v].push(g as u32);
                 }
             }
+            // (g, f) incidences, counted first so each list is allocated once
+            let mut hits: Vec<(u32, u32)> = Vec::with_capacity(3 * twos.len());
+            let mut count = vec![0usize; threes.len()];
             for (fi, f) in twos.iter().enumerate() {
                 for &g in &at[f.vertices[0]] {
-                    let g = &mut threes[g as usize];
-                    if is_subset(&g.tight, &f.tight) {
-                        g.subfaces.push(fi);
+                    if is_subset(&threes[g as usize].tight, &f.tight) {
+                        hits.push((g, fi as u32));
+                        count[g as usize] += 1;
                     }
                 }
+            }
+            for (g, c) in threes.iter_mut().zip(&count) {
+                g.subfaces.reserve_exact(*c);
+            }
+            for (g, fi) in hits {
+                threes[g as usize].subfaces.push(fi as usize);
             }
             // (2-faces are visited in order, so the lists come out ascending)
         }
@@ -276,6 +285,8 @@ impl TopDown {
         let mut next: Vec<Face> = Vec::new();
         let mut index: HashMap<u64, SmallVec<[u32; 1]>> = HashMap::default();
         let mut touched: Vec<usize> = Vec::new();
+        let mut extra: Vec<usize> = Vec::new();
+        let mut subs: Vec<usize> = Vec::new();
         for h in parents.iter_mut() {
             self.stamp += 1;
             let stamp = self.stamp;
@@ -308,7 +319,7 @@ impl TopDown {
                         .then(a.cmp(&b))
                 });
             }
-            let mut subs: Vec<usize> = Vec::new();
+            subs.clear();
             let mut i = 0;
             while i < touched.len() {
                 let c0 = touched[i];
@@ -332,14 +343,15 @@ impl TopDown {
                         || !is_subset(g, &self.bucket[c])
                 });
                 if maximal {
-                    let mut extra: Vec<usize> = touched[i..j].to_vec();
-                    extra.sort_unstable();
-                    let tight = merge(&h.tight, &extra);
                     let fpv = self.fp[c0];
                     let slot = index.entry(fpv).or_default();
                     let id = match slot.iter().find(|&&k| next[k as usize].vertices == *g) {
                         Some(&k) => k as usize,
                         None => {
+                            extra.clear();
+                            extra.extend_from_slice(&touched[i..j]);
+                            extra.sort_unstable();
+                            let tight = merge(&h.tight, &extra);
                             slot.push(next.len() as u32);
                             next.push(Face {
                                 vertices: g.clone(),
@@ -357,7 +369,7 @@ impl TopDown {
                 self.bucket[c].clear();
             }
             subs.sort_unstable();
-            h.subfaces = subs;
+            h.subfaces = subs.clone();
         }
         next
     }

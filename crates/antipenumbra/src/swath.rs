@@ -142,6 +142,7 @@
 //! certifies, flagged by [`Swath::exact_class`]).
 
 use rustc_hash::FxHashMap as HashMap;
+use smallvec::SmallVec;
 
 use num_bigint::BigInt;
 
@@ -771,9 +772,9 @@ pub fn swaths(
 struct FaceGeom {
     basis: [[f64; 6]; 3],
     /// Unit vertex vectors (basis coordinates), in the face's vertex order.
-    verts: Vec<V3>,
+    verts: SmallVec<[V3; 8]>,
     /// Inward unit normals of its edges.
-    halfplanes: Vec<V3>,
+    halfplanes: SmallVec<[V3; 8]>,
 }
 
 impl FaceGeom {
@@ -808,7 +809,7 @@ fn face_swaths(
 ) {
     let face = &lattice.faces[2][fi];
     let pv = polytope.vertices();
-    let local: Vec<[f64; 6]> = face
+    let local: SmallVec<[[f64; 6]; 8]> = face
         .vertices
         .iter()
         .map(|&v| unit6(frame.to_local(&pv[v].approx)))
@@ -844,13 +845,13 @@ fn face_swaths(
         return;
     }
     let basis = [b0, b1, b2];
-    let verts: Vec<V3> = local
+    let verts: SmallVec<[V3; 8]> = local
         .iter()
         .map(|x| unit(basis.map(|b| dot6(&b, x))))
         .collect();
     let centre = unit(verts.iter().fold([0.0; 3], |a, &v| add(a, v)));
     let pos = |v: usize| face.vertices.binary_search(&v).ok();
-    let mut halfplanes = Vec::new();
+    let mut halfplanes: SmallVec<[V3; 8]> = SmallVec::new();
     for &(s, _) in edges {
         let ev = &lattice.faces[1][s].vertices;
         let (Some(a), Some(b)) = (pos(ev[0]), pos(ev[1])) else {
@@ -901,7 +902,7 @@ fn face_swaths(
             *val = 0.0;
         }
     }
-    let curves: Vec<Curve> = match (p, q) {
+    let curves: SmallVec<[Curve; 2]> = match (p, q) {
         (2, 1) | (1, 2) => {
             let (o, a, b) = if q == 1 { (2, 0, 1) } else { (0, 1, 2) };
             if vals[o] == 0.0 || vals[a] == 0.0 || vals[b] == 0.0 {
@@ -939,7 +940,7 @@ fn face_swaths(
         (1, 0) | (0, 1) => {
             let k = if p == 1 { 0 } else { 2 };
             let others: Vec<usize> = (0..3).filter(|&j| j != k).collect();
-            vec![Curve::Circle {
+            smallvec::smallvec![Curve::Circle {
                 g1: vecs[others[0]],
                 g2: vecs[others[1]],
                 n: vecs[k],
@@ -971,10 +972,10 @@ fn face_swaths(
         })
         .collect();
     // place the crossings on the curves
-    let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::new(); curves.len()];
+    let mut on: Vec<Vec<(f64, usize)>> = vec![Vec::with_capacity(ends.len()); curves.len()];
     for &l in ends {
         let u = unit(geom.coords(&unit6(frame.to_local(&lines[l].plucker.0))));
-        let located: Vec<(f64, f64)> = curves.iter().map(|c| c.locate(u)).collect();
+        let located: SmallVec<[(f64, f64); 2]> = curves.iter().map(|c| c.locate(u)).collect();
         let best = located.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
         for (ci, &(t, off)) in located.iter().enumerate() {
             if off <= best || off < 1e-7 {
