@@ -3,7 +3,7 @@
 //! ```text
 //! antipenumbra region MODEL --from A --cell B --box X0,Y0,Z0,X1,Y1,Z1 [--from-box X0,Y0,Z0,X1,Y1,Z1]
 //! antipenumbra region MODEL --queries QUERIES.json
-//!                     [--prune might|baseline|none] [--threads T] [--format text|json] [-o FILE]
+//!                     [--prune none|might|baseline] [--threads T] [--format text|json] [-o FILE]
 //! ```
 //!
 //! Does cell `A` (or the box `--from-box` in it) see any point of the box
@@ -64,10 +64,11 @@ pub struct RegionArgs {
     #[arg(long, value_name = "QUERIES.json", required_unless_present = "from")]
     pub queries: Option<PathBuf>,
 
-    /// How to bound the walks: the exact PVS of the target cells, pruned
-    /// with `might` (the default) or the full `baseline`; or `none` (walk
-    /// every sequence from the source). The answers are the same.
-    #[arg(long, value_enum, default_value_t = PruneArg::Might)]
+    /// How to bound the walks besides the box itself: `none` (the
+    /// default), or first the exact PVS of the target cells, pruned with
+    /// `might` or the full `baseline` (pays for many queries per target
+    /// cell). The answers are the same.
+    #[arg(long, value_enum, default_value_t = PruneArg::None)]
     pub prune: PruneArg,
 
     /// Worker threads (default: one per core).

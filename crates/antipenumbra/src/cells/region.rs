@@ -51,12 +51,20 @@
 //!
 //! From `A`, a depth-first walk over chains of distinct cells, as in the
 //! exact PVS, ends every chain at `B` (a chain cannot come back to `B`) and
-//! stops at the first visible alternative. Every cell `c` of a chain sees
-//! `B` (the suffix of the line from `c`), so with pruning
-//! ([`RegionOptions::prune`], default [`Prune::Might`]) the exact PVS of
-//! each distinct target cell is computed first (with that pruning) and the
-//! walk keeps to it; a source outside it is hidden at once. The answers do
-//! not depend on the pruning or the number of threads.
+//! stops at the first visible alternative. A chain is not extended once the
+//! box is out of its reach: when the box lies strictly behind the plane of
+//! its last portal, or strictly behind a *separating plane* of its first
+//! and last portals (through an edge of one and a vertex of the other,
+//! with the first on its closed back side and the last on its closed front
+//! side: every point of a line through both, from its crossing of the
+//! last on, is in front; decided with exact `orient3d`, for portals with
+//! exact `f64` vertices). Optionally ([`RegionOptions::prune`]) the exact
+//! PVS of each distinct target cell is computed first and the walk keeps
+//! to it, since every cell `c` of a chain sees `B` (the suffix of the
+//! line from `c`); a source outside it is hidden at once. That pass costs a
+//! whole exact PVS walk per target, so it pays only for many queries per
+//! target. The answers do not depend on the pruning or the number of
+//! threads.
 //!
 //! # Witnesses
 //!
@@ -81,6 +89,7 @@ use super::pvs::{exact_pvs_of, Prune, PvsMethod, PvsOptions};
 use super::sight::{self, centroid, clip_step, line_points, passes, Geometry, Row, Step, V3};
 use super::{Model, Portal};
 use crate::kernel::exact::{self, decompose};
+use crate::kernel::predicates::orient3d;
 use crate::kernel::Sign;
 use crate::scene::{MAX_COORDINATE, MIN_COORDINATE};
 
@@ -196,9 +205,9 @@ pub struct RegionAnswer {
 pub struct RegionOptions {
     /// Worker threads (`None`: rayon's default); answers do not depend on it.
     pub threads: Option<usize>,
-    /// [`Prune::None`]: walk every sequence from the source; otherwise first
-    /// compute the exact PVS of every distinct target cell, pruned this way,
-    /// and keep the walks inside it.
+    /// [`Prune::None`] (the default): walk from the source, bounded by the
+    /// box only; otherwise first compute the exact PVS of every distinct
+    /// target cell, pruned this way, and keep the walks inside it.
     pub prune: Prune,
 }
 
@@ -206,7 +215,7 @@ impl Default for RegionOptions {
     fn default() -> RegionOptions {
         RegionOptions {
             threads: None,
-            prune: Prune::Might,
+            prune: Prune::None,
         }
     }
 }
@@ -634,6 +643,57 @@ fn plane_vertices(step: &Step) -> Vec<(V3, BigInt)> {
     out
 }
 
+/// Whether every line through the closed polygons `first` then `cur` (in
+/// that order) is, from its crossing of `cur` on, strictly away from the
+/// box with corners `corners`: a plane through an edge of one polygon and a
+/// vertex of the other with `first` on its closed back side and `cur` on
+/// its closed front side has every later point of such a line in front
+/// (`g(p + μ (p − s)) = g(p) + μ (g(p) − g(s)) ≥ 0`), so the box is out of
+/// reach when all its corners lie strictly behind. Exact (`orient3d` on
+/// exact `f64` vertices).
+fn separated(first: &[[f64; 3]], cur: &[[f64; 3]], corners: &[[f64; 3]]) -> bool {
+    let side_of = |pts: &[[f64; 3]], a, b, c| -> Option<Sign> {
+        // The common non-zero sign of the points (Zero if all are on the
+        // plane), or None when they are on both sides.
+        let mut s = Sign::Zero;
+        for &x in pts {
+            match (orient3d(a, b, c, x), s) {
+                (Sign::Zero, _) => {}
+                (t, Sign::Zero) => s = t,
+                (t, u) if t != u => return None,
+                _ => {}
+            }
+        }
+        Some(s)
+    };
+    for (src, dst) in [(first, cur), (cur, first)] {
+        let m = src.len();
+        for i in 0..m {
+            let (a, b) = (src[i], src[(i + 1) % m]);
+            for &c in dst {
+                let (Some(fs), Some(cs)) = (side_of(first, a, b, c), side_of(cur, a, b, c)) else {
+                    continue;
+                };
+                // `first` on the closed back side, `cur` on the closed front.
+                let front = match (fs, cs) {
+                    (Sign::Zero, Sign::Zero) => continue,
+                    (f, c) if f == c => continue,
+                    (_, Sign::Zero) if fs == Sign::Positive => Sign::Negative,
+                    (_, Sign::Zero) => Sign::Positive,
+                    (_, c) => c,
+                };
+                if corners.iter().all(|&x| {
+                    let t = orient3d(a, b, c, x);
+                    t != Sign::Zero && t != front
+                }) {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
 // ---------------------------------------------------------------------------
 // The walk.
 
@@ -661,6 +721,8 @@ struct Ctx<'a> {
 /// A query's boxes on the grid and their face steps.
 struct Prepared {
     target: GridBox,
+    /// The target box's corners in real coordinates (exact).
+    corners: Vec<[f64; 3]>,
     target_faces: Vec<Option<Step>>,
     source: Option<(GridBox, Vec<Option<Step>>)>,
 }
@@ -786,6 +848,30 @@ impl Ctx<'_> {
         }
     }
 
+    /// Whether no line through `levels` can meet the target box after the
+    /// last level: the box lies strictly behind the last portal's plane,
+    /// or beyond a separating plane of the first and last model portals
+    /// ([`separated`], when both have exact `f64` vertices).
+    fn excluded(&self, levels: &[Level], prep: &Prepared) -> bool {
+        let last = &levels.last().expect("a level").step;
+        if prep
+            .target
+            .corners
+            .iter()
+            .all(|v| (sight::dot3(&last.n, v) - &last.c).is_negative())
+        {
+            return true;
+        }
+        let Some(first) = levels.iter().find_map(|l| l.portal) else {
+            return false;
+        };
+        if first == last.portal {
+            return false;
+        }
+        let (g0, g1) = (&self.geom.portals[first], &self.geom.portals[last.portal]);
+        g0.exact_f64 && g1.exact_f64 && separated(&g0.approx, &g1.approx, &prep.corners)
+    }
+
     fn prepare(&self, t: usize, s: Option<usize>, q: &RegionQuery) -> Prepared {
         let grid = self.geom.grid;
         let faces = |first: usize, into: usize| -> Vec<Option<Step>> {
@@ -796,6 +882,17 @@ impl Ctx<'_> {
         let box_cell = self.aug.portals[t].cells[1];
         Prepared {
             target: GridBox::new(&q.region, grid),
+            corners: (0..8)
+                .map(|i| {
+                    std::array::from_fn(|k| {
+                        if i >> k & 1 == 1 {
+                            q.region.max[k]
+                        } else {
+                            q.region.min[k]
+                        }
+                    })
+                })
+                .collect(),
             target_faces: faces(t, box_cell),
             source: s.map(|s| {
                 (
@@ -880,7 +977,7 @@ impl Ctx<'_> {
                         break;
                     }
                 }
-                if !ok {
+                if !ok || self.excluded(&levels, &prep) {
                     continue;
                 }
                 if let Some(w) = self.walk(&mut levels, q, &prep, allowed, &mut on_path, &mut count)
@@ -946,6 +1043,10 @@ impl Ctx<'_> {
             };
             *count += 1;
             if !self.push(levels, step, Some(p)) {
+                continue;
+            }
+            if self.excluded(levels, prep) {
+                levels.pop();
                 continue;
             }
             if next == q.cell {
