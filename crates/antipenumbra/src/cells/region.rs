@@ -263,6 +263,12 @@ pub enum RegionErrorKind {
         /// `"box"` or `"from_box"`.
         field: &'static str,
     },
+    /// More queries than the model's cell limit leaves room for (each box
+    /// becomes a cell internally; reported for the first query too many).
+    TooMany {
+        /// The limit on queries for this model.
+        limit: usize,
+    },
     /// `min ≥ max` along an axis (boxes need positive extent).
     Empty {
         /// `"box"` or `"from_box"`.
@@ -284,6 +290,9 @@ impl fmt::Display for RegionError {
                 f,
                 "{field}: cell {cell} out of range (the model has {cells} cells)"
             ),
+            RegionErrorKind::TooMany { limit } => {
+                write!(f, "too many queries for this model (at most {limit})")
+            }
             RegionErrorKind::NonFinite { field } => {
                 write!(f, "{field}: coordinate is not finite")
             }
@@ -338,6 +347,13 @@ fn check_box(query: usize, field: &'static str, b: &Aabb) -> Result<(), RegionEr
 
 /// Checks every query (cells in range, boxes finite, in range, not empty).
 pub fn validate(model: &Model, queries: &[RegionQuery]) -> Result<(), RegionError> {
+    let limit = (super::MAX_CELLS - model.cells) / 2;
+    if queries.len() > limit {
+        return Err(RegionError {
+            query: limit,
+            kind: RegionErrorKind::TooMany { limit },
+        });
+    }
     for (i, q) in queries.iter().enumerate() {
         for (field, cell) in [("from", q.from), ("cell", q.cell)] {
             if cell >= model.cells {
