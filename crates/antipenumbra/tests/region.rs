@@ -719,6 +719,15 @@ fn hidden_boxes_in_visible_cells_are_never_hit_by_sampled_segments() {
         });
     }
     let ans = run(&b.model, &qs, Prune::Might);
+    let none = region_visibility(&b.model, &qs, &opts(Prune::None, 1))
+        .unwrap()
+        .answers;
+    for (i, (a, n)) in ans.iter().zip(&none).enumerate() {
+        assert_eq!(
+            a.visible, n.visible,
+            "query {i}: pruning changes the answer"
+        );
+    }
     let mut hidden = 0;
     let mut visible = 0;
     for (i, (q, a)) in qs.iter().zip(&ans).enumerate() {
