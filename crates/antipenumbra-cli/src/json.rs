@@ -84,8 +84,11 @@
 //!     }, ...
 //!   ],
 //!   "components": [               // one per connected component of the
-//!     {"swaths": [i, j, ...]}, ...// antipenumbra's boundary: its penumbral
-//!   ],                            // swaths in loop order
+//!     {"swaths": [i, j, ...],     // antipenumbra's boundary: its penumbral
+//!      "closed": true,            // swaths in loop order (closed: false
+//!      "inner": [k, ...]}, ...    // when degenerate input defeats the walk);
+//!   ],                            // inner: the other half of a ring around
+//!                                 // a planar piece, not walked
 //!                                 // `antipenumbra::compute` (not parsing)
 //!   "antiumbra": {                // the points that see all of the light
 //!     "halfspaces": [             // it is the intersection of these (index
@@ -319,6 +322,15 @@ pub struct SwathDoc {
 pub struct ComponentDoc {
     /// Its penumbral swaths in loop order.
     pub swaths: Vec<usize>,
+    /// Whether `swaths` is a closed walk (each consecutive pair and the last
+    /// and first share an extremal line); `false` only in degenerate input
+    /// the walk cannot close (then `swaths` is in breadth-first order).
+    pub closed: bool,
+    /// Penumbral swaths of the component the walk does not follow: the
+    /// second half of a ring of pencils around a planar piece of the
+    /// boundary, covering the same piece as swaths of the walk. Usually
+    /// empty.
+    pub inner: Vec<usize>,
 }
 
 /// The alternating sum `f0 − f1 + f2 − …`.
@@ -393,6 +405,8 @@ impl ComputeDoc {
                 .iter()
                 .map(|k| ComponentDoc {
                     swaths: k.swaths.clone(),
+                    closed: k.closed,
+                    inner: k.inner.clone(),
                 })
                 .collect(),
             timing_ms,
@@ -765,5 +779,7 @@ mod tests {
         let comps = v["components"].as_array().unwrap();
         assert_eq!(comps.len(), 1);
         assert!(!comps[0]["swaths"].as_array().unwrap().is_empty());
+        assert_eq!(comps[0]["closed"], serde_json::json!(true));
+        assert_eq!(comps[0]["inner"], serde_json::json!([]));
     }
 }
