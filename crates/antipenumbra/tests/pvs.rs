@@ -5,7 +5,7 @@
 
 use antipenumbra::cells::building::{self, Building, BuildingOptions};
 use antipenumbra::cells::pvs::{
-    baseline_pvs, exact_pvs, exact_pvs_of, Prune, Pvs, PvsMethod, PvsOptions,
+    baseline_pvs, exact_pvs, exact_pvs_of, might_pvs, Prune, Pvs, PvsMethod, PvsOptions,
 };
 use antipenumbra::cells::{Model, Portal};
 use antipenumbra::generate::SplitMix64;
@@ -543,4 +543,191 @@ fn rotated_buildings_keep_every_sampled_sight_line() {
             );
         }
     }
+}
+
+// ---------------------------------------------------------------------------
+// The cheap bound `might`: might ⊇ baseline ⊇ exact (unpruned), everywhere.
+
+fn might(threads: usize) -> PvsOptions {
+    PvsOptions {
+        method: PvsMethod::Might,
+        threads: Some(threads),
+        prune: Prune::None,
+    }
+}
+
+fn assert_contains(outer: &Pvs, inner: &Pvs, what: &str) {
+    assert_eq!(outer.visible.len(), inner.visible.len());
+    for (c, v) in inner.visible.iter().enumerate() {
+        for &o in v {
+            assert!(outer.sees(c, o), "{what}: {c} -> {o} missing");
+        }
+    }
+}
+
+/// `might ⊇ baseline ⊇ exact` (the exact PVS without pruning, so that it
+/// does not depend on the bounds it is checked against).
+fn check_chain(m: &Model, name: &str) -> (Pvs, Pvs, Pvs) {
+    let mi = might_pvs(m, &might(2));
+    let base = baseline_pvs(m, &PvsOptions::default());
+    let ex = exact_pvs(m, &exact(2, false));
+    check_basic_bound(m, &mi);
+    assert_contains(&mi, &base, &format!("{name}: might ⊇ baseline"));
+    assert_contains(&base, &ex, &format!("{name}: baseline ⊇ exact"));
+    assert_contains(&mi, &ex, &format!("{name}: might ⊇ exact"));
+    (mi, base, ex)
+}
+
+fn check_basic_bound(m: &Model, p: &Pvs) {
+    assert_eq!(p.visible.len(), m.cells);
+    for c in 0..m.cells {
+        assert!(p.visible[c].windows(2).all(|w| w[0] < w[1]));
+        assert!(p.sees(c, c));
+        for &(_, o) in m.neighbors(c) {
+            assert!(p.sees(c, o), "{c} does not see its neighbour {o}");
+        }
+    }
+}
+
+#[test]
+fn might_holds_the_baseline_and_the_exact_pvs_on_buildings() {
+    for (rooms, floors, seed) in [(120, 2, 7), (150, 3, 9)] {
+        let b = build(rooms, floors, seed);
+        let (mi, base, ex) = check_chain(&b.model, &format!("building {rooms}/{floors}/{seed}"));
+        // A real bound: not everything, and the baseline is tighter.
+        assert!(mi.totals().average < 0.9 * b.model.cells as f64);
+        assert!(base.totals().pairs <= mi.totals().pairs);
+        assert!(ex.totals().pairs <= base.totals().pairs);
+        // Same answer on any number of threads.
+        for t in [1, 3] {
+            let other = might_pvs(&b.model, &might(t));
+            assert_eq!(other.visible, mi.visible);
+            assert_eq!(other.sequences_explored, mi.sequences_explored);
+        }
+        // Every sampled sight line is kept by the bound.
+        for (start, cells) in &sample_sight_lines(&b, seed * 31 + 5, 5000) {
+            for &c in cells {
+                assert!(
+                    mi.sees(*start, c),
+                    "might: {start} should see {c} ({cells:?})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn might_holds_every_sight_line_of_a_rotated_building() {
+    let b = build(100, 2, 6);
+    let m = rotated(&b.model, 11);
+    assert!(m.portals.iter().filter(|p| !p.convex).count() > m.portals.len() / 4);
+    let (mi, _, _) = check_chain(&m, "rotated building");
+    for (start, cells) in &sample_sight_lines(&b, 91, 5000) {
+        for &c in cells {
+            assert!(mi.sees(*start, c), "rotated might: {start} should see {c}");
+        }
+    }
+}
+
+#[test]
+fn might_keeps_grazing_and_corner_lines() {
+    // Aligned doorways whose only sight lines lie in the plane y = 1.
+    let m = doorways([0.0, 1.0]);
+    let mi = might_pvs(&m, &might(1));
+    assert!(mi.sees(0, 3) && mi.sees(3, 0), "{:?}", mi.visible);
+    // Four wedge cells around the z axis' origin: a (x ≤ 0, z ≤ 0),
+    // b (x ≤ 0, z ≥ 0), c1 (x ≥ 0, y ≤ 0), c2 (x ≥ 0, y ≥ 0), joined only
+    // by S = a|b, P1 = b|c1 and P2 = c1|c2. The only lines from a through
+    // S, P1, P2 pass through the origin; P2 lies behind S's plane.
+    let s = vec![
+        [-1.0, -1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [-1.0, 1.0, 0.0],
+    ];
+    let p1 = vec![
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, -1.0, 1.0],
+    ];
+    let p2 = vec![
+        [0.0, 0.0, -1.0],
+        [1.0, 0.0, -1.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+    ];
+    // Orient each winding so that its normal points into its first cell.
+    let orient = |poly: Vec<[f64; 3]>, into_first: [f64; 3]| {
+        let n = {
+            let (a, b, c) = (poly[0], poly[1], poly[2]);
+            let u = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+            let v = [c[0] - b[0], c[1] - b[1], c[2] - b[2]];
+            [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ]
+        };
+        if n[0] * into_first[0] + n[1] * into_first[1] + n[2] * into_first[2] > 0.0 {
+            poly
+        } else {
+            poly.into_iter().rev().collect()
+        }
+    };
+    let m = Model::new(
+        4,
+        vec![
+            Portal::new([0, 1], orient(s, [0.0, 0.0, -1.0])),
+            Portal::new([1, 2], orient(p1, [-1.0, 0.0, 0.0])),
+            Portal::new([2, 3], orient(p2, [0.0, -1.0, 0.0])),
+        ],
+        None,
+    )
+    .unwrap();
+    let (mi, base, ex) = check_chain(&m, "wedges");
+    let _ = (&base, &ex);
+    assert!(mi.sees(0, 3), "{:?}", mi.visible);
+}
+
+/// The cells within `depth` portals of `start` and the portals among them,
+/// renumbered: a small real sub-model.
+fn sub_model(m: &Model, start: usize, cells: usize) -> Model {
+    let mut index = vec![usize::MAX; m.cells];
+    let mut order = vec![start];
+    index[start] = 0;
+    let mut i = 0;
+    while i < order.len() && order.len() < cells {
+        for &(_, o) in m.neighbors(order[i]) {
+            if index[o] == usize::MAX && order.len() < cells {
+                index[o] = order.len();
+                order.push(o);
+            }
+        }
+        i += 1;
+    }
+    let portals = m
+        .portals
+        .iter()
+        .filter(|p| p.cells.iter().all(|&c| index[c] != usize::MAX))
+        .map(|p| Portal::new([index[p.cells[0]], index[p.cells[1]]], p.polygon.clone()))
+        .collect();
+    Model::new(order.len(), portals, None).unwrap()
+}
+
+#[test]
+fn might_holds_the_baseline_and_the_exact_pvs_on_portal_file_pieces() {
+    let text = data_file("start.prt").expect("start.prt");
+    let m = Model::from_prt(&text).unwrap();
+    // The whole file: might ⊇ baseline, one answer for any thread count.
+    let mi = might_pvs(&m, &might(2));
+    check_basic_bound(&m, &mi);
+    assert_eq!(might_pvs(&m, &might(1)).visible, mi.visible);
+    let mut inexact = 0;
+    for start in [0usize, 40, 120] {
+        let sub = sub_model(&m, start, 14);
+        inexact += sub.portals.iter().filter(|p| !p.convex).count();
+        check_chain(&sub, &format!("start.prt around {start}"));
+    }
+    assert!(inexact > 0, "the pieces hold no inexact winding");
 }

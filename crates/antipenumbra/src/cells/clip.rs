@@ -110,45 +110,6 @@ impl Winding {
         b
     }
 
-    /// A point set whose convex hull is the box `b` (for bounds only: its
-    /// ideal region is the box, not a planar polygon, so it must not be
-    /// clipped). A box flat along an axis gives its 4 corners in order.
-    pub fn of_box(b: [[f64; 3]; 2]) -> Winding {
-        let [lo, hi] = b;
-        let mut pts = Pts::new();
-        if let Some(k) = (0..3).find(|&k| lo[k] == hi[k]) {
-            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            for (u, v) in [
-                (lo[i], lo[j]),
-                (hi[i], lo[j]),
-                (hi[i], hi[j]),
-                (lo[i], hi[j]),
-            ] {
-                let mut p = [0.0; 3];
-                p[k] = lo[k];
-                p[i] = u;
-                p[j] = v;
-                pts.push(p);
-            }
-        } else {
-            for z in [lo[2], hi[2]] {
-                for (x, y) in [
-                    (lo[0], lo[1]),
-                    (hi[0], lo[1]),
-                    (hi[0], hi[1]),
-                    (lo[0], hi[1]),
-                ] {
-                    pts.push([x, y, z]);
-                }
-            }
-        }
-        Winding {
-            pts,
-            slack: 0.0,
-            thick: 0.0,
-        }
-    }
-
     /// The mean of the points (approximate).
     pub fn centroid(&self) -> [f64; 3] {
         let m = self.pts.len() as f64;
@@ -394,6 +355,16 @@ impl Separation {
     /// edge of one and a vertex of the other, plus the planes of both), each
     /// verified with bounds, and up to three separating directions.
     pub fn new(source: &Winding, pass: &Winding) -> Separation {
+        Separation::build(source, pass, true)
+    }
+
+    /// The planes of `source` and `pass` only (when they separate), and the
+    /// directions: Quake's cheap clip, valid in the same way.
+    pub fn planes(source: &Winding, pass: &Winding) -> Separation {
+        Separation::build(source, pass, false)
+    }
+
+    fn build(source: &Winding, pass: &Winding, edges: bool) -> Separation {
         let scale = source.scale().max(pass.scale()).max(TINY);
         let mut out = Separation::default();
         let try_plane = |n: [f64; 3], c: f64, out: &mut Separation| {
@@ -405,20 +376,24 @@ impl Separation {
                 return;
             }
             let tol = ACCEPT * plane.n1 * scale;
-            // A quick test on the raw values: the verified bounds below are
-            // wider, so a plane failing here would fail there too.
-            let raw = |w: &Winding| {
-                w.pts
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &p| {
-                        let v = dot(plane.n, p) - plane.c;
-                        (lo.min(v), hi.max(v))
-                    })
-            };
-            let (rls, rhs) = raw(source);
-            let (rlp, rhp) = raw(pass);
-            if !(rhs <= rlp + tol || rls >= rhp - tol) {
-                return;
+            // A quick test on the raw values, stopping as soon as neither
+            // order can hold (rejecting a plane only keeps more; the
+            // verified bounds below decide acceptance).
+            let raw = |p: [f64; 3]| dot(plane.n, p) - plane.c;
+            let (mut rls, mut rhs) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &p in &source.pts {
+                let v = raw(p);
+                rls = rls.min(v);
+                rhs = rhs.max(v);
+            }
+            let (mut below, mut above) = (true, true);
+            for &p in &pass.pts {
+                let v = raw(p);
+                below &= rhs <= v + tol;
+                above &= rls >= v - tol;
+                if !(below || above) {
+                    return;
+                }
             }
             let (ls, hs) = plane.bounds(source);
             let (lp, hp) = plane.bounds(pass);
@@ -436,21 +411,23 @@ impl Separation {
                 overlap,
             });
         };
-        for (a, b) in [(source, pass), (pass, source)] {
-            let n = a.pts.len();
-            if n < 2 {
-                continue;
-            }
-            for i in 0..n {
-                let p0 = a.pts[i];
-                let p1 = a.pts[(i + 1) % n];
-                if p0 == p1 {
+        if edges {
+            for (a, b) in [(source, pass), (pass, source)] {
+                let n = a.pts.len();
+                if n < 2 {
                     continue;
                 }
-                let e = sub(p1, p0);
-                for &v in &b.pts {
-                    let nrm = cross(e, sub(v, p0));
-                    try_plane(nrm, dot(nrm, p0), &mut out);
+                for i in 0..n {
+                    let p0 = a.pts[i];
+                    let p1 = a.pts[(i + 1) % n];
+                    if p0 == p1 {
+                        continue;
+                    }
+                    let e = sub(p1, p0);
+                    for &v in &b.pts {
+                        let nrm = cross(e, sub(v, p0));
+                        try_plane(nrm, dot(nrm, p0), &mut out);
+                    }
                 }
             }
         }

@@ -77,6 +77,7 @@ mod clip;
 mod cone;
 mod exact_pvs;
 mod json;
+mod might;
 mod prt;
 pub mod pvs;
 mod sight;

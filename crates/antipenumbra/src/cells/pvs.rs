@@ -3,9 +3,10 @@
 //! A cell `B` is visible from a cell `A` when some line meets the portals of a
 //! chain of cells from `A` to `B` in order along the line (the portal regions
 //! being closed: grazing lines count). [`pvs`] computes a superset with the
-//! method chosen by [`PvsOptions::method`]; today that is
-//! [`PvsMethod::Baseline`], the conservative portal flood of Quake's `vis`
-//! ([`baseline_pvs`]). Other methods plug in as further [`PvsMethod`] variants.
+//! method chosen by [`PvsOptions::method`]: [`PvsMethod::Baseline`], the
+//! conservative portal flood of Quake's `vis` ([`baseline_pvs`]),
+//! [`PvsMethod::Exact`] ([`exact_pvs`]), or [`PvsMethod::Might`], the cheap
+//! bound that prunes both ([`might_pvs`]).
 //!
 //! # The baseline
 //!
@@ -23,18 +24,25 @@
 //! Quake's "nothing new can be seen" pruning is kept, in a form that does not
 //! depend on timing:
 //!
-//! * first a cheap superset `might(S)` of every `vis(S)` is computed by the
-//!   same flood with one state per directed portal instead of one per path,
-//!   the state's pass and source being boxes that hold everything any path
-//!   brings there (separators verified against a box hold for all it
-//!   contains);
+//! * first a cheap superset `might(S)` of every `vis(S)` is computed: Quake
+//!   vis's base pass, a plain flood from `b` through the portals *in front*
+//!   of `S`, decided exactly ([`super::might`]; [`might_pvs`] gives it as a
+//!   PVS), then tightened by symmetry (a cell that `a` sees sees `a` back);
 //! * the floods then run in parallel in order of increasing `might`; the
 //!   flood at position `i` waits for the floods at positions below `i − 16`
 //!   and may use their results, never others'. It bounds what the subtree
 //!   below a portal `e` can reach by `vis(e)` if `e` is one of those, by
 //!   `might(e)` otherwise, intersected along the path (a line through a chain
 //!   passes through every suffix of it, so the subtree below `e` sees only
-//!   cells of `vis(e)`), and skips portals and subtrees that can add nothing.
+//!   cells of `vis(e)`), skips portals into cells outside the bound and
+//!   subtrees that can add nothing, and starts from the cells of `might(S)`
+//!   that can still see `a` back through one of their portals (by those
+//!   portals' bounds).
+//! * Per step the target is clipped by all separators of the source and
+//!   the pass (cached per pass); a target that survives marks its cell
+//!   seen, and only if something beyond may be new is the source clipped,
+//!   by the planes of the target and the pass (Quake's cheap source clip),
+//!   and the path extended.
 //!
 //! The result and [`Pvs::sequences_explored`] are therefore the same for any
 //! number of threads.
@@ -83,11 +91,11 @@ use std::sync::{Condvar, Mutex, OnceLock};
 use std::time::Instant;
 
 use rayon::prelude::*;
-use rustc_hash::FxHashMap;
 
 use super::clip::{Separation, Winding};
 use super::exact_pvs::Bounds;
 pub use super::exact_pvs::Witness;
+use super::might;
 use super::Model;
 
 /// How to compute a PVS.
@@ -100,6 +108,9 @@ pub enum PvsMethod {
     /// The exact PVS: a depth-first walk over portal sequences, each decided
     /// exactly in Plücker space ([`exact_pvs`]; see [`super::exact_pvs`]).
     Exact,
+    /// The cheap conservative bound `might` that prunes the other two
+    /// ([`might_pvs`]; see [`super::might`]).
+    Might,
 }
 
 impl PvsMethod {
@@ -108,6 +119,7 @@ impl PvsMethod {
         match self {
             PvsMethod::Baseline => "baseline",
             PvsMethod::Exact => "exact",
+            PvsMethod::Might => "might",
         }
     }
 }
@@ -130,11 +142,12 @@ pub struct PvsOptions {
 pub enum Prune {
     /// No pruning: every sequence a line passes is followed.
     None,
-    /// The baseline's cheap superset `might(S)` of what each directed
-    /// portal reaches (one flood state per directed portal).
+    /// The cheap superset `might(S)` of what each directed portal reaches
+    /// (Quake vis's base pass, exact; see [`super::might`]).
     Might,
-    /// The full baseline (tighter, but its floods can cost more than the
-    /// exact walk; its PVS comes back from [`exact_pvs_of`]).
+    /// The full baseline (tighter than `Might`; on generated buildings
+    /// cheaper overall, on real portal files its floods can cost more than
+    /// the exact walk; its PVS comes back from [`exact_pvs_of`]).
     Baseline,
 }
 
@@ -205,6 +218,7 @@ pub fn pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     match opts.method {
         PvsMethod::Baseline => baseline_pvs(model, opts),
         PvsMethod::Exact => exact_pvs(model, opts),
+        PvsMethod::Might => might_pvs(model, opts),
     }
 }
 
@@ -323,34 +337,32 @@ struct Directed {
     to: usize,
 }
 
-/// The cheap `might` supersets as pruning bounds: per cell the union over
-/// its portals (and itself), per directed portal its set.
-fn might_bounds(model: &Model) -> Bounds {
-    let windings: Vec<Winding> = model.portals.iter().map(Winding::of_portal).collect();
-    let mut directed = Vec::with_capacity(2 * model.portals.len());
-    for (i, p) in model.portals.iter().enumerate() {
-        directed.push(Directed {
-            portal: i,
-            from: p.cells[0],
-            to: p.cells[1],
-        });
-        directed.push(Directed {
-            portal: i,
-            from: p.cells[1],
-            to: p.cells[0],
-        });
-    }
-    let reach: Vec<Vec<u32>> = (0..directed.len())
+/// `might(d)` for every directed portal `d` (`2 p`: into `cells[1]`), each
+/// sorted and holding its far cell, and the number of portals the floods
+/// passed (see [`super::might`]).
+fn might_sets(model: &Model) -> (Vec<Vec<u32>>, u64) {
+    let fronts = might::fronts(model);
+    let per: Vec<([Vec<u32>; 2], u64)> = (0..model.portals.len())
         .into_par_iter()
-        .map(|d| {
-            let mut v = might_flood(model, &windings, directed[d]);
-            v.push(directed[d].to as u32);
-            v.sort_unstable();
-            v.dedup();
-            v
-        })
+        .map_init(
+            || might::Scratch::new(model),
+            |sc, p| might::might_of_portal(model, &fronts, p, sc),
+        )
         .collect();
-    let pvs = (0..model.cells)
+    let mut passed = 0;
+    let mut reach = Vec::with_capacity(2 * per.len());
+    for ([a, b], n) in per {
+        reach.push(a);
+        reach.push(b);
+        passed += n;
+    }
+    might::symmetrize(model, &mut reach);
+    (reach, passed)
+}
+
+/// Per cell: itself and the cells of `reach` over its portals, sorted.
+fn cell_sets(model: &Model, reach: &[Vec<u32>]) -> Vec<Vec<usize>> {
+    (0..model.cells)
         .into_par_iter()
         .map(|c| {
             let mut v = vec![c];
@@ -365,8 +377,48 @@ fn might_bounds(model: &Model) -> Bounds {
             v.dedup();
             v
         })
-        .collect();
-    Bounds { pvs, reach }
+        .collect()
+}
+
+/// The cheap `might` supersets as pruning bounds: per cell the union over
+/// its portals (and itself), per directed portal its set.
+fn might_bounds(model: &Model) -> Bounds {
+    let (reach, _) = might_sets(model);
+    Bounds {
+        pvs: cell_sets(model, &reach),
+        reach,
+    }
+}
+
+/// The cheap conservative bound `might` as a PVS: every cell sees itself
+/// and the cells of `might(S)` for its portals `S` (see [`super::might`]);
+/// `opts.method` is ignored. [`Pvs::sequences_explored`] counts the portals
+/// the floods passed.
+pub fn might_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
+    let start = Instant::now();
+    let run = || might_sets(model);
+    let (reach, passed) = with_threads(opts.threads, run);
+    Pvs {
+        method: PvsMethod::Might,
+        visible: cell_sets(model, &reach),
+        sequences_explored: passed,
+        seconds: start.elapsed().as_secs_f64(),
+        witnesses: Vec::new(),
+    }
+}
+
+/// Runs `f` on a pool of `threads` workers (`None`: the current pool).
+fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
+    match threads {
+        Some(t) => match rayon::ThreadPoolBuilder::new()
+            .num_threads(t.max(1))
+            .build()
+        {
+            Ok(pool) => pool.install(f),
+            Err(_) => f(),
+        },
+        None => f(),
+    }
 }
 
 /// The baseline: every cell's PVS, the sequences followed, and the cells
@@ -387,10 +439,7 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
         });
     }
     // A cheap superset of vis for every directed portal, for pruning.
-    let might: Vec<Vec<u32>> = (0..directed.len())
-        .into_par_iter()
-        .map(|d| might_flood(model, &windings, directed[d]))
-        .collect();
+    let (might, _) = might_sets(model);
     // Small floods first, so that big ones can prune with finished sets.
     let mut order: Vec<usize> = (0..directed.len()).collect();
     order.sort_by_key(|&d| (might[d].len(), d));
@@ -527,7 +576,24 @@ fn flood<'a>(
     set(&mut on_path, d.to);
     let mut sequences = 1u64;
     // The might lists of the frames, stacked.
-    let mut arena: Vec<u32> = might_sets[directed_index(model, d.portal, d.to)].clone();
+    // Symmetry: a cell `c` seen from `d.from` sees `d.from` back through one
+    // of its portals `t`, so `d.from` is in `t`'s bound (its finished vis,
+    // or its might). Drop the cells for which no such portal is left.
+    let from = d.from as u32;
+    let mut arena: Vec<u32> = might_sets[directed_index(model, d.portal, d.to)]
+        .iter()
+        .copied()
+        .filter(|&c| {
+            c as usize == d.to
+                || model.neighbors(c as usize).iter().any(|&(q, y)| {
+                    let t = directed_index(model, q, y);
+                    done(t)
+                        .unwrap_or(&might_sets[t])
+                        .binary_search(&from)
+                        .is_ok()
+                })
+        })
+        .collect();
     let mut stack = vec![Frame {
         source: windings[d.portal].clone(),
         cell: d.to,
@@ -576,34 +642,42 @@ fn flood<'a>(
             arena.truncate(base);
             continue;
         }
+        if arena[base..].binary_search(&(next as u32)).is_err() {
+            // `next` itself is outside the bound: no line reaches it.
+            arena.truncate(base);
+            continue;
+        }
         let target = &windings[p];
-        let (clipped, source) = match &top.pass {
-            None => (Some(target.clone()), Some(top.source.clone())),
-            Some(pass) => {
-                let sep = top
-                    .separation
-                    .get_or_insert_with(|| Separation::new(&top.source, pass));
-                match sep.clip(target) {
-                    None => (None, None),
-                    // Lines meet the target, the pass and the source in the
-                    // reverse order too: clip the source the same way.
-                    Some(t) => {
-                        let s = Separation::new(&t, pass).clip(&top.source);
-                        (Some(t), s)
-                    }
-                }
-            }
+        let clipped = match &top.pass {
+            None => Some(target.clone()),
+            Some(pass) => top
+                .separation
+                .get_or_insert_with(|| Separation::new(&top.source, pass))
+                .clip(target),
         };
-        let (Some(clipped), Some(source)) = (clipped, source) else {
+        let Some(clipped) = clipped else {
             arena.truncate(base);
             continue;
         };
         sequences += 1;
         set(&mut seen, next);
         if !arena[base..].iter().any(|&c| !get(&seen, c as usize)) {
+            // Nothing beyond can be new: no need to go on (or to clip the
+            // source).
             arena.truncate(base);
             continue;
         }
+        // Lines meet the target, the pass and the source in the reverse
+        // order too: clip the source the same way (with the planes of the
+        // target and the pass only, as Quake does; cheap).
+        let source = match &top.pass {
+            None => Some(top.source.clone()),
+            Some(pass) => Separation::planes(&clipped, pass).clip(&top.source),
+        };
+        let Some(source) = source else {
+            arena.truncate(base);
+            continue;
+        };
         set(&mut on_path, next);
         let top_end = arena.len();
         stack.push(Frame {
@@ -625,174 +699,4 @@ fn flood<'a>(
         }
     }
     (out, sequences)
-}
-
-/// How often the region of a state may grow before it is widened to the
-/// whole portal (which bounds the work of [`merged_flood`]).
-const MAX_GROWTH: u8 = 16;
-
-/// A superset of `vis(d)`, cheap to compute: [`merged_flood`] from the
-/// portals out of `d`'s far cell.
-fn might_flood(model: &Model, windings: &[Winding], d: Directed) -> Vec<u32> {
-    let mut seeds = Vec::new();
-    for &(p, y) in model.neighbors(d.to) {
-        if y != d.from && p != d.portal {
-            seeds.push(Seed {
-                state: directed_index(model, p, y),
-                source: SourceRegion::Original,
-                pass: windings[p].bbox(),
-            });
-        }
-    }
-    let mut cells = merged_flood(model, windings, d, &seeds);
-    cells.push(d.to as u32);
-    cells.sort_unstable();
-    cells.dedup();
-    cells
-}
-
-/// The source of a merged state: the source portal itself, or a box that
-/// holds every clipped source brought to the state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum SourceRegion {
-    Original,
-    Box([[f64; 3]; 2]),
-}
-
-/// A starting state of [`merged_flood`]: directed portal `state`, reached by
-/// lines through `source` and then through the box `pass` (on the portal).
-#[derive(Debug, Clone, Copy)]
-struct Seed {
-    state: usize,
-    source: SourceRegion,
-    pass: [[f64; 3]; 2],
-}
-
-fn box_union(a: [[f64; 3]; 2], b: [[f64; 3]; 2]) -> [[f64; 3]; 2] {
-    let mut u = a;
-    for k in 0..3 {
-        u[0][k] = u[0][k].min(b[0][k]);
-        u[1][k] = u[1][k].max(b[1][k]);
-    }
-    u
-}
-
-/// The flood of [`flood`] with one state per directed portal `e` instead of
-/// one per path: the state's pass is a box holding every clipped `e` that
-/// any path brings, its source a box holding every clipped source (or the
-/// source portal itself). Sound because separators verified for a box hold
-/// for every region inside it; a state is expanded again whenever it grows,
-/// until nothing grows (after [`MAX_GROWTH`] growths it is widened to the
-/// whole portal and the whole source, and stops growing). Returns the cells
-/// of the states reached (not necessarily sorted).
-fn merged_flood(model: &Model, windings: &[Winding], d: Directed, seeds: &[Seed]) -> Vec<u32> {
-    let original = &windings[d.portal];
-    let original_box = original.bbox();
-    let mut st = MergedState {
-        states: FxHashMap::default(),
-        queue: std::collections::VecDeque::new(),
-    };
-    for s in seeds {
-        st.grow(s.state, s.source, s.pass, windings, original_box);
-    }
-    while let Some(e) = st.queue.pop_front() {
-        let entry = st.states.get_mut(&e).expect("queued states exist");
-        entry.queued = false;
-        let (src, pass_box) = (entry.source, entry.pass);
-        let p = e / 2;
-        let x = far_cell(model, e);
-        let source = match src {
-            SourceRegion::Original => original.clone(),
-            SourceRegion::Box(b) => Winding::of_box(b),
-        };
-        let pass = Winding::of_box(pass_box);
-        let sep = Separation::new(&source, &pass);
-        for &(q, y) in model.neighbors(x) {
-            if q == p || y == d.from || y == d.to {
-                continue;
-            }
-            let f = directed_index(model, q, y);
-            if st.states.get(&f).is_some_and(|s| s.growth > MAX_GROWTH) {
-                // Widened for good: `grow` would ignore whatever the clip gives.
-                continue;
-            }
-            if let Some(t) = sep.clip(&windings[q]) {
-                st.grow(f, src, t.bbox(), windings, original_box);
-            }
-        }
-    }
-    st.states
-        .keys()
-        .map(|&e| far_cell(model, e) as u32)
-        .collect()
-}
-
-/// The cell directed portal `e` leads into.
-fn far_cell(model: &Model, e: usize) -> usize {
-    model.portals[e / 2].cells[1 - e % 2]
-}
-
-struct MergedState {
-    states: FxHashMap<usize, MergedEntry>,
-    queue: std::collections::VecDeque<usize>,
-}
-
-struct MergedEntry {
-    source: SourceRegion,
-    pass: [[f64; 3]; 2],
-    growth: u8,
-    queued: bool,
-}
-
-impl MergedState {
-    /// Adds a source and a pass box to state `e`, queueing `e` if it grew.
-    fn grow(
-        &mut self,
-        e: usize,
-        src: SourceRegion,
-        b: [[f64; 3]; 2],
-        windings: &[Winding],
-        original_box: [[f64; 3]; 2],
-    ) {
-        let entry = match self.states.entry(e) {
-            std::collections::hash_map::Entry::Vacant(v) => {
-                v.insert(MergedEntry {
-                    source: src,
-                    pass: b,
-                    growth: 0,
-                    queued: true,
-                });
-                self.queue.push_back(e);
-                return;
-            }
-            std::collections::hash_map::Entry::Occupied(o) => o.into_mut(),
-        };
-        if entry.growth > MAX_GROWTH {
-            return;
-        }
-        let new_pass = box_union(entry.pass, b);
-        let new_src = match (entry.source, src) {
-            (SourceRegion::Original, SourceRegion::Original) => SourceRegion::Original,
-            (SourceRegion::Box(a), SourceRegion::Box(b)) => SourceRegion::Box(box_union(a, b)),
-            (SourceRegion::Box(a), SourceRegion::Original)
-            | (SourceRegion::Original, SourceRegion::Box(a)) => {
-                SourceRegion::Box(box_union(a, original_box))
-            }
-        };
-        if entry.pass == new_pass && entry.source == new_src {
-            return;
-        }
-        entry.growth += 1;
-        if entry.growth > MAX_GROWTH {
-            entry.pass = windings[e / 2].bbox();
-            entry.source = SourceRegion::Original;
-        } else {
-            entry.pass = new_pass;
-            entry.source = new_src;
-        }
-        if !entry.queued {
-            entry.queued = true;
-            self.queue.push_back(e);
-        }
-    }
 }
