@@ -680,10 +680,14 @@ mod tests {
         assert_eq!(a["visible"], b["visible"]);
         assert_eq!(a["witnesses"], b["witnesses"]);
         assert_eq!(a["method"], "exact");
-        for key in ["average", "max", "pairs", "sequences"] {
+        for key in ["average", "max", "pairs"] {
             assert_eq!(a["totals"][key], b["totals"][key], "{key}");
             assert!(a["baseline"][key].is_number(), "{key}");
         }
+        // Shards reuse only their own finished walks, so they explore at
+        // least as many sequences as one run.
+        let seqs = |v: &serde_json::Value| v["totals"]["sequences"].as_u64().unwrap();
+        assert!(seqs(&b) >= seqs(&a), "{} < {}", seqs(&b), seqs(&a));
         assert_eq!(a["baseline"]["pairs"], b["baseline"]["pairs"]);
         // A shard missing: an error naming the cells.
         let err = merge(MergeArgs {

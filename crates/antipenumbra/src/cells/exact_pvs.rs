@@ -33,46 +33,79 @@
 //!
 //! # The walk
 //!
-//! For a source cell, every portal of it starts a sequence; a sequence is
-//! extended through each portal of its last cell into a cell not yet on it,
-//! while a line passes every portal so far in order. The decision for an
-//! extension, cheapest first:
+//! Walks start at *directed portals* (a portal entered into one of its two
+//! cells, as the baseline's floods do): the walk from `d` finds its
+//! *reach* `R(d)`, every cell some line through `d` gets to, with a witness
+//! each. A source cell `A` sees itself and `⋃ R(d)` over its portals; the
+//! witness of a pair is the first exact one over `A`'s portals in
+//! neighbour order (else the first). A sequence is extended through each
+//! portal of its last cell into a cell not yet on it, while a line passes
+//! every portal so far in order. The decision for an extension, cheapest
+//! first:
 //!
 //! 1. the parent's witness line, if it also passes the new portal (checked
 //!    exactly: [`super::sight::passes`]);
-//! 2. two cheap candidate lines (through the first portal's centre, or the
+//! 2. exact side tests (`orient3d` on exact `f64` vertices) that prove no
+//!    line passes: the new portal lies strictly behind the plane of a
+//!    portal crossed before, or behind a separating plane of an earlier
+//!    portal and the last one (planes through an edge of one and a vertex
+//!    of the other, the earlier one on the closed back side, the last one
+//!    on the closed front side; used only when the last portal is strictly
+//!    in front of the earlier one's plane, so that the two polygons are
+//!    disjoint and every line crosses the plane forward in between). This
+//!    is Quake's separator test, decided exactly; it needs no cone;
+//! 3. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
 //!    exactly on every portal of the sequence;
-//! 3. the cone of the sequence ([`super::cone::Cone`]): the parent's cone,
-//!    built once per parent and shared by its children, cloned with the
-//!    new rows inserted (rebuilt when the parent's cone has a lineality
-//!    line), then [`super::cone::Cone::decide`]. Its candidate points give
-//!    witness lines, checked exactly; when none passes (cones of lower
-//!    dimension, whose lines a rounded construction rarely hits), the
-//!    witness is kept as an `f64` construction and marked inexact.
+//! 4. the cone of the sequence ([`super::cone::Cone`]): the parent's cone
+//!    with the new rows inserted (built from all rows when the parent's
+//!    has a lineality line), then [`super::cone::Cone::decide`]. Every
+//!    level keeps its cone, so a sequence's cone costs the insertion of
+//!    its last portal's rows; a level decided without one gets it on
+//!    demand, the same way from its parent's ([`Ctx::ensure_cone`]), so the
+//!    cone of a sequence never depends on what was built before. Its
+//!    candidate points give witness lines, checked exactly; when none
+//!    passes (cones of lower dimension, whose lines a rounded construction
+//!    rarely hits), the witness is kept as an `f64` construction and marked
+//!    inexact.
 //!
-//! With pruning ([`super::pvs::Prune`]; by default the baseline's cheap
-//! per-portal supersets `might`, or the full baseline) the walk never
-//! enters a cell outside the bound of `A`, never enters a portal whose
-//! bound adds no cell not yet found (a line through a sequence passes every
-//! suffix of it, so the subtree below a portal sees only what the portal
-//! reaches as a source), and stops when every cell of `A`'s bound is found.
-//! The bounds are conservative, so this prunes only what is truly hidden;
-//! the result is the same without it, only slower.
+//! # Bounds and reuse
 //!
-//! Sources run in parallel (rayon); each source's walk is sequential and
-//! deterministic, so the result (and every witness) does not depend on the
-//! number of threads.
+//! Every subtree of the walk from `d` carries a sorted bound of the cells it
+//! may reach: a line through a sequence passes every suffix of it, so the
+//! subtree below portal `e` sees only cells of `R(e)`. The bound below `e`
+//! is the parent's cut by `R(e)` when the walk from `e` has finished, else
+//! by the baseline's cheap superset of it (`might`, with pruning: see
+//! [`super::pvs::Prune`]), else it is the parent's. The walk does not enter
+//! a cell outside its bound, does not enter a portal whose bound holds no
+//! cell without an exact witness yet (and whose cell has one), and stops
+//! when its whole root bound has exact witnesses. Every bound contains
+//! everything truly reachable, so this prunes only hidden cells or cells
+//! already witnessed, and the walk discovers every cell first at the same
+//! sequence as without any bound: visible sets *and witnesses* do not
+//! depend on the bounds, the schedule, the sources asked for or the
+//! number of threads. Only the count of sequences explored does.
+//!
+//! Walks with small bounds go first (the baseline's order), and the walk at
+//! position `i` uses exactly the reach of the walks at positions below
+//! `i − WINDOW` (it waits for them), so the sequence counts are the same for
+//! any number of threads. Shards of sources reuse only their own walks and
+//! explore at least as many sequences as one run. Setting the environment
+//! variable `AP_EXACT_STATS` prints how the extensions were decided.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::rc::Rc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex, OnceLock};
 
 use num_bigint::BigInt;
 use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 
 use super::cone::{Cone, Decision};
 use super::sight::{self, centroid, line_points, passes, Geometry, Row, Step, V3};
 use super::Model;
+use crate::kernel::predicates::orient3d;
+use crate::kernel::Sign;
 
 /// A witness of a visible pair: the portal sequence and a line through it.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,7 +136,9 @@ pub(crate) struct ExactRun {
 
 /// Baseline bounds used for pruning.
 pub(crate) struct Bounds {
-    /// Per cell: the baseline PVS (sorted).
+    /// Per cell: the baseline PVS (sorted). The walk bounds with `reach`
+    /// alone (tighter: every cell's set is the union of its portals').
+    #[allow(dead_code)]
     pub pvs: Vec<Vec<usize>>,
     /// Per directed portal (`2 p`: into `cells[1]`; `2 p + 1`: into
     /// `cells[0]`): the cells the baseline reaches through it, sorted.
@@ -114,7 +149,13 @@ struct Ctx<'a> {
     model: &'a Model,
     geom: &'a Geometry,
     bounds: Option<&'a Bounds>,
+    /// Per directed portal: its plane, for portals with exact `f64` vertices.
+    planes: Vec<Option<Plane3>>,
 }
+
+/// A decided extension: the witness line, its exact Plücker vector,
+/// whether it was checked exactly, and the cone when one was built.
+type Extension = ([[f64; 3]; 2], [BigInt; 6], bool, Option<Cone>);
 
 /// One level of the walk.
 struct Level {
@@ -124,8 +165,94 @@ struct Level {
     line: [[f64; 3]; 2],
     pi: [BigInt; 6],
     exact: bool,
-    /// The cone of the sequence up to here, built on demand.
-    cone: Option<Cone>,
+    /// The cone of the sequence up to here, built on demand
+    /// ([`Ctx::ensure_cone`]; `Some(None)`: its rows lack the rank).
+    cone: Option<Option<Cone>>,
+    /// The cells the subtree below may reach, sorted (`None`: unbounded).
+    bound: Option<Rc<[u32]>>,
+    /// The separating planes of each earlier portal and this one, built on
+    /// demand (see [`separators`]; none for pairs where they do not apply).
+    seps: Option<Vec<Plane3>>,
+}
+
+/// A plane through three exact `f64` points with the sign that its front
+/// side has under `orient3d(a, b, c, ·)`.
+#[derive(Debug, Clone, Copy)]
+struct Plane3 {
+    pts: [[f64; 3]; 3],
+    front: Sign,
+}
+
+impl Plane3 {
+    /// Whether every point of `pts` lies strictly behind the plane.
+    fn all_behind(&self, pts: &[[f64; 3]]) -> bool {
+        let [a, b, c] = self.pts;
+        pts.iter().all(|&w| {
+            let s = orient3d(a, b, c, w);
+            s != Sign::Zero && s != self.front
+        })
+    }
+}
+
+/// The plane of a portal crossed forward along `n` (grid), when its polygon
+/// has exact `f64` vertices: front is where `n` points.
+fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
+    if !g.exact_f64 || !g.usable {
+        return None;
+    }
+    let (a, b, c) = (&g.verts[0], &g.verts[1], &g.verts[2]);
+    let e1: V3 = [&b[0] - &a[0], &b[1] - &a[1], &b[2] - &a[2]];
+    let e2: V3 = [&c[0] - &a[0], &c[1] - &a[1], &c[2] - &a[2]];
+    let nn = cross(&e1, &e2);
+    // orient3d(a, b, c, w) = −((b − a) × (c − a)) · (w − a).
+    let front = match crate::kernel::exact::sign(&sight::dot3(&nn, n)) {
+        Sign::Positive => Sign::Negative,
+        Sign::Negative => Sign::Positive,
+        Sign::Zero => return None,
+    };
+    Some(Plane3 {
+        pts: [g.approx[0], g.approx[1], g.approx[2]],
+        front,
+    })
+}
+
+/// The separating planes of portals `a` (crossed first) and `b` (crossed
+/// later), both with exact `f64` vertices and `b` strictly in front of
+/// `a`'s plane (so the closed polygons are disjoint): planes through an
+/// edge of one and a vertex of the other with `a` on the closed back side
+/// and `b` on the closed front side. A line crossing `a` and then `b` is in
+/// front of each of them (closed) from its crossing of `b` on: its plane
+/// function is `≤ 0` at the first crossing and `≥ 0` at the second, which
+/// comes strictly later because the polygons are disjoint.
+fn separators(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<Plane3> {
+    let mut out = Vec::new();
+    for (edge_of, other) in [(a, b), (b, a)] {
+        let m = edge_of.len();
+        for i in 0..m {
+            let (e0, e1) = (edge_of[i], edge_of[(i + 1) % m]);
+            for &v in other {
+                let sa: Vec<Sign> = a.iter().map(|&w| orient3d(e0, e1, v, w)).collect();
+                let sb: Vec<Sign> = b.iter().map(|&w| orient3d(e0, e1, v, w)).collect();
+                for back in [Sign::Negative, Sign::Positive] {
+                    let front = if back == Sign::Negative {
+                        Sign::Positive
+                    } else {
+                        Sign::Negative
+                    };
+                    if sa.iter().all(|&s| s != front)
+                        && sb.iter().all(|&s| s != back)
+                        && sb.contains(&front)
+                    {
+                        out.push(Plane3 {
+                            pts: [e0, e1, v],
+                            front,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Whether all planes of `steps` contain one line (possibly at infinity,
@@ -174,7 +301,98 @@ fn build_cone(steps: &[&Step], grid: i64) -> Option<Cone> {
     Cone::build(rows, tags, common_line(steps), grid)
 }
 
+/// A directed portal: `2 p` is portal `p` entered into `cells[1]`, `2 p + 1`
+/// into `cells[0]` (the order of [`Bounds::reach`] and [`Geometry::steps`]).
+fn directed(model: &Model, p: usize, into: usize) -> usize {
+    if model.portals[p].cells[1] == into {
+        2 * p
+    } else {
+        2 * p + 1
+    }
+}
+
+/// What the walk from one directed portal found.
+struct PortalRun {
+    stats: Stats,
+    /// The cells some line through the portal reaches, sorted (the cell
+    /// entered included, unless the portal has no area).
+    reach: Vec<u32>,
+    /// A witness for each of them, by cell.
+    witnesses: Vec<Witness>,
+    sequences: u64,
+}
+
+/// How extensions were decided: by the parent's witness, a cheap
+/// candidate, the cone (hidden), the cone (visible), of those the ones
+/// without an exact witness, and by side tests (hidden).
+type Stats = [u64; 6];
+
+/// The exact reach of finished directed portals (`None`: not available to
+/// this walk).
+type Done<'a> = dyn Fn(usize) -> Option<&'a [u32]> + 'a;
+
+/// `a ∩ b` of sorted lists.
+fn intersect_sorted(a: &[u32], b: &[u32]) -> Vec<u32> {
+    let mut out = Vec::with_capacity(a.len().min(b.len()));
+    crate::sorted::intersect_with(a, b, |x| out.push(x));
+    out
+}
+
 impl Ctx<'_> {
+    /// Whether exact side tests show that no line through `levels` passes
+    /// `step`: its whole portal lies strictly behind the plane of a portal
+    /// crossed before (a forward line is in front of each plane after
+    /// crossing it), or behind a separating plane of an earlier portal and
+    /// the last one ([`separators`]).
+    fn hidden(&self, levels: &mut [Level], step: &Step) -> bool {
+        let g = &self.geom.portals[step.portal];
+        if !g.exact_f64 {
+            return false;
+        }
+        let pts = &g.approx;
+        for l in levels.iter() {
+            let d = directed(self.model, l.step.portal, l.step.into);
+            if let Some(pl) = &self.planes[d] {
+                if pl.all_behind(pts) {
+                    return true;
+                }
+            }
+        }
+        let n = levels.len();
+        if n < 2 {
+            return false;
+        }
+        if levels[n - 1].seps.is_none() {
+            // Separating planes of every earlier portal and the last one.
+            let last = &levels[n - 1].step;
+            let gb = &self.geom.portals[last.portal];
+            let mut seps = Vec::new();
+            if gb.exact_f64 {
+                for l in &levels[..n - 1] {
+                    let ga = &self.geom.portals[l.step.portal];
+                    let d = directed(self.model, l.step.portal, l.step.into);
+                    let apart = match &self.planes[d] {
+                        Some(pl) if ga.exact_f64 => {
+                            let [a, b, c] = pl.pts;
+                            gb.approx.iter().all(|&w| orient3d(a, b, c, w) == pl.front)
+                        }
+                        _ => false,
+                    };
+                    if apart {
+                        seps.extend(separators(&ga.approx, &gb.approx));
+                    }
+                }
+            }
+            levels[n - 1].seps = Some(seps);
+        }
+        levels[n - 1]
+            .seps
+            .as_ref()
+            .expect("built")
+            .iter()
+            .any(|pl| pl.all_behind(pts))
+    }
+
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
         if line[0] == line[1] || !line.iter().flatten().all(|v| v.is_finite()) {
             return None;
@@ -191,32 +409,40 @@ impl Ctx<'_> {
     }
 
     /// Decides the extension of `levels` by `step`; on success the witness.
-    fn extend(
-        &self,
-        levels: &mut [Level],
-        step: &Step,
-    ) -> Option<([[f64; 3]; 2], [BigInt; 6], bool)> {
+    fn extend(&self, levels: &mut [Level], step: &Step, stats: &mut Stats) -> Option<Extension> {
         let last = levels.last().expect("a sequence has a first portal");
         // 1. the parent's witness
         if last.exact && passes(&last.pi, step) {
-            return Some((last.line, last.pi.clone(), true));
+            stats[0] += 1;
+            return Some((last.line, last.pi.clone(), true, None));
         }
-        // 2. cheap candidates
+        // 2. cheap proofs that no line passes
+        if self.hidden(levels, step) {
+            stats[5] += 1;
+            return None;
+        }
+        let last = levels.last().expect("a sequence has a first portal");
+        // 3. cheap candidates
         let c_new = centroid(&step.verts);
         let first = &levels[0].step;
         for a in [centroid(&first.verts), last.line[0]] {
             let line = [a, c_new];
             if let Some(pi) = self.check_all(levels, step, line) {
-                return Some((line, pi, true));
+                stats[1] += 1;
+                return Some((line, pi, true, None));
             }
         }
-        // 3. the cone
+        // 4. the cone
         let n = levels.len();
-        if levels[n - 1].cone.is_none() && n >= 2 {
-            let steps: Vec<&Step> = levels.iter().map(|l| &l.step).collect();
-            levels[n - 1].cone = build_cone(&steps, self.geom.grid);
+        if n >= 2 {
+            self.ensure_cone(levels, n - 1);
         }
-        let cone = match levels[n - 1].cone.as_ref() {
+        let parent = if n >= 2 {
+            levels[n - 1].cone.as_ref().and_then(Option::as_ref)
+        } else {
+            None
+        };
+        let cone = match parent {
             Some(parent) if !parent.has_lineality() => parent.extended(&step.rows, n as u16),
             _ => {
                 let mut steps: Vec<&Step> = levels.iter().map(|l| &l.step).collect();
@@ -224,14 +450,19 @@ impl Ctx<'_> {
                 build_cone(&steps, self.geom.grid)?
             }
         };
+        let first = &levels[0].step;
         match cone.decide() {
-            Decision::Hidden => None,
+            Decision::Hidden => {
+                stats[2] += 1;
+                None
+            }
             Decision::Visible(points, tights) => {
+                stats[3] += 1;
                 let mut fallback = None;
                 for x in &points {
                     if let Some(line) = line_points(x, first, step) {
                         if let Some(pi) = self.check_all(levels, step, line) {
-                            return Some((line, pi, true));
+                            return Some((line, pi, true, Some(cone)));
                         }
                         fallback.get_or_insert(line);
                     }
@@ -240,15 +471,43 @@ impl Ctx<'_> {
                 for t in &tights {
                     if let Some(line) = self.snap(levels, step, t) {
                         if let Some(pi) = self.check_all(levels, step, line) {
-                            return Some((line, pi, true));
+                            return Some((line, pi, true, Some(cone)));
                         }
                     }
                 }
+                stats[4] += 1;
                 let line = fallback.unwrap_or([centroid(&first.verts), c_new]);
                 let pi = self.geom.pi_real(line[0], line[1]);
-                Some((line, pi, false))
+                Some((line, pi, false, Some(cone)))
             }
         }
+    }
+
+    /// Makes sure `levels[i].cone` is set (`i ≥ 1`): the cone of the
+    /// sequence up to level `i`, always made the same way whatever was
+    /// built before (so witnesses do not depend on the walk's history): the
+    /// cone of level `i − 1` with level `i`'s rows inserted, or built from
+    /// all rows when that cone has lineality or does not exist.
+    fn ensure_cone(&self, levels: &mut [Level], i: usize) {
+        if levels[i].cone.is_some() {
+            return;
+        }
+        if i >= 2 {
+            self.ensure_cone(levels, i - 1);
+        }
+        let parent = if i >= 2 {
+            levels[i - 1].cone.as_ref().and_then(Option::as_ref)
+        } else {
+            None
+        };
+        let cone = match parent {
+            Some(p) if !p.has_lineality() => Some(p.extended(&levels[i].step.rows, i as u16)),
+            _ => {
+                let steps: Vec<&Step> = levels[..=i].iter().map(|l| &l.step).collect();
+                build_cone(&steps, self.geom.grid)
+            }
+        };
+        levels[i].cone = Some(cone);
     }
 
     /// A line through two exact portal vertices that a candidate with tight
@@ -283,151 +542,166 @@ impl Ctx<'_> {
         }
     }
 
-    /// The walk from one source cell.
-    fn source(&self, a: usize, sequences: &AtomicU64) -> (Vec<usize>, Vec<Witness>) {
-        let cells = self.model.cells;
-        let mut seen = vec![false; cells];
-        let mut on_path = vec![false; cells];
-        let mut witness: Vec<Option<Witness>> = vec![None; cells];
-        seen[a] = true;
-        on_path[a] = true;
-        let allowed: Option<Vec<bool>> = self.bounds.map(|b| {
-            let mut v = vec![false; cells];
-            for &c in &b.pvs[a] {
-                v[c] = true;
+    /// The walk from directed portal `d` (see [`directed`]): every cell a
+    /// line through `d` reaches, with witnesses. `done` gives the exact
+    /// reach of finished directed portals, which bounds every subtree below
+    /// them (a line through a sequence passes each of its suffixes).
+    fn portal_walk(&self, d: usize, done: &Done<'_>) -> PortalRun {
+        let p0 = d / 2;
+        let portal = &self.model.portals[p0];
+        let c1 = if d % 2 == 0 {
+            portal.cells[1]
+        } else {
+            portal.cells[0]
+        };
+        let a = portal.other(c1);
+        let mut out = PortalRun {
+            reach: Vec::new(),
+            witnesses: Vec::new(),
+            sequences: 0,
+            stats: [0; 6],
+        };
+        let Some(step0) = self.geom.steps[d].as_ref() else {
+            return out;
+        };
+        let mut found: FxHashMap<u32, Witness> = FxHashMap::default();
+        // Cells that need no further search: the source, and cells with an
+        // exact witness (inexact ones may still be improved).
+        let settled = |found: &FxHashMap<u32, Witness>, c: u32| {
+            c as usize == a || found.get(&c).is_some_and(|w| w.exact)
+        };
+        let root_bound: Option<Rc<[u32]>> = self.bounds.map(|b| Rc::from(&b.reach[d][..]));
+        let mut remaining = root_bound
+            .as_ref()
+            .map(|b| b.iter().filter(|&&c| c as usize != a).count());
+        let note = |found: &mut FxHashMap<u32, Witness>,
+                    remaining: &mut Option<usize>,
+                    c: usize,
+                    portals: &[usize],
+                    line: [[f64; 3]; 2],
+                    exact: bool| {
+            let was = settled(found, c as u32);
+            record(found, a, c, portals, line, exact);
+            if !was && exact {
+                if let Some(r) = remaining.as_mut() {
+                    *r = r.saturating_sub(1);
+                }
             }
-            v
-        });
-        let mut remaining = self.bounds.map(|b| b.pvs[a].len() - 1);
-        let mut count = 0u64;
-        let mut path_portals: Vec<usize> = Vec::new();
-        for &(p0, c1) in self.model.neighbors(a) {
+        };
+        let mut count = 1u64;
+        let (line, pi) = first_line(self.geom, step0);
+        let w_exact = passes(&pi, step0);
+        let mut path_portals: Vec<usize> = vec![p0];
+        note(&mut found, &mut remaining, c1, &path_portals, line, w_exact);
+        let mut path_cells: Vec<usize> = vec![a, c1];
+        let mut levels = vec![Level {
+            step: step0.clone(),
+            line,
+            pi,
+            exact: w_exact,
+            cone: None,
+            bound: root_bound,
+            seps: None,
+        }];
+        // Explicit stack of neighbour cursors.
+        let mut cursor: Vec<usize> = vec![0];
+        while let Some(top) = cursor.last_mut() {
             if remaining == Some(0) {
                 break;
             }
-            let Some(step0) = self.geom.step(self.model, p0, c1) else {
+            let cur = levels.last().expect("in step").step.into;
+            let nb = self.model.neighbors(cur);
+            if *top == nb.len() {
+                cursor.pop();
+                levels.pop();
+                path_cells.pop();
+                path_portals.pop();
+                continue;
+            }
+            let (p, next) = nb[*top];
+            *top += 1;
+            if path_cells.contains(&next) {
+                continue;
+            }
+            let parent = levels.last().expect("level");
+            if let Some(b) = &parent.bound {
+                if b.binary_search(&(next as u32)).is_err() {
+                    continue;
+                }
+            }
+            // The bound of the subtree below `p`: the parent's, cut by what
+            // `p` reaches as a source portal (exactly when finished).
+            let dn = directed(self.model, p, next);
+            let own: Option<&[u32]> = done(dn).or(self.bounds.map(|b| &b.reach[dn][..]));
+            let bound: Option<Rc<[u32]>> = match (&parent.bound, own) {
+                (Some(b), Some(o)) => Some(Rc::from(intersect_sorted(b, o))),
+                (Some(b), None) => Some(b.clone()),
+                (None, Some(o)) => Some(Rc::from(o)),
+                (None, None) => None,
+            };
+            if let Some(b) = &bound {
+                if settled(&found, next as u32) && b.iter().all(|&c| settled(&found, c)) {
+                    continue;
+                }
+            }
+            let Some(base) = self.geom.step(self.model, p, next) else {
+                continue;
+            };
+            let Some(step) = sight::clip_step(self.geom, &parent.step, base) else {
                 continue;
             };
             count += 1;
-            let (line, pi) = first_line(self.geom, step0);
-            path_portals.clear();
-            path_portals.push(p0);
-            let w_exact = passes(&pi, step0);
-            if !seen[c1] {
-                seen[c1] = true;
-                if let Some(r) = remaining.as_mut() {
-                    *r -= 1;
-                }
-            }
-            record(&mut witness, a, c1, &path_portals, line, w_exact);
-            let mut levels = vec![Level {
-                step: step0.clone(),
+            let Some((line, pi, exact, cone)) = self.extend(&mut levels, &step, &mut out.stats)
+            else {
+                continue;
+            };
+            path_portals.push(p);
+            note(&mut found, &mut remaining, next, &path_portals, line, exact);
+            path_cells.push(next);
+            levels.push(Level {
+                step,
                 line,
                 pi,
-                exact: w_exact,
-                cone: None,
-            }];
-            on_path[c1] = true;
-            // Explicit stack of neighbour cursors.
-            let mut cursor: Vec<usize> = vec![0];
-            while let Some(top) = cursor.last_mut() {
-                if remaining == Some(0) {
-                    break;
-                }
-                let cur = levels.last().expect("in step").step.into;
-                let nb = self.model.neighbors(cur);
-                if *top == nb.len() {
-                    cursor.pop();
-                    let l = levels.pop().expect("level");
-                    on_path[l.step.into] = false;
-                    path_portals.pop();
-                    continue;
-                }
-                let (p, next) = nb[*top];
-                *top += 1;
-                if on_path[next] {
-                    continue;
-                }
-                if let Some(al) = &allowed {
-                    if !al[next] {
-                        continue;
-                    }
-                    let b = self.bounds.expect("bounds");
-                    let d = if self.model.portals[p].cells[1] == next {
-                        2 * p
-                    } else {
-                        2 * p + 1
-                    };
-                    let fresh = !seen[next]
-                        || b.reach[d]
-                            .iter()
-                            .any(|&c| al[c as usize] && !seen[c as usize]);
-                    if !fresh {
-                        continue;
-                    }
-                }
-                let Some(base) = self.geom.step(self.model, p, next) else {
-                    continue;
-                };
-                let prev = &levels.last().expect("level").step;
-                let Some(step) = sight::clip_step(self.geom, prev, base) else {
-                    continue;
-                };
-                count += 1;
-                let Some((line, pi, exact)) = self.extend(&mut levels, &step) else {
-                    continue;
-                };
-                path_portals.push(p);
-                if !seen[next] {
-                    seen[next] = true;
-                    if let Some(r) = remaining.as_mut() {
-                        *r -= 1;
-                    }
-                }
-                record(&mut witness, a, next, &path_portals, line, exact);
-                on_path[next] = true;
-                levels.push(Level {
-                    step,
-                    line,
-                    pi,
-                    exact,
-                    cone: None,
-                });
-                cursor.push(0);
-            }
-            for l in levels.drain(..) {
-                on_path[l.step.into] = false;
-            }
-            on_path[a] = true;
+                exact,
+                cone: cone.map(Some),
+                bound,
+                seps: None,
+            });
+            cursor.push(0);
         }
-        sequences.fetch_add(count, Ordering::Relaxed);
-        let visible: Vec<usize> = (0..cells).filter(|&c| seen[c]).collect();
-        let ws: Vec<Witness> = witness.into_iter().flatten().collect();
-        (visible, ws)
+        let mut ws: Vec<Witness> = found.into_values().collect();
+        ws.sort_by_key(|w| w.to);
+        out.reach = ws.iter().map(|w| w.to as u32).collect();
+        out.witnesses = ws;
+        out.sequences = count;
+        out
     }
 }
 
 /// Keeps the first witness of a pair, or the first exact one.
 fn record(
-    witness: &mut [Option<Witness>],
+    witness: &mut FxHashMap<u32, Witness>,
     a: usize,
     b: usize,
     portals: &[usize],
     line: [[f64; 3]; 2],
     exact: bool,
 ) {
-    let better = match &witness[b] {
+    let better = match witness.get(&(b as u32)) {
         None => true,
         Some(w) => !w.exact && exact,
     };
     if better {
-        witness[b] = Some(Witness {
-            from: a,
-            to: b,
-            portals: portals.to_vec(),
-            line,
-            exact,
-        });
+        witness.insert(
+            b as u32,
+            Witness {
+                from: a,
+                to: b,
+                portals: portals.to_vec(),
+                line,
+                exact,
+            },
+        );
     }
 }
 
@@ -451,34 +725,278 @@ fn first_line(geom: &Geometry, step: &Step) -> ([[f64; 3]; 2], [BigInt; 6]) {
     (line, pi)
 }
 
-/// The exact PVS of `sources` (all cells when `None`).
+/// How far behind the walks whose results a walk may use are (fixed, so
+/// that sequence counts do not depend on the number of threads; the
+/// visible sets and witnesses do not depend on it at all).
+const WINDOW: usize = 8;
+
+/// The scheduling state of the walks.
+struct Progress {
+    /// The next position to claim.
+    next: usize,
+    /// Every position below it is finished.
+    prefix: usize,
+    finished: Vec<bool>,
+}
+
+/// The exact PVS of `sources`.
 pub(crate) fn run(
     model: &Model,
     bounds: Option<&Bounds>,
     sources: &[usize],
     progress: Option<&(dyn Fn() + Sync)>,
 ) -> ExactRun {
+    run_with(model, bounds, sources, progress, Some(WINDOW))
+}
+
+/// [`run`] with the reuse of finished walks' reach behind `window`
+/// positions, or without any reuse (`None`).
+fn run_with(
+    model: &Model,
+    bounds: Option<&Bounds>,
+    sources: &[usize],
+    progress: Option<&(dyn Fn() + Sync)>,
+    window: Option<usize>,
+) -> ExactRun {
     let geom = Geometry::new(model);
+    let planes = (0..geom.steps.len())
+        .map(|d| {
+            let s = geom.steps[d].as_ref()?;
+            portal_plane(&geom.portals[d / 2], &s.n)
+        })
+        .collect();
     let ctx = Ctx {
         model,
         geom: &geom,
         bounds,
+        planes,
     };
-    let sequences = AtomicU64::new(0);
-    let out: Vec<(Vec<usize>, Vec<Witness>)> = sources
-        .par_iter()
-        .map(|&a| {
-            let r = ctx.source(a, &sequences);
-            if let Some(f) = progress {
+    // The directed portals out of the sources, small bounds first (so that
+    // the walks with large ones can prune with finished reach).
+    let mut wanted = vec![false; 2 * model.portals.len()];
+    let mut pending: Vec<AtomicUsize> = (0..model.cells).map(|_| AtomicUsize::new(0)).collect();
+    let mut is_source = vec![0usize; model.cells];
+    for &a in sources {
+        is_source[a] += 1;
+        if is_source[a] > 1 {
+            continue;
+        }
+        for &(p, other) in model.neighbors(a) {
+            let d = directed(model, p, other);
+            if !wanted[d] {
+                wanted[d] = true;
+                *pending[a].get_mut() += 1;
+            }
+        }
+    }
+    if let Some(f) = progress {
+        for &a in sources {
+            if *pending[a].get_mut() == 0 {
                 f();
             }
-            r
+        }
+    }
+    let mut order: Vec<usize> = (0..wanted.len()).filter(|&d| wanted[d]).collect();
+    order.sort_by_key(|&d| (bounds.map_or(0, |b| b.reach[d].len()), d));
+    let mut position = vec![usize::MAX; wanted.len()];
+    for (i, &d) in order.iter().enumerate() {
+        position[d] = i;
+    }
+    let n = order.len();
+    let results: Vec<OnceLock<PortalRun>> = (0..n).map(|_| OnceLock::new()).collect();
+    let state = Mutex::new(Progress {
+        next: 0,
+        prefix: 0,
+        finished: vec![false; n],
+    });
+    let changed = Condvar::new();
+    let worker = || loop {
+        let i = {
+            let mut g = state.lock().expect("no worker panics");
+            let i = g.next;
+            g.next += 1;
+            i
+        };
+        if i >= n {
+            return;
+        }
+        // The walk at position i uses exactly the results at positions
+        // below i − window: it waits for them and ignores any later ones.
+        let need = window.map_or(0, |w| i.saturating_sub(w));
+        {
+            let mut g = state.lock().expect("no worker panics");
+            while g.prefix < need {
+                g = changed.wait(g).expect("no worker panics");
+            }
+        }
+        let done = |e: usize| -> Option<&[u32]> {
+            let p = position[e];
+            if p < need {
+                results[p].get().map(|r| r.reach.as_slice())
+            } else {
+                None
+            }
+        };
+        let d = order[i];
+        let r = ctx.portal_walk(d, &done);
+        let _ = results[i].set(r);
+        let from = model.portals[d / 2].cells[d % 2];
+        if pending[from].fetch_sub(1, Ordering::AcqRel) == 1 {
+            if let Some(f) = progress {
+                for _ in 0..is_source[from] {
+                    f();
+                }
+            }
+        }
+        let mut g = state.lock().expect("no worker panics");
+        g.finished[i] = true;
+        while g.prefix < n && g.finished[g.prefix] {
+            g.prefix += 1;
+        }
+        changed.notify_all();
+    };
+    let workers = rayon::current_num_threads().max(1);
+    rayon::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|_| worker());
+        }
+    });
+    let runs: Vec<PortalRun> = results
+        .into_iter()
+        .map(|r| r.into_inner().expect("every walk ran"))
+        .collect();
+    let sequences = runs.iter().map(|r| r.sequences).sum();
+    if std::env::var_os("AP_EXACT_STATS").is_some() {
+        let mut t: Stats = [0; 6];
+        for r in &runs {
+            for (a, b) in t.iter_mut().zip(&r.stats) {
+                *a += b;
+            }
+        }
+        eprintln!(
+            "exact walk: {} sequences; by parent witness {}, candidate {}, side tests (hidden) {}, \
+             cone hidden {}, cone visible {} (of which inexact {})",
+            sequences, t[0], t[1], t[5], t[2], t[3], t[4]
+        );
+    }
+    // Per source: itself and the union of its portals' reach; the witness
+    // of a pair is the first exact one over the portals in neighbour order,
+    // else the first.
+    let per: Vec<(Vec<usize>, Vec<Witness>)> = sources
+        .par_iter()
+        .map(|&a| {
+            let mut best: FxHashMap<usize, &Witness> = FxHashMap::default();
+            for &(p, other) in model.neighbors(a) {
+                let pos = position[directed(model, p, other)];
+                for w in &runs[pos].witnesses {
+                    let e = best.entry(w.to).or_insert(w);
+                    if !e.exact && w.exact {
+                        *e = w;
+                    }
+                }
+            }
+            let mut ws: Vec<Witness> = best.into_values().cloned().collect();
+            ws.sort_by_key(|w| w.to);
+            let mut visible: Vec<usize> = ws.iter().map(|w| w.to).collect();
+            visible.push(a);
+            visible.sort_unstable();
+            (visible, ws)
         })
         .collect();
-    let (visible, witnesses) = out.into_iter().unzip();
+    let (visible, witnesses) = per.into_iter().unzip();
     ExactRun {
         visible,
         witnesses,
-        sequences: sequences.into_inner(),
+        sequences,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cells::building::{self, BuildingOptions};
+    use crate::cells::Portal;
+
+    /// The first `count` cells of `m` in breadth-first order from cell 0,
+    /// and the portals among them, renumbered.
+    fn sub_model(m: &Model, count: usize) -> Model {
+        let mut id = vec![usize::MAX; m.cells];
+        let mut queue = vec![0usize];
+        id[0] = 0;
+        let mut head = 0;
+        let mut n = 1;
+        while head < queue.len() && n < count {
+            let c = queue[head];
+            head += 1;
+            for &(_, o) in m.neighbors(c) {
+                if id[o] == usize::MAX && n < count {
+                    id[o] = n;
+                    n += 1;
+                    queue.push(o);
+                }
+            }
+        }
+        let portals = m
+            .portals
+            .iter()
+            .filter(|p| id[p.cells[0]] != usize::MAX && id[p.cells[1]] != usize::MAX)
+            .map(|p| Portal::new([id[p.cells[0]], id[p.cells[1]]], p.polygon.clone()))
+            .collect();
+        Model::new(n, portals, None).unwrap()
+    }
+
+    /// Reusing finished walks changes how much is explored, never the
+    /// visible sets or the witnesses; more reuse explores no more.
+    fn check_reuse(m: &Model) {
+        let all: Vec<usize> = (0..m.cells).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let none = pool.install(|| run_with(m, None, &all, None, None));
+        let some = pool.install(|| run_with(m, None, &all, None, Some(WINDOW)));
+        let most = pool.install(|| run_with(m, None, &all, None, Some(0)));
+        for r in [&some, &most] {
+            assert_eq!(r.visible, none.visible);
+            assert_eq!(r.witnesses, none.witnesses);
+        }
+        assert!(most.sequences <= some.sequences && some.sequences <= none.sequences);
+        assert!(
+            most.sequences < none.sequences,
+            "reuse prunes something: {} vs {}",
+            most.sequences,
+            none.sequences
+        );
+        // Sources in another order and a subset: the same lists.
+        let odd: Vec<usize> = all.iter().rev().copied().filter(|c| c % 2 == 1).collect();
+        let part = pool.install(|| run(m, None, &odd, None));
+        for (i, &c) in odd.iter().enumerate() {
+            assert_eq!(part.visible[i], none.visible[c]);
+            assert_eq!(part.witnesses[i], none.witnesses[c]);
+        }
+    }
+
+    #[test]
+    fn reuse_keeps_results_on_a_building() {
+        let b = building::generate(&BuildingOptions {
+            rooms: 80,
+            floors: 2,
+            seed: 7,
+        })
+        .unwrap();
+        check_reuse(&b.model);
+    }
+
+    #[test]
+    fn reuse_keeps_results_on_a_portal_file() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/librequake/lqdm13_a3.prt"
+        );
+        let text = std::fs::read_to_string(path)
+            .or_else(|_| std::fs::read_to_string("/work/shared/data/librequake/lqdm13_a3.prt"))
+            .expect("the shipped portal file");
+        let m = Model::from_prt(&text).unwrap();
+        check_reuse(&sub_model(&m, 40));
     }
 }
