@@ -346,18 +346,25 @@ impl Ctx<'_> {
     /// the last one ([`separators`]).
     fn hidden(&self, levels: &mut [Level], step: &Step) -> bool {
         let g = &self.geom.portals[step.portal];
+        for l in levels.iter() {
+            let d = directed(self.model, l.step.portal, l.step.into);
+            let behind = match &self.planes[d] {
+                Some(pl) if g.exact_f64 => pl.all_behind(&g.approx),
+                // Polygons without exact `f64` vertices: the same test on
+                // the grid, in big integers.
+                _ => g.verts.iter().all(|w| {
+                    crate::kernel::exact::sign(&(sight::dot3(&l.step.n, w) - &l.step.c))
+                        == Sign::Negative
+                }),
+            };
+            if behind {
+                return true;
+            }
+        }
         if !g.exact_f64 {
             return false;
         }
         let pts = &g.approx;
-        for l in levels.iter() {
-            let d = directed(self.model, l.step.portal, l.step.into);
-            if let Some(pl) = &self.planes[d] {
-                if pl.all_behind(pts) {
-                    return true;
-                }
-            }
-        }
         let n = levels.len();
         if n < 2 {
             return false;
