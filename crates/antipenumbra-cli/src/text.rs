@@ -133,18 +133,32 @@ fn swath_summary(out: &mut String, result: &Computation) {
             "2-faces",
         )
     };
-    let mut traced: Vec<SwathFace> = swaths.iter().map(|s| s.face).collect();
+    // without a lineality line, a swath on a polytope edge is a pencil: the
+    // whole edge lies on the quadric
+    let pencil = |f: &SwathFace| !lineality && matches!(f, SwathFace::Edge(_));
+    let mut traced: Vec<SwathFace> = swaths
+        .iter()
+        .map(|s| s.face)
+        .filter(|f| !pencil(f))
+        .collect();
     traced.sort_unstable_by_key(|f| match *f {
         SwathFace::Face(i) | SwathFace::Edge(i) => i,
     });
     traced.dedup();
+    let pencils = swaths.iter().filter(|s| pencil(&s.face)).count();
     let _ = writeln!(out);
-    let _ = writeln!(
+    let _ = write!(
         out,
-        "Extremal swaths: of the {faces} {what}, {} meet the Plücker quadric, giving {} swaths",
-        traced.len(),
-        swaths.len()
+        "Extremal swaths: of the {faces} {what}, {} meet the Plücker quadric",
+        traced.len()
     );
+    if pencils > 0 {
+        let _ = write!(
+            out,
+            " and {pencils} polytope edges lie on it (pencils of lines)"
+        );
+    }
+    let _ = writeln!(out, ", giving {} swaths", swaths.len());
     for (class, name) in [
         (SwathClass::Internal, "internal"),
         (SwathClass::Penumbral, "penumbral"),

@@ -118,7 +118,7 @@ fn exact_side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
 }
 
 /// Exact sign of `x ⊙ y` for two vertices.
-fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
+pub(crate) fn side_sign(p: &Polytope, u: usize, w: usize) -> Sign {
     let enc = [enclosure(p, u), enclosure(p, w)];
     if let Some(s) = filter::side_sign(&enc[0].0, &enc[0].1, &enc[1].0, &enc[1].1) {
         return s;

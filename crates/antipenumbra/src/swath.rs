@@ -68,6 +68,13 @@
 //! vertex line, or none. A closed loop cannot lie inside a face: its lines would
 //! have to meet every point of a generator edge's line.
 //!
+//! A polytope *edge* `(u, w)` entirely on the quadric (`r_u ⊙ r_w = 0` with
+//! both vertex lines on it; degenerate input) is a pencil of lines through a
+//! point `v` in a plane `V`, `(1 − t) r_u + t r_w`. It is one swath
+//! ([`SwathFace::Edge`]) between its two vertex lines, classified exactly by
+//! the sides of `V` the polygons tight on it lie on (see `pencil_class`), so
+//! the walk of [`components_in`] passes through it like through any swath.
+//!
 //! With a lineality line `L` (all polygon planes share one line) the swaths are
 //! the *edges* `[r_1, r_2]` of the pointed part: each `x = λ_1 r_1 + λ_2 r_2`
 //! gives the single real line `x + t L`, `t = −(x ⊙ x)/(2 x ⊙ L)`, so the whole
@@ -211,6 +218,8 @@ pub enum SwathFace {
     Face(usize),
     /// With a lineality line: an edge of the pointed part, index into
     /// [`Polytope::edges`] (its span with `L` is a 2-face of the full cone).
+    /// Without one: a polytope edge lying entirely on the quadric (a pencil of
+    /// stabbing lines, see [`swaths`]).
     Edge(usize),
 }
 
@@ -769,7 +778,138 @@ pub fn swaths(
             scene, polytope, lattice, lines, &frame, &inc, fi, &edges, &ends, &mut out,
         );
     }
+    // polytope edges entirely on the quadric: pencils (one-parameter families
+    // on a 1-face), unless a two-parameter family already covers them
+    for (ei, &(u, w)) in pedges.iter().enumerate() {
+        let (Some(&a), Some(&b)) = (inc.vertex(u).first(), inc.vertex(w).first()) else {
+            continue;
+        };
+        if !lines[a].bounds_family || !lines[b].bounds_family {
+            continue;
+        }
+        if out
+            .iter()
+            .any(|s| s.family && s.ends.contains(&a) && s.ends.contains(&b))
+        {
+            continue;
+        }
+        if crate::stabbing::side_sign(polytope, u, w) != Sign::Zero {
+            continue;
+        }
+        if let Some(sw) = edge_family_swath(scene, polytope, lines, &frame, ei, [a, b]) {
+            out.push(sw);
+        }
+    }
     out
+}
+
+/// The swath of a polytope edge `ei = (u, w)` entirely on the quadric, with
+/// the vertex lines `ends`: a pencil of lines through a point `v` in a plane
+/// `V`, `x(t) = (1 − t) r_u + t r_w` (every combination is a line, as
+/// `r_u ⊙ r_u = r_w ⊙ r_w = r_u ⊙ r_w = 0`). Built only when the tight
+/// constraints hold two adjacent edges of one polygon meeting at `v` (an input
+/// vertex) and an edge `C` of another polygon whose line misses `v`, so that
+/// `V` is the plane through `C` and `v`, exact in input points; `None`
+/// otherwise, or when the class is not decided (see [`pencil_class`]).
+fn edge_family_swath(
+    scene: &Scene,
+    polytope: &Polytope,
+    lines: &[ExtremalLine],
+    frame: &Frame,
+    ei: usize,
+    ends: [usize; 2],
+) -> Option<Swath> {
+    let pv = polytope.vertices();
+    let (u, w) = polytope.edges()[ei];
+    let generators: Vec<usize> = pv[u]
+        .tight
+        .iter()
+        .copied()
+        .filter(|c| pv[w].tight.binary_search(c).is_ok())
+        .collect();
+    let class = pencil_class(scene, &generators)?;
+    let (ru, rw) = (
+        unit6(frame.to_local(&pv[u].approx)),
+        unit6(frame.to_local(&pv[w].approx)),
+    );
+    let at = |t: f64| -> [f64; 6] { std::array::from_fn(|j| (1.0 - t) * ru[j] + t * rw[j]) };
+    let d: [f64; 6] = std::array::from_fn(|j| rw[j] - ru[j]);
+    let arc = SwathArc::Quadratic {
+        c: [frame.to_scene(&ru), frame.to_scene(&d), [0.0; 6]],
+    };
+    let kind = swath_kind(scene, &generators);
+    let mut sw = arc_swath(
+        scene,
+        lines,
+        frame,
+        SwathFace::Edge(ei),
+        kind,
+        generators,
+        ends,
+        None,
+        &at,
+        arc,
+        Some(class),
+    )?;
+    sw.exact_class = true;
+    Some(sw)
+}
+
+/// The exact class of a pencil swath (lines through `v` in the plane `V`, see
+/// [`edge_family_swath`]). Along a stabbing line near the pencil the signed
+/// distance `f` to `V` is affine, and each polygon with a constraint tight on
+/// the pencil forces, near its crossing, `f ≥ 0` or `f ≤ 0`: the closed side of
+/// `V` the polygon lies on (an edge in `V`, or the vertex `v`; exact
+/// `orient3d` on input points). The other constraints are strict there. The
+/// lines cross the polygons in order, so a non-constant `f` with these signs
+/// exists increasing (every `−` polygon before every `+` one) or decreasing
+/// (the reverse), and points just beyond the last polygon on the `+` side,
+/// resp. the `−` side, are lit. Lit on one side only: penumbral; on both:
+/// internal. `None` (no swath is made) when `V` is not given by input points,
+/// a tight polygon straddles or lies in `V`, or neither order is possible.
+fn pencil_class(scene: &Scene, generators: &[usize]) -> Option<SwathClass> {
+    let edges = scene.edges();
+    let polys = scene.polygons();
+    // the polygon P with two tight edges meeting at its vertex v
+    let g: Vec<&crate::scene::Edge> = generators.iter().map(|&i| &edges[i]).collect();
+    let (v, p) = g.iter().find_map(|a| {
+        g.iter()
+            .find(|b| b.polygon == a.polygon && b.id != a.id && a.to == b.from)
+            .map(|_| (a.to, a.polygon))
+    })?;
+    // an edge C of another polygon whose line misses v, giving V
+    let all: Vec<[f64; 3]> = polys.iter().flatten().copied().collect();
+    let c = g.iter().find(|c| {
+        c.polygon != p
+            && all
+                .iter()
+                .any(|&x| orient3d(c.from, c.to, v, x) != Sign::Zero)
+    })?;
+    let mut neg: Vec<usize> = Vec::new();
+    let mut pos: Vec<usize> = Vec::new();
+    let mut tight_polys: Vec<usize> = g.iter().map(|e| e.polygon).collect();
+    tight_polys.sort_unstable();
+    tight_polys.dedup();
+    for &k in &tight_polys {
+        let signs: Vec<Sign> = polys[k]
+            .iter()
+            .map(|&x| orient3d(c.from, c.to, v, x))
+            .collect();
+        let up = signs.contains(&Sign::Positive);
+        let down = signs.contains(&Sign::Negative);
+        match (up, down) {
+            (true, false) => pos.push(k),
+            (false, true) => neg.push(k),
+            _ => return None,
+        }
+    }
+    let before = |a: &[usize], b: &[usize]| a.iter().all(|&i| b.iter().all(|&j| i < j));
+    let (increasing, decreasing) = (before(&neg, &pos), before(&pos, &neg));
+    match (increasing, decreasing) {
+        (true, true) => Some(SwathClass::Internal),
+        (true, false) | (false, true) => Some(SwathClass::Penumbral),
+        (false, false) => None,
+    }
 }
 
 /// The polygon of a 2-face in its span's orthonormal basis.
@@ -1010,6 +1150,7 @@ fn face_swaths(
             Some(&facets),
             &at,
             arc,
+            None,
         ) {
             out.push(sw);
         }
@@ -1287,6 +1428,7 @@ fn arc_swath(
     facets: Option<&[usize]>,
     at: &dyn Fn(f64) -> [f64; 6],
     arc: SwathArc,
+    known: Option<SwathClass>,
 ) -> Option<Swath> {
     let mut samples = Vec::with_capacity(SAMPLES);
     let mut pls = Vec::with_capacity(SAMPLES);
@@ -1300,7 +1442,10 @@ fn arc_swath(
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
     let probed = || probe_class(scene, frame.exact(scene), &generators, facets, &samples);
-    let (class, exact_class) = match exact_class(scene, kind, &generators).or_else(probed) {
+    let (class, exact_class) = match known
+        .or_else(|| exact_class(scene, kind, &generators))
+        .or_else(probed)
+    {
         Some(c) => (c, true),
         None => {
             let line_at = |t: f64| -> Option<(V3, V3)> {
@@ -1479,6 +1624,7 @@ fn lineality_swaths(
             Some(&facets),
             &at,
             arc,
+            None,
         ) {
             out.push(sw);
         }

@@ -156,6 +156,14 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
         assert!(c.swaths.is_empty() && c.components.is_empty());
     }
     for k in &c.components {
+        // every walk closes (a pencil on a polytope edge entirely on the
+        // quadric is a swath, so no line ends an odd number of them)
+        assert!(
+            k.closed,
+            "open component {:?} of {:?}",
+            k.swaths,
+            scene.polygons()
+        );
         check_walk(&c, k);
         check_inner(scene, &c, k);
     }
@@ -943,7 +951,7 @@ fn exact_pairing_on_architectural_scenes() {
     }
     let mut stats = ViewStats::default();
     let (mut with_lines, mut received, mut open, mut rings) = (0, 0, 0, 0);
-    let (mut families, mut numeric) = (0, 0);
+    let (mut families, mut numeric, mut pencils) = (0, 0, 0);
     // family classes against the view: [agree, not planar or undecided, disagree]
     let mut family_views = [0usize; 3];
     for scene in &scenes {
@@ -957,28 +965,22 @@ fn exact_pairing_on_architectural_scenes() {
         for s in c.swaths.iter().filter(|s| s.family) {
             family_views[family_view(scene, s)] += 1;
         }
-        // what is left open: a line ending an odd number of walked swaths
-        // bounds a one-parameter family on a polytope edge (an edge entirely
-        // on the quadric), which is not made a swath yet
-        for k in c.components.iter().filter(|k| !k.closed) {
-            let odd_family = k
-                .swaths
-                .iter()
-                .flat_map(|&s| c.swaths[s].ends.clone())
-                .any(|l| {
-                    let n = k
-                        .swaths
-                        .iter()
-                        .filter(|&&s| c.swaths[s].ends.contains(&l))
-                        .count();
-                    n % 2 == 1 && c.extremal_lines[l].bounds_family
-                });
+        // a pencil on a polytope edge entirely on the quadric is a swath too,
+        // so every walk closes
+        for k in &c.components {
             assert!(
-                odd_family,
+                k.closed,
                 "open component {:?} of {:?}",
                 k.swaths,
                 scene.polygons()
             );
+        }
+        if c.polytope.lineality().is_none() {
+            pencils += c
+                .swaths
+                .iter()
+                .filter(|s| matches!(s.face, SwathFace::Edge(_)))
+                .count();
         }
         rings += c.components.iter().filter(|k| !k.inner.is_empty()).count();
         with_lines += 1;
@@ -991,15 +993,106 @@ fn exact_pairing_on_architectural_scenes() {
     }
     let order = arc_order_stats();
     println!(
-        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, {open} open components, {rings} walked across planar pieces, {families} two-parameter families (views agree / undecided / disagree {family_views:?}), {numeric} classes not exact, pairing {order:?}, view {stats:?}",
+        "architectural: {} scenes, {with_lines} with lines, {received} on a receiver, {open} open components, {rings} walked across planar pieces, {pencils} pencils on polytope edges, {families} two-parameter families (views agree / undecided / disagree {family_views:?}), {numeric} classes not exact, pairing {order:?}, view {stats:?}",
         scenes.len()
     );
     assert_eq!(order.fallback, 0, "{order:?}");
     assert!(order.exact > 100, "{order:?}");
+    assert_eq!(open, 0);
+    assert!(pencils > 0, "no pencil on a polytope edge met");
     assert!(
         family_views[0] > 0 && family_views[2] == 0,
         "{family_views:?}"
     );
     assert!(received * 2 >= with_lines, "{received} of {with_lines}");
     assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
+}
+
+/// The README's tilted scene has polytope edges entirely on the quadric: the
+/// pencil through the last hole's corner `(0,0,2)` in the plane of the
+/// light's edge 1 (which holds an edge of the middle hole too), and the pencil
+/// through the middle hole's corner `(1,0,1)` in the plane `y = 0`. Each is one
+/// swath: its sample lines pass through one input vertex and lie in one plane,
+/// it ends at the two lines bounding the family, and its class agrees with the
+/// view from points just off that plane beyond the last hole (dark on one
+/// side: penumbral; lit on both: internal).
+#[test]
+fn pencils_on_polytope_edges_are_swaths() {
+    let scene = Scene::from_polygons(vec![
+        vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]],
+        vec![
+            [1.0, 0.0, 1.0],
+            [2.0, 1.0, 1.0],
+            [1.0, 2.0, 1.0],
+            [0.0, 1.0, 1.0],
+        ],
+        vec![
+            [0.0, 0.0, 2.0],
+            [2.0, 0.0, 2.5],
+            [2.0, 2.0, 2.5],
+            [0.0, 2.0, 2.0],
+        ],
+    ])
+    .unwrap();
+    let mut stats = ViewStats::default();
+    let c = check(&scene, Mode::Degenerate, &mut stats);
+    assert!(c.polytope.lineality().is_none());
+    let pencils: Vec<usize> = (0..c.swaths.len())
+        .filter(|&s| matches!(c.swaths[s].face, SwathFace::Edge(_)))
+        .collect();
+    let (mut pen, mut int) = (0, 0);
+    for &si in &pencils {
+        let s = &c.swaths[si];
+        assert!(s.exact_class && !s.family);
+        assert!(s.ends.iter().all(|&l| c.extremal_lines[l].bounds_family));
+        // the common point: an input vertex on every sample line
+        let on = |x: [f64; 3], [p, q]: [[f64; 3]; 2]| {
+            let d = sub(q, p);
+            norm(cross(sub(x, p), d)) <= 1e-9 * norm(d)
+        };
+        let v = scene
+            .polygons()
+            .iter()
+            .flatten()
+            .copied()
+            .find(|&x| s.samples.iter().all(|&sm| on(x, sm)))
+            .expect("the pencil's lines pass through an input vertex");
+        // the plane: spanned by v and two sample directions, holding every sample
+        let n = s.samples.len();
+        let dir = |k: usize| sub(s.samples[k][1], s.samples[k][0]);
+        let normal = cross(dir(0), dir(n - 1));
+        let normal = mul(normal, 1.0 / norm(normal));
+        for sm in &s.samples {
+            for p in sm {
+                assert!(dot(sub(*p, v), normal).abs() < 1e-9);
+            }
+        }
+        // the view from points just off the plane, beyond the last hole
+        let [p, q] = s.samples[n / 2];
+        let x = add(q, mul(sub(q, p), 0.25));
+        let lit = |side: f64| {
+            let f = view_from(&scene, add(x, mul(normal, side * 1e-6)))
+                .unwrap()
+                .fraction;
+            f > 0.0
+        };
+        let (a, b) = (lit(1.0), lit(-1.0));
+        assert!(a || b, "pencil {si}: dark on both sides");
+        let want = if a && b {
+            SwathClass::Internal
+        } else {
+            SwathClass::Penumbral
+        };
+        assert_eq!(s.class, want, "pencil {si} (edges {:?})", s.edges);
+        match s.class {
+            SwathClass::Penumbral => pen += 1,
+            SwathClass::Internal => int += 1,
+        }
+    }
+    assert_eq!((pen, int), (1, 1), "pencils {pencils:?}");
+    // the boundary is one closed walk through the penumbral pencil
+    assert_eq!(c.components.len(), 1);
+    let k = &c.components[0];
+    assert!(k.closed);
+    assert!(pencils.iter().any(|p| k.swaths.contains(p)));
 }
