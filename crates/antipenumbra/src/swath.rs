@@ -860,13 +860,16 @@ fn edge_family_swath(
 /// distance `f` to `V` is affine, and each polygon with a constraint tight on
 /// the pencil forces, near its crossing, `f ≥ 0` or `f ≤ 0`: the closed side of
 /// `V` the polygon lies on (an edge in `V`, or the vertex `v`; exact
-/// `orient3d` on input points). The other constraints are strict there. The
+/// `orient3d` on input points). A polygon straddling `V` whose tight edges all
+/// pass through `v` forces no sign: its wedge or half-plane at `v` holds
+/// crossings on both sides of `V`. The other constraints are strict there. The
 /// lines cross the polygons in order, so a non-constant `f` with these signs
 /// exists increasing (every `−` polygon before every `+` one) or decreasing
 /// (the reverse), and points just beyond the last polygon on the `+` side,
 /// resp. the `−` side, are lit. Lit on one side only: penumbral; on both:
 /// internal. `None` (no swath is made) when `V` is not given by input points,
-/// a tight polygon straddles or lies in `V`, or neither order is possible.
+/// a tight polygon lies in `V` or straddles it with an edge missing `v`, or
+/// neither order is possible.
 fn pencil_class(scene: &Scene, generators: &[usize]) -> Option<SwathClass> {
     let edges = scene.edges();
     let polys = scene.polygons();
@@ -900,6 +903,11 @@ fn pencil_class(scene: &Scene, generators: &[usize]) -> Option<SwathClass> {
         match (up, down) {
             (true, false) => pos.push(k),
             (false, true) => neg.push(k),
+            (true, true)
+                if g.iter().filter(|e| e.polygon == k).all(|e| {
+                    all.iter()
+                        .all(|&x| orient3d(e.from, e.to, v, x) == Sign::Zero)
+                }) => {}
             _ => return None,
         }
     }

@@ -1096,3 +1096,92 @@ fn pencils_on_polytope_edges_are_swaths() {
     assert!(k.closed);
     assert!(pencils.iter().any(|p| k.swaths.contains(p)));
 }
+
+/// Small scenes on an integer grid, some planes tilted, full of coplanar and
+/// parallel edges: every pencil swath (a polytope edge on the quadric) agrees
+/// with the view from points just off it. Also counts, without asserting, what
+/// is still open on such input (components that do not close, scenes failing
+/// `check`): `cargo test --release --test swaths grid -- --ignored --nocapture`.
+#[test]
+#[ignore = "exploration of harsher degenerate input"]
+fn grid_scenes_pencils_against_the_view() {
+    let mut state = 0x9e3779b97f4a7c15u64;
+    let mut next = |m: u64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state % m
+    };
+    let (mut scenes, mut open, mut pencils, mut failed, mut unmade) = (0, 0, 0, 0, 0);
+    let (mut pencil_ok, mut pencil_wrong) = (0, 0);
+    for _ in 0..3000 {
+        let k = 3 + next(2) as usize;
+        let mut polys = Vec::new();
+        for layer in 0..k {
+            let tilt = next(3) as f64 / 4.0;
+            let z = |x: f64| layer as f64 + tilt * x;
+            let (x0, y0) = (next(3) as f64, next(3) as f64);
+            let (x1, y1) = (x0 + 1.0 + next(2) as f64, y0 + 1.0 + next(2) as f64);
+            let p: Vec<[f64; 3]> = match next(3) {
+                0 => vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+                1 => vec![[x0, y0], [x1, y0], [x0, y1]],
+                _ => vec![
+                    [(x0 + x1) / 2.0, y0],
+                    [x1, (y0 + y1) / 2.0],
+                    [(x0 + x1) / 2.0, y1],
+                    [x0, (y0 + y1) / 2.0],
+                ],
+            }
+            .into_iter()
+            .map(|[x, y]| [x, y, z(x)])
+            .collect();
+            polys.push(p);
+        }
+        let Ok(scene) = Scene::from_polygons(polys) else {
+            continue;
+        };
+        scenes += 1;
+        let c = compute(&scene);
+        open += c.components.iter().filter(|k| !k.closed).count();
+        if c.polytope.lineality().is_none() {
+            pencils += c
+                .swaths
+                .iter()
+                .filter(|s| matches!(s.face, SwathFace::Edge(_)))
+                .count();
+        }
+        // a family-bounding line ending no swath: a pencil left unmade
+        let mut ends = vec![0usize; c.extremal_lines.len()];
+        for s in &c.swaths {
+            for &l in &s.ends {
+                ends[l] += 1;
+            }
+        }
+        unmade += ends.iter().filter(|&&n| n % 2 == 1).count();
+        if c.polytope.lineality().is_none() {
+            for si in 0..c.swaths.len() {
+                if matches!(c.swaths[si].face, SwathFace::Edge(_)) {
+                    let r = std::panic::catch_unwind(|| {
+                        let mut stats = ViewStats::default();
+                        view_check(&scene, &c, si, &mut stats);
+                    });
+                    if r.is_err() {
+                        pencil_wrong += 1;
+                    } else {
+                        pencil_ok += 1;
+                    }
+                }
+            }
+        }
+        let ok = std::panic::catch_unwind(|| {
+            let mut stats = ViewStats::default();
+            check(&scene, Mode::Degenerate, &mut stats);
+        });
+        if ok.is_err() {
+            failed += 1;
+        }
+    }
+    println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
+    assert!(pencil_ok > 0);
+    assert_eq!(pencil_wrong, 0);
+}
