@@ -95,7 +95,7 @@
 
 use std::rc::Rc;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Condvar, Mutex, OnceLock};
+use std::sync::Arc;
 
 use num_bigint::BigInt;
 use rayon::prelude::*;
@@ -103,6 +103,7 @@ use rustc_hash::FxHashMap;
 
 use super::cone::{Cone, Decision};
 use super::sight::{self, centroid, line_points, passes, Geometry, Row, Step, V3};
+use super::window;
 use super::Model;
 use crate::kernel::predicates::orient3d;
 use crate::kernel::Sign;
@@ -737,15 +738,6 @@ fn first_line(geom: &Geometry, step: &Step) -> ([[f64; 3]; 2], [BigInt; 6]) {
 /// visible sets and witnesses do not depend on it at all).
 const WINDOW: usize = 8;
 
-/// The scheduling state of the walks.
-struct Progress {
-    /// The next position to claim.
-    next: usize,
-    /// Every position below it is finished.
-    prefix: usize,
-    finished: Vec<bool>,
-}
-
 /// The exact PVS of `sources`.
 pub(crate) fn run(
     model: &Model,
@@ -809,69 +801,26 @@ fn run_with(
     for (i, &d) in order.iter().enumerate() {
         position[d] = i;
     }
-    let n = order.len();
-    let results: Vec<OnceLock<PortalRun>> = (0..n).map(|_| OnceLock::new()).collect();
-    let state = Mutex::new(Progress {
-        next: 0,
-        prefix: 0,
-        finished: vec![false; n],
-    });
-    let changed = Condvar::new();
-    let worker = || loop {
-        let i = {
-            let mut g = state.lock().expect("no worker panics");
-            let i = g.next;
-            g.next += 1;
-            i
-        };
-        if i >= n {
-            return;
-        }
-        // The walk at position i uses exactly the results at positions
-        // below i − window: it waits for them and ignores any later ones.
-        let need = window.map_or(0, |w| i.saturating_sub(w));
-        {
-            let mut g = state.lock().expect("no worker panics");
-            while g.prefix < need {
-                g = changed.wait(g).expect("no worker panics");
-            }
-        }
-        let done = |e: usize| -> Option<&[u32]> {
-            let p = position[e];
-            if p < need {
-                results[p].get().map(|r| r.reach.as_slice())
-            } else {
-                None
-            }
-        };
-        let d = order[i];
-        let r = ctx.portal_walk(d, &done);
-        let _ = results[i].set(r);
-        let from = model.portals[d / 2].cells[d % 2];
-        if pending[from].fetch_sub(1, Ordering::AcqRel) == 1 {
-            if let Some(f) = progress {
-                for _ in 0..is_source[from] {
-                    f();
+    let runs: Vec<PortalRun> = window::run_windowed(
+        order.len(),
+        window,
+        |i, finished: &window::Finished<'_, PortalRun>| {
+            let done = |e: usize| -> Option<&[u32]> {
+                finished.get(position[e]).map(|r| r.reach.as_slice())
+            };
+            let d = order[i];
+            let r = ctx.portal_walk(d, &done);
+            let from = model.portals[d / 2].cells[d % 2];
+            if pending[from].fetch_sub(1, Ordering::AcqRel) == 1 {
+                if let Some(f) = progress {
+                    for _ in 0..is_source[from] {
+                        f();
+                    }
                 }
             }
-        }
-        let mut g = state.lock().expect("no worker panics");
-        g.finished[i] = true;
-        while g.prefix < n && g.finished[g.prefix] {
-            g.prefix += 1;
-        }
-        changed.notify_all();
-    };
-    let workers = rayon::current_num_threads().max(1);
-    rayon::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|_| worker());
-        }
-    });
-    let runs: Vec<PortalRun> = results
-        .into_iter()
-        .map(|r| r.into_inner().expect("every walk ran"))
-        .collect();
+            r
+        },
+    );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
         let mut t: Stats = [0; 6];

@@ -84,6 +84,7 @@ mod prt;
 pub mod pvs;
 pub mod region;
 mod sight;
+mod window;
 
 use std::fmt;
 use std::sync::OnceLock;

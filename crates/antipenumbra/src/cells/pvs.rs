@@ -87,7 +87,6 @@
 //! drops a cell that a line sees, grazing lines through exactly aligned
 //! doorways included.
 
-use std::sync::{Condvar, Mutex, OnceLock};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -96,6 +95,7 @@ use super::clip::{Separation, Winding};
 use super::exact_pvs::Bounds;
 pub use super::exact_pvs::Witness;
 use super::might;
+use super::window;
 use super::Model;
 
 /// How to compute a PVS.
@@ -296,15 +296,6 @@ pub fn exact_pvs_progress(
 /// that results do not depend on the number of threads).
 const WINDOW: usize = 16;
 
-/// The scheduling state of the floods.
-struct Progress {
-    /// The next position to claim.
-    next: usize,
-    /// Every position below it is finished.
-    prefix: usize,
-    finished: Vec<bool>,
-}
-
 /// The conservative baseline PVS (see the [module documentation](self));
 /// `opts.method` is ignored.
 pub fn baseline_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
@@ -449,58 +440,18 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
     }
     // The flood at position i may use exactly the results at positions
     // below i − WINDOW: it waits for them, and ignores any later ones.
-    let n = order.len();
-    let results: Vec<OnceLock<(Vec<u32>, u64)>> = (0..n).map(|_| OnceLock::new()).collect();
-    let progress = Mutex::new(Progress {
-        next: 0,
-        prefix: 0,
-        finished: vec![false; n],
-    });
-    let changed = Condvar::new();
-    let worker = || loop {
-        let i = {
-            let mut g = progress.lock().expect("no worker panics");
-            let i = g.next;
-            g.next += 1;
-            i
-        };
-        if i >= n {
-            return;
-        }
-        let need = i.saturating_sub(WINDOW);
-        {
-            let mut g = progress.lock().expect("no worker panics");
-            while g.prefix < need {
-                g = changed.wait(g).expect("no worker panics");
-            }
-        }
-        let done = |e: usize| -> Option<&[u32]> {
-            let p = position[e];
-            if p < need {
-                results[p].get().map(|r| r.0.as_slice())
-            } else {
-                None
-            }
-        };
-        let r = flood(model, &windings, &done, &might, directed[order[i]]);
-        let _ = results[i].set(r);
-        let mut g = progress.lock().expect("no worker panics");
-        g.finished[i] = true;
-        while g.prefix < n && g.finished[g.prefix] {
-            g.prefix += 1;
-        }
-        changed.notify_all();
-    };
-    let workers = rayon::current_num_threads().max(1);
-    rayon::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|_| worker());
-        }
-    });
+    let results = window::run_windowed(
+        order.len(),
+        Some(WINDOW),
+        |i, finished: &window::Finished<'_, (Vec<u32>, u64)>| {
+            let done =
+                |e: usize| -> Option<&[u32]> { finished.get(position[e]).map(|r| r.0.as_slice()) };
+            flood(model, &windings, &done, &might, directed[order[i]])
+        },
+    );
     let mut sequences = 0u64;
     let mut vis: Vec<Option<Vec<u32>>> = vec![None; directed.len()];
-    for (i, r) in results.into_iter().enumerate() {
-        let (v, s) = r.into_inner().expect("every flood ran");
+    for (i, (v, s)) in results.into_iter().enumerate() {
         vis[order[i]] = Some(v);
         sequences += s;
     }
