@@ -402,18 +402,11 @@ impl Ctx<'_> {
     }
 
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
-        if line[0] == line[1] || !line.iter().flatten().all(|v| v.is_finite()) {
-            return None;
-        }
-        let pi = self.geom.pi_real(line[0], line[1]);
-        if sight::is_point(&pi) {
-            return None;
-        }
-        if levels.iter().all(|l| passes(&pi, &l.step)) && passes(&pi, step) {
-            Some(pi)
-        } else {
-            None
-        }
+        sight::line_through(
+            self.geom,
+            levels.iter().map(|l| &l.step).chain([step]),
+            line,
+        )
     }
 
     /// Decides the extension of `levels` by `step`; on success the witness.

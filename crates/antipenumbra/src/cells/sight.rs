@@ -665,6 +665,24 @@ pub(crate) fn centroid(pts: &[[f64; 3]]) -> [f64; 3] {
     c
 }
 
+/// The exact Plücker vector of the real line `a → b` if it is a proper line
+/// that [`passes`] every one of `steps`; `None` otherwise (also for equal or
+/// non-finite points). The one exact check of every candidate witness line.
+pub(crate) fn line_through<'s>(
+    geom: &Geometry,
+    steps: impl IntoIterator<Item = &'s Step>,
+    [a, b]: [[f64; 3]; 2],
+) -> Option<[BigInt; 6]> {
+    if a == b || !a.iter().chain(&b).all(|v| v.is_finite()) {
+        return None;
+    }
+    let pi = geom.pi_real(a, b);
+    if is_point(&pi) {
+        return None;
+    }
+    steps.into_iter().all(|s| passes(&pi, s)).then_some(pi)
+}
+
 /// Whether a line's direction `u` (grid) is zero.
 pub(crate) fn is_point(pi: &[BigInt; 6]) -> bool {
     direction(pi).iter().all(|v| v.is_zero())
