@@ -38,6 +38,7 @@ pub mod cells;
 mod containment;
 pub mod error;
 pub mod export;
+mod family;
 pub mod generate;
 pub mod illumination;
 pub mod kernel;

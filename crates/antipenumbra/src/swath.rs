@@ -1545,11 +1545,15 @@ fn family_swath(
         let (_, th) = frame.sample(scene, &geom.embed(u))?;
         Some((th[0], th[1]))
     };
-    let class = numeric_class(scene, &line_at);
+    // exact: the sides of the family's plane the tight polygons lie on
+    let (class, exact_class) = match crate::family::family_class(scene, &generators) {
+        Some(c) => (c, true),
+        None => (numeric_class(scene, &line_at), false),
+    };
     out.push(Swath {
         kind,
         class,
-        exact_class: false,
+        exact_class,
         face: SwathFace::Face(fi),
         edges: generators,
         ends: ring,

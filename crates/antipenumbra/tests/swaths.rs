@@ -125,10 +125,9 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
             );
         }
         assert!(
-            s.exact_class || s.family,
-            "swath {si} ({:?}, edges {:?}) is not classified exactly",
-            s.kind,
-            s.edges
+            s.exact_class,
+            "swath {si} ({:?}, edges {:?}, family {}) is not classified exactly",
+            s.kind, s.edges, s.family
         );
     }
     for (l, line) in lines.iter().enumerate() {
@@ -890,16 +889,12 @@ fn family_view(scene: &Scene, s: &antipenumbra::Swath) -> usize {
     }
 }
 
-/// Degenerate architectural scenes (doorways in parallel and perpendicular
-/// walls, shared heights, coplanar and parallel edges, identical holes, a
-/// tilted hole): every face's crossings are paired by the exact boundary
-/// walk (no `f64` fallback), and the swaths pass every structural and view
-/// check; where the receiver grid resolves the lit set, the components match
-/// its boundary curves.
-#[test]
-fn exact_pairing_on_architectural_scenes() {
-    use antipenumbra::swath::{arc_order_stats, reset_arc_order_stats};
-    reset_arc_order_stats();
+/// The degenerate architectural scenes: doorways in parallel walls (1 to 4
+/// walls, four shifts: shared sill and lintel heights, coplanar jambs),
+/// perpendicular doorways (five shifts: jambs collinear in plan, sills in one
+/// floor plane), a corridor of identical doorways, shared-edge stacks, a
+/// narrowing stack and the README's tilted scene.
+fn architectural_scenes() -> Vec<Scene> {
     let mut scenes: Vec<Scene> = Vec::new();
     for walls in 1..=4 {
         for shift in [0.0, 0.25, 0.5, 1.0] {
@@ -949,6 +944,20 @@ fn exact_pairing_on_architectural_scenes() {
     for polys in stacks {
         scenes.push(Scene::from_polygons(polys).unwrap());
     }
+    scenes
+}
+
+/// Degenerate architectural scenes (doorways in parallel and perpendicular
+/// walls, shared heights, coplanar and parallel edges, identical holes, a
+/// tilted hole): every face's crossings are paired by the exact boundary
+/// walk (no `f64` fallback), and the swaths pass every structural and view
+/// check; where the receiver grid resolves the lit set, the components match
+/// its boundary curves.
+#[test]
+fn exact_pairing_on_architectural_scenes() {
+    use antipenumbra::swath::{arc_order_stats, reset_arc_order_stats};
+    reset_arc_order_stats();
+    let scenes = architectural_scenes();
     let mut stats = ViewStats::default();
     let (mut with_lines, mut received, mut open, mut rings) = (0, 0, 0, 0);
     let (mut families, mut numeric, mut pencils) = (0, 0, 0);
@@ -999,6 +1008,8 @@ fn exact_pairing_on_architectural_scenes() {
     assert_eq!(order.fallback, 0, "{order:?}");
     assert!(order.exact > 100, "{order:?}");
     assert_eq!(open, 0);
+    assert_eq!(numeric, 0, "classes decided numerically");
+    assert!(families > 0, "no two-parameter family met");
     assert!(pencils > 0, "no pencil on a polytope edge met");
     assert!(
         family_views[0] > 0 && family_views[2] == 0,
@@ -1184,4 +1195,202 @@ fn grid_scenes_pencils_against_the_view() {
     println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
     assert!(pencil_ok > 0);
     assert_eq!(pencil_wrong, 0);
+}
+
+/// Small explicit scenes with two-parameter families (2-faces on the
+/// quadric: every generator edge in one plane `V`, three of them not
+/// concurrent). A floor `z = 0` shared by the sills of a light in the wall
+/// `x = 0`, a doorway in a wall turned in plan (`x = 1 + y/2`) and one in the
+/// wall `x = 5/2`, with each hole above (`z ∈ [0, 2]`) or below
+/// (`z ∈ [−1, 0]`) the floor: every polygon on one side (internal), the
+/// light above and the holes below or the last hole alone below
+/// (penumbral), and above–below–above (only lines in `V` pass: dark on both
+/// sides). And jambs collinear in plan: a light tilted in the plane
+/// `x = −z/2` and two doorways in the walls `x = 1`, `x = 2`, all with an
+/// edge in `y = 0`, the last one on either side of that plane.
+fn family_scenes() -> Vec<(&'static str, Scene)> {
+    let door = |x: [f64; 2], z: [f64; 2]| -> Vec<[f64; 3]> {
+        // a doorway y ∈ [0, 1] in the wall through x[0] (y = 0) and x[1] (y = 1)
+        vec![
+            [x[0], 0.0, z[0]],
+            [x[1], 1.0, z[0]],
+            [x[1], 1.0, z[1]],
+            [x[0], 0.0, z[1]],
+        ]
+    };
+    let (up, down) = ([0.0, 2.0], [-1.0, 0.0]);
+    let floor = |h1: [f64; 2], h2: [f64; 2]| {
+        Scene::from_polygons(vec![
+            door([0.0, 0.0], up),
+            door([1.0, 1.5], h1),
+            door([2.5, 2.5], h2),
+        ])
+        .unwrap()
+    };
+    let jambs = |y: [f64; 2]| {
+        Scene::from_polygons(vec![
+            vec![
+                [0.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [-1.0, 1.0, 2.0],
+                [-1.0, 0.0, 2.0],
+            ],
+            door([1.0, 1.0], [0.0, 2.0]),
+            vec![
+                [2.0, y[0], 0.5],
+                [2.0, y[1], 0.5],
+                [2.0, y[1], 1.5],
+                [2.0, y[0], 1.5],
+            ],
+        ])
+        .unwrap()
+    };
+    vec![
+        ("floor: all above", floor(up, up)),
+        ("floor: holes below", floor(down, down)),
+        ("floor: last hole below", floor(up, down)),
+        ("floor: above, below, above", floor(down, up)),
+        ("jambs collinear in plan", jambs([0.0, 0.5])),
+        (
+            "jambs collinear in plan, last hole beside",
+            jambs([-0.5, 0.0]),
+        ),
+    ]
+}
+
+/// Every two-parameter family of the architectural and explicit family
+/// scenes is classified exactly, and its class agrees with the exact view
+/// from points just off its plane on both sides: at lines in the relative
+/// interior of its face (positive combinations of its corner lines), a point
+/// beyond the last hole is displaced by `±10⁻⁷` and `±10⁻⁹` of the line's
+/// length along the normal of the plane through its generator edges (input
+/// points). Lit on both sides: internal; on one side or neither: penumbral.
+#[test]
+fn families_agree_with_the_view_on_both_sides() {
+    let mut scenes: Vec<(String, Scene)> = architectural_scenes()
+        .into_iter()
+        .enumerate()
+        .map(|(i, s)| (format!("architectural {i}"), s))
+        .collect();
+    for shift in [-0.5, 2.0, 6.0] {
+        scenes.push((
+            format!("perpendicular({shift})"),
+            generate::doorways_perpendicular(shift),
+        ));
+    }
+    for name in [
+        "doorways-parallel",
+        "doorways-perpendicular",
+        "fig16-triangle-three-quads",
+        "nine-polygons",
+        "three-slits",
+    ] {
+        scenes.push((name.to_string(), example(&format!("{name}.json"))));
+    }
+    let explicit = family_scenes();
+    let n_explicit = explicit.len();
+    scenes.extend(explicit.into_iter().map(|(n, s)| (n.to_string(), s)));
+    let mut stats = ViewStats::default();
+    let (mut families, mut lines_checked, mut undecided) = (0, 0, 0);
+    let mut classes = [0usize; 2];
+    let mut explicit_families = 0;
+    let mut open = 0;
+    for (si, (name, scene)) in scenes.iter().enumerate() {
+        // the explicit scenes get the class checks only (some of their
+        // components do not close yet: the walk, not the classes)
+        let c = if si + n_explicit >= scenes.len() {
+            let c = compute(scene);
+            open += c.components.iter().filter(|k| !k.closed).count();
+            for s in &c.swaths {
+                assert!(s.exact_class, "{name}: swath {:?} not exact", s.edges);
+            }
+            c
+        } else {
+            check(scene, Mode::Degenerate, &mut stats)
+        };
+        let edges = scene.edges();
+        if si + n_explicit >= scenes.len() {
+            assert!(c.swaths.iter().any(|s| s.family), "{name}: no family");
+        }
+        for s in c.swaths.iter().filter(|s| s.family) {
+            families += 1;
+            if si + n_explicit >= scenes.len() {
+                explicit_families += 1;
+            }
+            assert!(s.exact_class, "{name}: family {:?} not exact", s.edges);
+            classes[(s.class == SwathClass::Internal) as usize] += 1;
+            // the plane of the generator edges, from input points
+            let a = &edges[s.edges[0]];
+            let normal = s
+                .edges
+                .iter()
+                .flat_map(|&g| [edges[g].from, edges[g].to])
+                .map(|x| cross(sub(a.to, a.from), sub(x, a.from)))
+                .find(|n| norm(*n) > 0.0)
+                .expect("the generators span a plane");
+            let normal = mul(normal, 1.0 / norm(normal));
+            for &g in &s.edges {
+                for x in [edges[g].from, edges[g].to] {
+                    assert!(dot(sub(x, a.from), normal).abs() < 1e-12, "{name}");
+                }
+            }
+            // lines in the relative interior: positive combinations of corners
+            let corners: Vec<[f64; 6]> = s
+                .ends
+                .iter()
+                .map(|&l| c.extremal_lines[l].plucker.0)
+                .collect();
+            assert!(corners.len() >= 3, "{name}: {} corners", corners.len());
+            let mut agree = 0;
+            for trial in 0..6u64 {
+                let w: Vec<f64> = (0..corners.len())
+                    .map(|i| 1.0 + ((trial * 7 + i as u64 * 3) % 5) as f64)
+                    .collect();
+                let pl = Plucker(std::array::from_fn(|j| {
+                    corners.iter().zip(&w).map(|(x, w)| w * x[j]).sum()
+                }));
+                let [p, q] = antipenumbra::stabbing::through_points(scene, &pl);
+                let d = sub(q, p);
+                assert!(
+                    scene.stabs_closed(p, d, 1e-9),
+                    "{name}: interior line does not stab"
+                );
+                let x = add(q, mul(d, 0.25));
+                let mut verdict = None;
+                let mut consistent = true;
+                for rel in [1e-7, 1e-9] {
+                    let delta = rel * norm(d);
+                    let lit = |y: [f64; 3]| view_from(scene, y).unwrap().region != Region::Umbra;
+                    let v = if lit(add(x, mul(normal, delta))) && lit(sub(x, mul(normal, delta))) {
+                        SwathClass::Internal
+                    } else {
+                        SwathClass::Penumbral
+                    };
+                    consistent &= verdict.is_none_or(|u| u == v);
+                    verdict = Some(v);
+                }
+                lines_checked += 1;
+                if !consistent {
+                    undecided += 1;
+                    continue;
+                }
+                assert_eq!(
+                    verdict,
+                    Some(s.class),
+                    "{name}: family {:?} classified {:?}, the view disagrees",
+                    s.edges,
+                    s.class
+                );
+                agree += 1;
+            }
+            assert!(agree > 0, "{name}: family {:?} never decided", s.edges);
+        }
+    }
+    println!(
+        "families: {families} in {} scenes ({explicit_families} in the explicit ones, {open} open components there), penumbral/internal {classes:?}, {lines_checked} interior lines, {undecided} undecided; view {stats:?}",
+        scenes.len()
+    );
+    assert!(families > 0 && explicit_families >= n_explicit);
+    assert!(classes[0] > 0 && classes[1] > 0, "{classes:?}");
+    assert!(undecided * 10 <= lines_checked);
 }
