@@ -74,6 +74,8 @@
 //!                                 // tight on its face; more if degenerate)
 //!       "class": "penumbral",     // "penumbral" (bounds the antipenumbra)
 //!                                 // or "internal"
+//!       "exact_class": true,      // whether the class was decided exactly
+//!                                 // (false: numerically, see swath.rs)
 //!       "ends": [i, j],           // ids of its end extremal lines, in the
 //!                                 // order of "samples" (a two-parameter
 //!                                 // family lists all its corner lines)
@@ -311,6 +313,8 @@ pub struct SwathDoc {
     pub edges: Vec<usize>,
     /// `penumbral` or `internal`.
     pub class: &'static str,
+    /// Whether `class` was decided exactly ([`antipenumbra::Swath::exact_class`]).
+    pub exact_class: bool,
     /// Ids of its end extremal lines.
     pub ends: Vec<usize>,
     /// Sample stabbing lines, each by two points.
@@ -396,6 +400,7 @@ impl ComputeDoc {
                     kind: s.kind.name(),
                     edges: s.edges.clone(),
                     class: s.class.name(),
+                    exact_class: s.exact_class,
                     ends: s.ends.clone(),
                     samples: s.samples.clone(),
                 })
@@ -769,6 +774,10 @@ mod tests {
             assert_eq!(s["id"], i);
             assert!(["VE", "EEE", "degenerate"].contains(&s["kind"].as_str().unwrap()));
             assert!(["penumbral", "internal"].contains(&s["class"].as_str().unwrap()));
+            assert_eq!(
+                s["exact_class"],
+                serde_json::json!(result.swaths[i].exact_class)
+            );
             assert_eq!(s["edges"].as_array().unwrap().len(), 3);
             assert_eq!(s["ends"].as_array().unwrap().len(), 2);
             let samples = s["samples"].as_array().unwrap();

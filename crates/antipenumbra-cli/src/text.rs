@@ -172,6 +172,17 @@ fn swath_summary(out: &mut String, result: &Computation) {
             count(class, Some(SwathKind::Degenerate))
         );
     }
+    let numeric = swaths.iter().filter(|s| !s.exact_class).count();
+    let _ = writeln!(
+        out,
+        "  {} classes decided exactly, {numeric} numerically{}",
+        swaths.len() - numeric,
+        if numeric > 0 {
+            " (exact_class: false)"
+        } else {
+            ""
+        }
+    );
     let seams: std::collections::BTreeSet<usize> = swaths
         .iter()
         .filter(|s| s.class == SwathClass::Penumbral)

@@ -55,6 +55,13 @@ const NON_CONVEX: &str = r#"{"polygons": [
 ]}"#;
 
 /// Cut off in the middle.
+/// The README's tilted scene: pencils on polytope edges, degenerate swaths.
+const TILTED: &str = r#"{"polygons": [
+  [[0, 0, 0], [2, 0, 0], [0, 2, 0]],
+  [[1, 0, 1], [2, 1, 1], [1, 2, 1], [0, 1, 1]],
+  [[0, 0, 2], [2, 0, 2.5], [2, 2, 2.5], [0, 2, 2]]
+]}"#;
+
 const MALFORMED: &str = r#"{"polygons": [[[0, 0, 0], [1, 0, 0], [0, 1"#;
 
 /// The examples the README and the docs refer to.
@@ -577,6 +584,34 @@ fn compute_json_on_every_example() {
     for path in &files {
         check_scene(path);
     }
+}
+
+/// Every swath class of the shipped examples (the perpendicular doorways:
+/// two two-parameter families) and of the README's tilted scene (pencils,
+/// degenerate swaths) is decided exactly:
+/// `exact_class` is true in the JSON, and the text summary counts no class
+/// decided numerically.
+#[test]
+fn compute_reports_every_class_exact() {
+    let mut files = example_files();
+    files.push(scene_file("tilted-classes.json", TILTED));
+    let mut swaths = 0;
+    for path in &files {
+        let what = path.display().to_string();
+        let out = run(&["compute", path.to_str().unwrap(), "--format", "json"]);
+        assert_success(&out, &what);
+        let doc: Value = serde_json::from_str(stdout(&out)).unwrap();
+        for s in doc["swaths"].as_array().unwrap() {
+            assert_eq!(s["exact_class"], Value::Bool(true), "{what}: {s}");
+            swaths += 1;
+        }
+        let out = run(&["compute", path.to_str().unwrap()]);
+        assert_success(&out, &what);
+        let n = doc["swaths"].as_array().unwrap().len();
+        let line = format!("{n} classes decided exactly, 0 numerically");
+        assert!(stdout(&out).contains(&line), "{what}: no {line:?}");
+    }
+    assert!(swaths > 0);
 }
 
 #[test]

@@ -1125,6 +1125,7 @@ fn grid_scenes_pencils_against_the_view() {
     };
     let (mut scenes, mut open, mut pencils, mut failed, mut unmade) = (0, 0, 0, 0, 0);
     let (mut pencil_ok, mut pencil_wrong) = (0, 0);
+    let (mut families, mut numeric) = (0, 0);
     for _ in 0..3000 {
         let k = 3 + next(2) as usize;
         let mut polys = Vec::new();
@@ -1154,6 +1155,8 @@ fn grid_scenes_pencils_against_the_view() {
         scenes += 1;
         let c = compute(&scene);
         open += c.components.iter().filter(|k| !k.closed).count();
+        families += c.swaths.iter().filter(|s| s.family).count();
+        numeric += c.swaths.iter().filter(|s| !s.exact_class).count();
         if c.polytope.lineality().is_none() {
             pencils += c
                 .swaths
@@ -1192,7 +1195,7 @@ fn grid_scenes_pencils_against_the_view() {
             failed += 1;
         }
     }
-    println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
+    println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {families} two-parameter families, {numeric} classes not exact, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
     assert!(pencil_ok > 0);
     assert_eq!(pencil_wrong, 0);
 }
