@@ -687,14 +687,15 @@ impl<'a> Curve<'a> {
 /// (two points, from the light on) lies in the relative interior of the face,
 /// decided on an exact rational line of the curve within `10⁻⁶` (relative) of
 /// it; `None` when no such line is found (then the caller falls back to a
-/// numerical test). The numerical line is oriented by `direction` (the
+/// numerical test). The exact scene comes from `ex`, called only when the
+/// `f64` filter does not decide (most calls never build it). The numerical line is oriented by `direction` (the
 /// antipodal point of the curve is the reversed line). `facets` holds one constraint per edge of the face, tight
 /// on that edge but not on the face: within the face's span they are its
 /// facet inequalities, so a line tight on the generators lies in the relative
 /// interior iff it is strictly positive on them.
-pub(crate) fn exact_inside(
+pub(crate) fn exact_inside<'e>(
     scene: &Scene,
-    ex: &ExactScene,
+    ex: impl FnOnce() -> &'e ExactScene,
     curve: &Curve<'_>,
     generators: &[usize],
     facets: &[usize],
@@ -726,6 +727,7 @@ pub(crate) fn exact_inside(
     if let Some(b) = filtered_inside(scene, curve, facets, p, dnum, lnum, &closest) {
         return Some(b);
     }
+    let ex = ex();
     let candidates: Vec<Line> = match *curve {
         Curve::Regulus([a, b, c]) => {
             let e = scene.edges();

@@ -34,19 +34,202 @@ use smallvec::SmallVec;
 use crate::polytope::{Face, FaceLattice, Vertex};
 use crate::sorted::{intersect_with, is_subset};
 
-/// The face lattice of a polytope of projective dimension `dim ≥ 3` with these
-/// vertices, graph edges (`(a, b)`, `a < b`, ascending: the 1-faces) and `n`
-/// constraints, tight on all vertices exactly on `top_tight`.
-pub(crate) fn bottom_up(
-    vertices: &[Vertex],
+/// What the bottom-up lattice is built from, kept so that the lattice can
+/// be built on demand: the vertex tight sets (flat), the graph edges, the
+/// constraint count, the dimension, the constraints tight everywhere, and the
+/// 1- and 2-faces already found ([`Skeleton`]), which the swaths use.
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    zoff: Vec<usize>,
+    z: Vec<usize>,
+    edges: Vec<(usize, usize)>,
+    n: usize,
+    dim: usize,
+    top_tight: Vec<usize>,
+    skel: Skeleton,
+}
+
+impl Plan {
+    /// The plan of a polytope of projective dimension `dim ≥ 3` with these
+    /// vertices, graph edges (`(a, b)`, `a < b`, ascending: the 1-faces) and
+    /// `n` constraints, tight on all vertices exactly on `top_tight`; finds
+    /// its 1- and 2-faces.
+    pub(crate) fn new(
+        vertices: &[Vertex],
+        edges: &[(usize, usize)],
+        n: usize,
+        dim: usize,
+        top_tight: Vec<usize>,
+    ) -> Plan {
+        debug_assert!(dim >= 3);
+        let mut zoff = Vec::with_capacity(vertices.len() + 1);
+        zoff.push(0);
+        let mut z = Vec::with_capacity(vertices.iter().map(|v| v.tight.len()).sum());
+        for v in vertices {
+            z.extend_from_slice(&v.tight);
+            zoff.push(z.len());
+        }
+        let mut plan = Plan {
+            zoff,
+            z,
+            edges: edges.to_vec(),
+            n,
+            dim,
+            top_tight,
+            skel: Skeleton::default(),
+        };
+        let zs = plan.zs();
+        let skel = Skeleton::new(&zs, edges, dim);
+        plan.skel = skel;
+        plan
+    }
+
+    fn zs(&self) -> Vec<&[usize]> {
+        self.zoff.windows(2).map(|w| &self.z[w[0]..w[1]]).collect()
+    }
+
+    /// The whole face lattice.
+    pub(crate) fn build(&self) -> FaceLattice {
+        let zs = self.zs();
+        bottom_up(
+            &zs,
+            &self.edges,
+            &self.skel,
+            self.n,
+            self.dim,
+            self.top_tight.clone(),
+        )
+    }
+}
+
+/// One 2-face as slices (vertices, tight set and edges, as in [`Face`]).
+pub(crate) struct Face2<'a> {
+    pub(crate) vertices: &'a [usize],
+    pub(crate) tight: &'a [usize],
+    pub(crate) subfaces: &'a [usize],
+}
+
+/// The 1- and 2-faces of a face lattice, as the swaths read them: from a
+/// whole [`FaceLattice`] or from a [`Plan`] (which has them without the rest).
+pub(crate) trait Faces2 {
+    /// The number of 2-faces (`None` when the polytope has none).
+    fn two_face_count(&self) -> Option<usize>;
+    /// 2-face `f` (canonical order).
+    fn two_face(&self, f: usize) -> Face2<'_>;
+    /// The number of 1-faces.
+    fn edge_count(&self) -> usize;
+    /// The two vertices of 1-face `s`.
+    fn edge_vertices(&self, s: usize) -> [usize; 2];
+    /// The tight set of 1-face `s`.
+    fn edge_tight(&self, s: usize) -> &[usize];
+}
+
+impl Faces2 for FaceLattice {
+    fn two_face_count(&self) -> Option<usize> {
+        self.faces.get(2).map(|l| l.len())
+    }
+    fn two_face(&self, f: usize) -> Face2<'_> {
+        let x = &self.faces[2][f];
+        Face2 {
+            vertices: &x.vertices,
+            tight: &x.tight,
+            subfaces: &x.subfaces,
+        }
+    }
+    fn edge_count(&self) -> usize {
+        self.faces[1].len()
+    }
+    fn edge_vertices(&self, s: usize) -> [usize; 2] {
+        let v = &self.faces[1][s].vertices;
+        [v[0], v[1]]
+    }
+    fn edge_tight(&self, s: usize) -> &[usize] {
+        &self.faces[1][s].tight
+    }
+}
+
+impl Faces2 for Plan {
+    fn two_face_count(&self) -> Option<usize> {
+        Some(self.skel.count())
+    }
+    fn two_face(&self, f: usize) -> Face2<'_> {
+        self.skel.face(f)
+    }
+    fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+    fn edge_vertices(&self, s: usize) -> [usize; 2] {
+        [self.edges[s].0, self.edges[s].1]
+    }
+    fn edge_tight(&self, s: usize) -> &[usize] {
+        self.skel.edge_tight(s)
+    }
+}
+
+/// The 1-faces' tight sets and the 2-faces (see the module docs) in flat
+/// arrays, the 2-faces in canonical order.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Skeleton {
+    eoff: Vec<usize>,
+    etight: Vec<usize>,
+    /// Per 2-face: where its vertices, tight set and edges start.
+    voff: Vec<usize>,
+    verts: Vec<usize>,
+    toff: Vec<usize>,
+    tight: Vec<usize>,
+    soff: Vec<usize>,
+    subs: Vec<usize>,
+}
+
+impl Skeleton {
+    fn new(z: &[&[usize]], edges: &[(usize, usize)], dim: usize) -> Skeleton {
+        let mut eoff = Vec::with_capacity(edges.len() + 1);
+        eoff.push(0);
+        let mut etight = Vec::with_capacity(4 * edges.len());
+        for &(a, b) in edges {
+            intersect_into(z[a], z[b], &mut etight);
+            eoff.push(etight.len());
+        }
+        let mut sk = Skeleton {
+            eoff,
+            etight,
+            ..Skeleton::default()
+        };
+        two_faces(z, edges, dim, &mut sk);
+        sk
+    }
+
+    fn count(&self) -> usize {
+        self.voff.len().saturating_sub(1)
+    }
+
+    fn edge_tight(&self, s: usize) -> &[usize] {
+        &self.etight[self.eoff[s]..self.eoff[s + 1]]
+    }
+
+    fn face(&self, f: usize) -> Face2<'_> {
+        Face2 {
+            vertices: &self.verts[self.voff[f]..self.voff[f + 1]],
+            tight: &self.tight[self.toff[f]..self.toff[f + 1]],
+            subfaces: &self.subs[self.soff[f]..self.soff[f + 1]],
+        }
+    }
+}
+
+/// The face lattice of a polytope of projective dimension `dim ≥ 3` with
+/// these vertex tight sets, graph edges (`(a, b)`, `a < b`, ascending: the
+/// 1-faces), 1- and 2-faces `skel` and `n` constraints, tight on all vertices
+/// exactly on `top_tight`.
+fn bottom_up(
+    z: &[&[usize]],
     edges: &[(usize, usize)],
+    skel: &Skeleton,
     n: usize,
     dim: usize,
     top_tight: Vec<usize>,
 ) -> FaceLattice {
     debug_assert!(dim >= 3);
-    let z: Vec<&[usize]> = vertices.iter().map(|v| v.tight.as_slice()).collect();
-    let nv = vertices.len();
+    let nv = z.len();
     let level0: Vec<Face> = (0..nv)
         .map(|v| Face {
             vertices: vec![v],
@@ -56,13 +239,23 @@ pub(crate) fn bottom_up(
         .collect();
     let level1: Vec<Face> = edges
         .iter()
-        .map(|&(a, b)| Face {
+        .enumerate()
+        .map(|(s, &(a, b))| Face {
             vertices: vec![a, b],
-            tight: intersect(z[a], z[b]),
+            tight: skel.edge_tight(s).to_vec(),
             subfaces: vec![a, b],
         })
         .collect();
-    let level2 = two_faces(&z, edges, &level1, dim);
+    let level2: Vec<Face> = (0..skel.count())
+        .map(|f| {
+            let x = skel.face(f);
+            Face {
+                vertices: x.vertices.to_vec(),
+                tight: x.tight.to_vec(),
+                subfaces: x.subfaces.to_vec(),
+            }
+        })
+        .collect();
     let mut faces = vec![level0, level1, level2];
     // Levels dim − 1 down to 3, top down.
     let top = Face {
@@ -74,7 +267,7 @@ pub(crate) fn bottom_up(
     let mut tops = TopDown::new(n, nv);
     for _ in 3..dim {
         let parents = high.last_mut().expect("non-empty");
-        let next = tops.facets(&z, parents);
+        let next = tops.facets(z, parents);
         high.push(next);
     }
     // Canonical order of the levels made top down (parents renumbered).
@@ -121,9 +314,9 @@ pub(crate) fn bottom_up(
 }
 
 /// The 2-faces (see the module docs), in canonical order, with their edges as
-/// subfaces.
+/// subfaces, into `sk` (whose edge tight sets are filled in).
 #[inline(never)]
-fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face], dim: usize) -> Vec<Face> {
+fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], dim: usize, sk: &mut Skeleton) {
     let nv = z.len();
     // adjacency (neighbour, edge index) in compressed rows
     let mut start = vec![0usize; nv + 1];
@@ -145,7 +338,9 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face], dim: usi
     let key = |c: usize| mix64(c as u64 ^ 0x2FACE);
     // tight sets of the 2-faces found so far, and one record (face, vertex,
     // its two edges) per vertex of each
-    let mut tights: Vec<Vec<usize>> = Vec::new();
+    // (flat, in the order found: face k's is tflat[toff[k]..toff[k + 1]])
+    let mut tflat: Vec<usize> = Vec::new();
+    let mut toff: Vec<usize> = vec![0];
     let mut recs: Vec<[u32; 4]> = Vec::with_capacity(10 * nv);
     let mut index: HashMap<u64, SmallVec<[u32; 1]>> =
         HashMap::with_capacity_and_hasher(3 * nv, Default::default());
@@ -162,23 +357,27 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face], dim: usi
                 let (a, b) = edges[ej];
                 let x = if a == u { b } else { a };
                 t.clear();
-                intersect_into(&level1[ei].tight, z[x], &mut t);
+                intersect_into(sk.edge_tight(ei), z[x], &mut t);
                 let third = !simple
                     && inc
                         .iter()
                         .enumerate()
-                        .any(|(k, &ek)| k != i && k != j && is_subset(&t, &level1[ek].tight));
+                        .any(|(k, &ek)| k != i && k != j && is_subset(&t, sk.edge_tight(ek)));
                 if third {
                     continue;
                 }
                 let h = t.iter().fold(0u64, |s, &c| s.wrapping_add(key(c)));
                 let slot = index.entry(h).or_default();
-                let id = match slot.iter().find(|&&k| tights[k as usize] == t) {
+                let id = match slot
+                    .iter()
+                    .find(|&&k| tflat[toff[k as usize]..toff[k as usize + 1]] == t[..])
+                {
                     Some(&k) => k,
                     None => {
-                        let k = tights.len() as u32;
+                        let k = (toff.len() - 1) as u32;
                         slot.push(k);
-                        tights.push(t.clone());
+                        tflat.extend_from_slice(&t);
+                        toff.push(tflat.len());
                         k
                     }
                 };
@@ -187,7 +386,7 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face], dim: usi
         }
     }
     // group the records by face (stable: each face's vertices stay ascending)
-    let nf = tights.len();
+    let nf = toff.len() - 1;
     let mut first = vec![0usize; nf + 1];
     for r in &recs {
         first[r[0] as usize + 1] += 1;
@@ -211,28 +410,33 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], level1: &[Face], dim: usi
         })
         .collect();
     order.sort_unstable();
-    let mut tights: Vec<Option<Vec<usize>>> = tights.into_iter().map(Some).collect();
+    sk.voff = Vec::with_capacity(nf + 1);
+    sk.toff = Vec::with_capacity(nf + 1);
+    sk.soff = Vec::with_capacity(nf + 1);
+    sk.verts = Vec::with_capacity(recs.len());
+    sk.tight = Vec::with_capacity(tflat.len());
+    sk.subs = Vec::with_capacity(recs.len());
+    sk.voff.push(0);
+    sk.toff.push(0);
+    sk.soff.push(0);
     let mut buf: Vec<usize> = Vec::new();
-    let faces: Vec<Face> = order
-        .iter()
-        .map(|&(_, _, _, f)| {
-            let f = f as usize;
-            let rs = &sorted[first[f]..first[f + 1]];
-            buf.clear();
-            for r in rs {
-                buf.push(r[2] as usize);
-                buf.push(r[3] as usize);
-            }
-            buf.sort_unstable();
-            buf.dedup();
-            Face {
-                vertices: rs.iter().map(|r| r[1] as usize).collect(),
-                tight: tights[f].take().expect("each face once"),
-                subfaces: buf.clone(),
-            }
-        })
-        .collect();
-    faces
+    for &(_, _, _, f) in &order {
+        let f = f as usize;
+        let rs = &sorted[first[f]..first[f + 1]];
+        buf.clear();
+        for r in rs {
+            buf.push(r[2] as usize);
+            buf.push(r[3] as usize);
+        }
+        buf.sort_unstable();
+        buf.dedup();
+        sk.verts.extend(rs.iter().map(|r| r[1] as usize));
+        sk.voff.push(sk.verts.len());
+        sk.tight.extend_from_slice(&tflat[toff[f]..toff[f + 1]]);
+        sk.toff.push(sk.tight.len());
+        sk.subs.extend_from_slice(&buf);
+        sk.soff.push(sk.subs.len());
+    }
 }
 
 /// Sorts `level` by vertex list and renumbers the subface references of the
@@ -382,6 +586,7 @@ pub(crate) fn mix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+#[cfg(test)]
 fn intersect(a: &[usize], b: &[usize]) -> Vec<usize> {
     let mut out = Vec::with_capacity(a.len().min(b.len()));
     intersect_into(a, b, &mut out);

@@ -105,6 +105,51 @@ impl FaceLattice {
     }
 }
 
+/// The face lattice of a polytope, built when first used: dereferences to
+/// the [`FaceLattice`] of [`Polytope::face_lattice`] (the same faces in the
+/// same order). [`crate::compute`] keeps one, so that the extremal swaths,
+/// which need only the 1- and 2-faces, do not wait for the faces of
+/// dimension three and more, nor pay for the whole lattice's layout.
+#[derive(Clone)]
+pub struct LazyFaceLattice {
+    cell: OnceLock<FaceLattice>,
+    plan: Option<Arc<crate::lattice::Plan>>,
+}
+
+impl LazyFaceLattice {
+    /// The lattice (built now if not yet built).
+    pub fn get(&self) -> &FaceLattice {
+        self.cell.get_or_init(|| {
+            self.plan
+                .as_ref()
+                .expect("a lattice without a plan is built at once")
+                .build()
+        })
+    }
+
+    /// The 1- and 2-faces, without building the rest when it is not built.
+    pub(crate) fn faces2(&self) -> &dyn crate::lattice::Faces2 {
+        match (self.cell.get(), &self.plan) {
+            (Some(l), _) => l,
+            (None, Some(p)) => &**p,
+            (None, None) => self.get(),
+        }
+    }
+}
+
+impl std::ops::Deref for LazyFaceLattice {
+    type Target = FaceLattice;
+    fn deref(&self) -> &FaceLattice {
+        self.get()
+    }
+}
+
+impl std::fmt::Debug for LazyFaceLattice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.get(), f)
+    }
+}
+
 /// The constraint hyperplanes of a scene in the working coordinates.
 #[derive(Debug)]
 pub(crate) struct Space {
@@ -632,18 +677,25 @@ fn insert_sorted(v: &mut Tight, x: u32) {
 }
 
 /// Calls `f` on every `t`-subset of `items` (ascending).
+/// (`t ≤ 6`: the index and subset buffers live on the stack.)
 fn for_subsets(items: &[u32], t: usize, f: &mut impl FnMut(&[u32])) {
-    let mut idx: Vec<usize> = (0..t).collect();
+    assert!(t <= 6, "subsets of at most six constraints");
+    let mut idx = [0usize; 6];
+    for (j, x) in idx.iter_mut().enumerate() {
+        *x = j;
+    }
+    let idx = &mut idx[..t];
     let n = items.len();
     if t > n {
         return;
     }
-    let mut buf = vec![0u32; t];
+    let mut buf = [0u32; 6];
+    let buf = &mut buf[..t];
     loop {
-        for (b, &i) in buf.iter_mut().zip(&idx) {
+        for (b, &i) in buf.iter_mut().zip(idx.iter()) {
             *b = items[i];
         }
-        f(&buf);
+        f(buf);
         // next combination
         let mut i = t;
         loop {
@@ -897,8 +949,31 @@ impl Polytope {
     /// down (see the `lattice` module's docs in the source). Equal to
     /// [`Polytope::face_lattice_full`], only faster.
     pub fn face_lattice(&self) -> FaceLattice {
+        match self.lattice_plan() {
+            Ok(plan) => plan.build(),
+            Err(lattice) => lattice,
+        }
+    }
+
+    /// The face lattice, built when first used (see [`LazyFaceLattice`]).
+    pub fn lazy_face_lattice(&self) -> LazyFaceLattice {
+        match self.lattice_plan() {
+            Ok(plan) => LazyFaceLattice {
+                cell: OnceLock::new(),
+                plan: Some(Arc::new(plan)),
+            },
+            Err(lattice) => LazyFaceLattice {
+                cell: OnceLock::from(lattice),
+                plan: None,
+            },
+        }
+    }
+
+    /// The bottom-up plan of the lattice (dimension three or more), or the
+    /// whole lattice of a smaller polytope.
+    fn lattice_plan(&self) -> Result<crate::lattice::Plan, FaceLattice> {
         if self.vertices.is_empty() {
-            return FaceLattice::default();
+            return Err(FaceLattice::default());
         }
         let all: Vec<usize> = (0..self.vertices.len()).collect();
         let top_tight = closure(&self.vertices, &all);
@@ -910,9 +985,15 @@ impl Polytope {
         };
         let dim = self.space.d - 1 - rank;
         if dim < 3 {
-            return face_lattice(&self.vertices);
+            return Err(face_lattice(&self.vertices));
         }
-        crate::lattice::bottom_up(&self.vertices, &self.edges, self.space.n(), dim, top_tight)
+        Ok(crate::lattice::Plan::new(
+            &self.vertices,
+            &self.edges,
+            self.space.n(),
+            dim,
+            top_tight,
+        ))
     }
 
     /// The face lattice computed top down through every level from the
@@ -1401,16 +1482,20 @@ impl<'s> Dd<'s> {
                 ids.push(i);
             }
         }
+        // `map` is increasing on `ids`, so the pairs come grouped by their
+        // first end in ascending order: sorting each group sorts the list
         let mut edges = Vec::new();
         for &i in &ids {
+            let a = map[i];
+            let from = edges.len();
             for &j in &self.adj[i] {
-                let (a, b) = (map[i], map[j as usize]);
+                let b = map[j as usize];
                 if a < b {
                     edges.push((a, b));
                 }
             }
+            edges[from..].sort_unstable();
         }
-        edges.sort_unstable();
         edges.dedup();
         let mut slab: Vec<Option<Ray>> = self.rays.into_iter().map(Some).collect();
         for &i in &ids {

@@ -5,7 +5,7 @@
 use crate::kernel::filter;
 use crate::kernel::{exact, predicates, small, Sign};
 use crate::plucker::{self, side_ball, side_exact, Plucker};
-use crate::polytope::{FaceLattice, Polytope};
+use crate::polytope::{LazyFaceLattice, Polytope};
 use crate::scene::Scene;
 
 /// The generic kinds of extremal stabbing line (paper, section 4).
@@ -69,8 +69,10 @@ pub struct ExtremalLine {
 pub struct Computation {
     /// The polytope of stabbing lines.
     pub polytope: Polytope,
-    /// Its face lattice (f-vector, 2-faces, incidences).
-    pub lattice: FaceLattice,
+    /// Its face lattice (f-vector, 2-faces, incidences), built when first
+    /// used (it dereferences to [`crate::polytope::FaceLattice`]; the swaths need only its 1-
+    /// and 2-faces).
+    pub lattice: LazyFaceLattice,
     /// Its extremal stabbing lines.
     pub extremal_lines: Vec<ExtremalLine>,
     /// Its extremal swaths, classified ([`crate::swath::swaths`]).
@@ -84,9 +86,9 @@ pub struct Computation {
 /// extremal swaths and the loops of penumbral swaths.
 pub fn compute(scene: &Scene) -> Computation {
     let polytope = Polytope::new(scene);
-    let lattice = polytope.face_lattice();
+    let lattice = polytope.lazy_face_lattice();
     let extremal_lines = extremal_lines(scene, &polytope);
-    let swaths = crate::swath::swaths(scene, &polytope, &lattice, &extremal_lines);
+    let swaths = crate::swath::swaths_in(scene, &polytope, lattice.faces2(), &extremal_lines);
     let components = crate::swath::components_in(scene, &swaths);
     Computation {
         polytope,

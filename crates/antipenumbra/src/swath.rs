@@ -156,6 +156,7 @@ use crate::containment::{exact_inside, probe_class, Curve as ExactCurve, ExactSc
 use crate::kernel::filter::Ball;
 use crate::kernel::predicates::{orient3d, side_sign};
 use crate::kernel::{exact, Sign};
+use crate::lattice::Faces2;
 use crate::plucker::{self, side_ball, side_exact, Plucker};
 use crate::polytope::{FaceLattice, Polytope};
 use crate::scene::Scene;
@@ -723,6 +724,17 @@ pub fn swaths(
     lattice: &FaceLattice,
     lines: &[ExtremalLine],
 ) -> Vec<Swath> {
+    swaths_in(scene, polytope, lattice, lines)
+}
+
+/// [`swaths`] reading the 1- and 2-faces from `lattice` (a whole lattice, or
+/// the part [`crate::compute`] builds before the rest is asked for).
+pub(crate) fn swaths_in(
+    scene: &Scene,
+    polytope: &Polytope,
+    lattice: &dyn Faces2,
+    lines: &[ExtremalLine],
+) -> Vec<Swath> {
     if lines.is_empty() || polytope.is_empty() {
         return Vec::new();
     }
@@ -731,22 +743,22 @@ pub fn swaths(
     if let Some(l) = polytope.lineality() {
         return lineality_swaths(scene, polytope, lines, &inc, &frame, l);
     }
-    let Some(faces2) = lattice.faces.get(2) else {
+    let Some(faces2) = lattice.two_face_count() else {
         return Vec::new();
     };
     // the polytope edge of each lattice 1-face (the edge list is sorted)
     let pedges = polytope.edges();
-    let lattice_edges: Vec<Option<usize>> = lattice.faces[1]
-        .iter()
-        .map(|f| {
-            let (u, w) = (f.vertices[0], f.vertices[1]);
+    let lattice_edges: Vec<Option<usize>> = (0..lattice.edge_count())
+        .map(|s| {
+            let [u, w] = lattice.edge_vertices(s);
             pedges.binary_search(&(u.min(w), u.max(w))).ok()
         })
         .collect();
     let mut out = Vec::new();
     let mut ends: Vec<usize> = Vec::new();
     let mut edges: Vec<(usize, usize)> = Vec::new();
-    for (fi, face) in faces2.iter().enumerate() {
+    for fi in 0..faces2 {
+        let face = lattice.two_face(fi);
         // most faces miss the quadric: count their crossings before collecting
         let crossings: usize = face
             .vertices
@@ -762,7 +774,7 @@ pub fn swaths(
             continue;
         }
         ends.clear();
-        for &v in &face.vertices {
+        for &v in face.vertices {
             ends.extend_from_slice(inc.vertex(v));
         }
         edges.clear();
@@ -951,7 +963,7 @@ impl FaceGeom {
 fn face_swaths(
     scene: &Scene,
     polytope: &Polytope,
-    lattice: &FaceLattice,
+    lattice: &dyn Faces2,
     lines: &[ExtremalLine],
     frame: &Frame,
     inc: &Incidence,
@@ -960,7 +972,7 @@ fn face_swaths(
     ends: &[usize],
     out: &mut Vec<Swath>,
 ) {
-    let face = &lattice.faces[2][fi];
+    let face = lattice.two_face(fi);
     let pv = polytope.vertices();
     let local: SmallVec<[[f64; 6]; 8]> = face
         .vertices
@@ -1006,7 +1018,7 @@ fn face_swaths(
     let pos = |v: usize| face.vertices.binary_search(&v).ok();
     let mut halfplanes: SmallVec<[V3; 8]> = SmallVec::new();
     for &(s, _) in edges {
-        let ev = &lattice.faces[1][s].vertices;
+        let ev = lattice.edge_vertices(s);
         let (Some(a), Some(b)) = (pos(ev[0]), pos(ev[1])) else {
             continue;
         };
@@ -1021,7 +1033,7 @@ fn face_swaths(
         verts,
         halfplanes,
     };
-    let generators = face.tight.clone();
+    let generators = face.tight.to_vec();
     let kind = swath_kind(scene, &generators);
     let (p, q) = match kind {
         SwathKind::VE => (1, 1),
@@ -1038,7 +1050,7 @@ fn face_swaths(
             frame,
             fi,
             &geom,
-            &face.vertices,
+            face.vertices,
             ends,
             kind,
             generators,
@@ -1117,8 +1129,8 @@ fn face_swaths(
         .subfaces
         .iter()
         .filter_map(|&s| {
-            lattice.faces[1][s]
-                .tight
+            lattice
+                .edge_tight(s)
                 .iter()
                 .copied()
                 .find(|h| generators.binary_search(h).is_err())
@@ -1176,7 +1188,7 @@ fn face_swaths(
         _ => None,
     };
     let pairing = shape
-        .zip(face_cycle(polytope, &face.vertices, edges))
+        .zip(face_cycle(polytope, face.vertices, edges))
         .and_then(|(sh, (cyc, ce))| {
             arcorder::pair(
                 polytope,
@@ -1319,7 +1331,7 @@ fn face_swaths(
                 .and_then(|(pl, th)| {
                     exact_inside(
                         scene,
-                        frame.exact(scene),
+                        || frame.exact(scene),
                         &curve_kind,
                         &generators,
                         &facets,
@@ -1984,7 +1996,9 @@ fn planar_rings(
             }
         }
     }
-    let ex = ExactScene::new(scene);
+    // built only if two chains need the planar-family test
+    let ex = std::cell::OnceCell::new();
+    let ex = || ex.get_or_init(|| ExactScene::new(scene));
     let mut inner: Vec<usize> = Vec::new();
     let mut used = vec![false; chains.len()];
     for i in 0..chains.len() {
@@ -1996,7 +2010,7 @@ fn planar_rings(
             for &s in chains[i].2.iter().chain(&chains[j].2) {
                 common.retain(|g| swaths[s].edges.contains(g));
             }
-            if !ex.planar_family(&common) {
+            if !ex().planar_family(&common) {
                 continue;
             }
             used[i] = true;
