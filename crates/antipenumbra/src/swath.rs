@@ -1852,6 +1852,13 @@ pub fn components(swaths: &[Swath]) -> Vec<Component> {
 /// whose swaths all meet two distinct parallel edges or three coplanar,
 /// non-concurrent ones (exact integers).
 ///
+/// *Flat antipenumbra.* When the stabbing lines are one pencil (the
+/// polytope is a single edge lying on the quadric) or one two-parameter
+/// family, the lit set has no volume: the one swath is the whole boundary,
+/// covering its planar piece from both sides, and no other penumbral swath
+/// shares its end lines. Such a component is one swath, `closed: true`, its
+/// walk going along the swath and back.
+///
 /// Otherwise (an odd number left, for instance a line bounding a
 /// one-parameter family on a polytope edge that lies entirely on the quadric,
 /// which is not made a swath, or directions that cannot be told apart) the
@@ -1915,6 +1922,10 @@ fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
                 }
             }
         }
+        if looped.is_none() && lone_swath(swaths, &at, &comp) {
+            // a flat antipenumbra: the whole stabbing set is this one swath
+            looped = Some((comp.clone(), Vec::new()));
+        }
         out.push(match looped {
             Some((order, inner)) => Component {
                 swaths: order,
@@ -1929,6 +1940,18 @@ fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
         });
     }
     out
+}
+
+/// Whether a component is one swath whose end lines no other penumbral swath
+/// has (see [`components_in`], *flat antipenumbra*).
+fn lone_swath(swaths: &[Swath], at: &HashMap<usize, Vec<usize>>, comp: &[usize]) -> bool {
+    let [s] = comp else {
+        return false;
+    };
+    let mut ends = swaths[*s].ends.clone();
+    ends.sort_unstable();
+    ends.dedup();
+    ends.len() >= 2 && ends.iter().all(|l| at.get(l).is_some_and(|v| v.len() == 1))
 }
 
 /// The swaths of a component to leave off its walk at planar pieces of the

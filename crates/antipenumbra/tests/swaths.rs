@@ -133,7 +133,7 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
     }
     for (l, line) in lines.iter().enumerate() {
         assert!(
-            ends_at[l] > 0 || line.bounds_family,
+            ends_at[l] > 0 || line.bounds_family || isolated(scene, line.through),
             "extremal line {l} ({:?}) ends no swath",
             line.kind
         );
@@ -164,6 +164,15 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
             k.swaths,
             scene.polygons()
         );
+        if k.swaths.len() == 1 {
+            // a lone swath is a flat antipenumbra: no point near it sees any area
+            let s = &c.swaths[k.swaths[0]];
+            assert!(
+                isolated(scene, s.samples[s.samples.len() / 2]),
+                "lone swath {:?} is not flat",
+                k.swaths
+            );
+        }
         check_walk(&c, k);
         check_inner(scene, &c, k);
     }
@@ -187,6 +196,30 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
         }
     }
     c
+}
+
+/// Whether the stabbing line through `[p, q]` (its crossings of the first and
+/// last polygon planes) is isolated: points beyond the last hole just off it,
+/// in eight directions at three distances, see none of the light.
+fn isolated(scene: &Scene, [p, q]: [[f64; 3]; 2]) -> bool {
+    let d = sub(q, p);
+    let helper = if d[0].abs() < 0.6 * norm(d) {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let e1 = cross(d, helper);
+    let e1 = mul(e1, 1.0 / norm(e1));
+    let e2 = cross(d, e1);
+    let e2 = mul(e2, 1.0 / norm(e2));
+    let x = add(q, mul(d, 0.25));
+    (0..8).all(|k| {
+        let a = k as f64 * std::f64::consts::FRAC_PI_4;
+        [1e-3, 1e-6, 1e-9].iter().all(|&r| {
+            let y = add(x, mul(add(mul(e1, a.cos()), mul(e2, a.sin())), r * norm(d)));
+            view_from(scene, y).unwrap().fraction == 0.0
+        })
+    })
 }
 
 /// A closed component is a closed walk: consecutive swaths (and the last
@@ -219,6 +252,10 @@ fn check_walk(c: &Computation, k: &Component) {
         return;
     }
     let n = k.swaths.len();
+    if n == 1 && lines.iter().all(|&l| degree(l) == 1) {
+        // a flat antipenumbra, walked along its one swath and back
+        return;
+    }
     // the lines passed: from the first swath's entry onwards
     let mut passed: Vec<usize> = Vec::new();
     let first = &c.swaths[k.swaths[0]].ends;
