@@ -1848,9 +1848,18 @@ pub fn components(swaths: &[Swath]) -> Vec<Component> {
 /// The walk crosses the piece once, along one half of the ring (the one with
 /// the smaller least swath index); the other half is listed in
 /// [`Component::inner`]. Rings are recognised exactly: two chains of swaths
-/// between the same two lines of odd degree, through lines of degree two,
-/// whose swaths all meet two distinct parallel edges or three coplanar,
-/// non-concurrent ones (exact integers).
+/// between the same two lines where more than two penumbral swaths meet
+/// (odd degree, or even where two rings meet), through lines of degree two,
+/// whose swaths all meet two distinct parallel edges, three coplanar,
+/// non-concurrent ones (exact integers), or two coplanar edges of different
+/// polygons whose lines cross outside one of them (no stabbing line can then
+/// pass through the crossing; exact `orient3d`).
+///
+/// *Two-parameter families in a walk.* A family (a 2-face on the quadric)
+/// covers a planar piece of the boundary; the walk crosses it between the
+/// two lines of its ring at which other penumbral swaths end (its other ring
+/// lines end nothing else). A family attached at other than two lines leaves
+/// its component open.
 ///
 /// *Flat antipenumbra.* When the stabbing lines are one pencil (the
 /// polytope is a single edge lying on the quadric) or one two-parameter
@@ -1903,11 +1912,18 @@ fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
                 }
             }
         }
-        let mut looped = loop_order(scene, swaths, &at, &comp).map(|o| (o, Vec::new()));
+        // a two-parameter family is walked across, between the two lines of
+        // its ring where the rest of the boundary attaches
+        let attached = attach_families(swaths, &at, &comp);
+        let (swaths, at) = match &attached {
+            Some((sw, at2)) => (sw.as_slice(), at2),
+            None => (swaths, &at),
+        };
+        let mut looped = loop_order(scene, swaths, at, &comp).map(|o| (o, Vec::new()));
         if looped.is_none() {
             if let Some(scene) = scene {
                 // planar pieces: walk one half of each ring of pencils
-                let inner = planar_rings(scene, swaths, &at, &comp);
+                let inner = planar_rings(scene, swaths, at, &comp);
                 if !inner.is_empty() {
                     let walk: Vec<usize> = comp
                         .iter()
@@ -1922,7 +1938,7 @@ fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
                 }
             }
         }
-        if looped.is_none() && lone_swath(swaths, &at, &comp) {
+        if looped.is_none() && lone_swath(swaths, at, &comp) {
             // a flat antipenumbra: the whole stabbing set is this one swath
             looped = Some((comp.clone(), Vec::new()));
         }
@@ -1942,6 +1958,48 @@ fn link(scene: Option<&Scene>, swaths: &[Swath]) -> Vec<Component> {
     out
 }
 
+/// The swaths with each two-parameter family of `comp` replaced by one
+/// whose ends are the two lines of its ring that other swaths of `comp` end
+/// at (the family's planar piece is crossed between them; its other ring
+/// lines end no other penumbral swath), and the lines' swaths recounted;
+/// `None` when `comp` has no family or a family attaches at other than two
+/// lines.
+#[allow(clippy::type_complexity)]
+fn attach_families(
+    swaths: &[Swath],
+    at: &HashMap<usize, Vec<usize>>,
+    comp: &[usize],
+) -> Option<(Vec<Swath>, HashMap<usize, Vec<usize>>)> {
+    if comp.len() < 2 || !comp.iter().any(|&s| swaths[s].family) {
+        return None;
+    }
+    let mut out = swaths.to_vec();
+    for &f in comp.iter().filter(|&&s| swaths[s].family) {
+        let ends: Vec<usize> = swaths[f]
+            .ends
+            .iter()
+            .copied()
+            .filter(|l| at[l].iter().any(|&t| t != f))
+            .collect();
+        if ends.len() != 2 {
+            return None;
+        }
+        out[f].ends = ends;
+    }
+    let mut at2: HashMap<usize, Vec<usize>> = HashMap::default();
+    for (l, ss) in at {
+        let v: Vec<usize> = ss
+            .iter()
+            .copied()
+            .filter(|&s| out[s].ends.contains(l))
+            .collect();
+        if !v.is_empty() {
+            at2.insert(*l, v);
+        }
+    }
+    Some((out, at2))
+}
+
 /// Whether a component is one swath whose end lines no other penumbral swath
 /// has (see [`components_in`], *flat antipenumbra*).
 fn lone_swath(swaths: &[Swath], at: &HashMap<usize, Vec<usize>>, comp: &[usize]) -> bool {
@@ -1955,11 +2013,11 @@ fn lone_swath(swaths: &[Swath], at: &HashMap<usize, Vec<usize>>, comp: &[usize])
 }
 
 /// The swaths of a component to leave off its walk at planar pieces of the
-/// boundary (see [`components_in`]): between two lines of odd degree, two
-/// chains of penumbral swaths through lines of degree two whose swaths all
-/// meet edges that force their lines into one plane
-/// (`ExactScene::planar_family`); the chain with the larger least swath index
-/// is returned. Empty when there is none.
+/// boundary (see [`components_in`]): between two lines of degree more than
+/// two, two chains of penumbral swaths through lines of degree two whose
+/// swaths all meet edges that force their lines into one plane
+/// (`ExactScene::planar_family`, [`crossing_pair_plane`]); the chain with the
+/// larger least swath index is returned. Empty when there is none.
 fn planar_rings(
     scene: &Scene,
     swaths: &[Swath],
@@ -1984,14 +2042,13 @@ fn planar_rings(
     let mut lines: Vec<usize> = comp.iter().flat_map(|&s| swaths[s].ends.clone()).collect();
     lines.sort_unstable();
     lines.dedup();
-    let odd: Vec<usize> = lines
-        .iter()
-        .copied()
-        .filter(|&l| degree(l) % 2 == 1)
-        .collect();
-    // chains (a, b, swaths) from each odd line, a < b
+    // branch lines: where more than two penumbral swaths meet (a ring's two
+    // halves meet at lines of odd degree, or of even degree where two rings
+    // or a ring and a crossing meet)
+    let branch: Vec<usize> = lines.iter().copied().filter(|&l| degree(l) > 2).collect();
+    // chains (a, b, swaths) from each branch line, a < b
     let mut chains: Vec<(usize, usize, Vec<usize>)> = Vec::new();
-    for &a in &odd {
+    for &a in &branch {
         for &s0 in &at[&a] {
             let (mut path, mut cur) = (vec![s0], other(s0, a));
             while degree(cur) == 2 && cur != a && path.len() <= comp.len() {
@@ -2002,7 +2059,7 @@ fn planar_rings(
                 path.push(next);
                 cur = other(next, cur);
             }
-            if cur != a && a < cur && degree(cur) % 2 == 1 {
+            if cur != a && a < cur && degree(cur) > 2 {
                 chains.push((a, cur, path));
             }
         }
@@ -2019,7 +2076,7 @@ fn planar_rings(
             for &s in chains[i].2.iter().chain(&chains[j].2) {
                 common.retain(|g| swaths[s].edges.contains(g));
             }
-            if !ex.planar_family(&common) {
+            if !ex.planar_family(&common) && !crossing_pair_plane(scene, &common) {
                 continue;
             }
             used[i] = true;
@@ -2031,6 +2088,45 @@ fn planar_rings(
     }
     inner.sort_unstable();
     inner
+}
+
+/// Whether every stabbing line meeting all the edges `gens` lies in one
+/// plane because two of them, `a` and `b` of different polygons, are coplanar
+/// and their lines meet at a point `X` outside one of the two closed edges: a
+/// line meeting both lines either lies in their plane `Π` or passes through
+/// `X`, and one through `X` (not in a polygon's plane, where no line stabs)
+/// crosses `a`'s polygon's plane only at `X`, so it misses that polygon when
+/// `X` is not on the edge `a` (likewise `b`). Parallel distinct edges
+/// (`X` at infinity) pass too. Exact: `orient3d` on input points, the side
+/// of a point of `Π` with respect to a line of `Π` read against a point `q`
+/// off `Π`.
+fn crossing_pair_plane(scene: &Scene, gens: &[usize]) -> bool {
+    let edges = scene.edges();
+    let points: Vec<[f64; 3]> = scene.polygons().iter().flatten().copied().collect();
+    let forced = |a: &crate::scene::Edge, b: &crate::scene::Edge| -> bool {
+        if a.polygon == b.polygon || orient3d(a.from, a.to, b.from, b.to) != Sign::Zero {
+            return false;
+        }
+        // q off Π (none: all four points on one line)
+        let Some(q) = [b.from, b.to].iter().find_map(|&p| {
+            points
+                .iter()
+                .copied()
+                .find(|&q| orient3d(a.from, a.to, p, q) != Sign::Zero)
+        }) else {
+            return false;
+        };
+        // the sides of a line's edge points with respect to the other line
+        let straddles = |l: &crate::scene::Edge, e: &crate::scene::Edge| {
+            let s0 = orient3d(l.from, l.to, q, e.from) as i8;
+            let s1 = orient3d(l.from, l.to, q, e.to) as i8;
+            s0 * s1 <= 0
+        };
+        !(straddles(b, a) && straddles(a, b))
+    };
+    gens.iter()
+        .enumerate()
+        .any(|(i, &a)| gens[i + 1..].iter().any(|&b| forced(&edges[a], &edges[b])))
 }
 
 /// The partner of each swath at each end line of a component: `(line, swath)

@@ -229,18 +229,29 @@ fn isolated(scene: &Scene, [p, q]: [[f64; 3]; 2]) -> bool {
 fn check_walk(c: &Computation, k: &Component) {
     // the swaths walked (a planar piece's second half-ring is left off)
     let inner: Vec<usize> = c.components.iter().flat_map(|k| k.inner.clone()).collect();
-    let degree = |l: usize| {
-        (0..c.swaths.len())
-            .filter(|i| !inner.contains(i))
-            .map(|i| &c.swaths[i])
-            .filter(|w| w.class == SwathClass::Penumbral && w.ends.contains(&l))
-            .count()
-    };
-    let mut lines: Vec<usize> = k
-        .swaths
-        .iter()
-        .flat_map(|&s| c.swaths[s].ends.clone())
+    let walked: Vec<usize> = (0..c.swaths.len())
+        .filter(|i| !inner.contains(i) && c.swaths[*i].class == SwathClass::Penumbral)
         .collect();
+    // the ends a swath is walked between: a two-parameter family (in a walk
+    // with other swaths) is crossed between the lines of its ring that other
+    // swaths end at
+    let ends_of = |s: usize| -> Vec<usize> {
+        let w = &c.swaths[s];
+        if !w.family || k.swaths.len() == 1 {
+            return w.ends.clone();
+        }
+        w.ends
+            .iter()
+            .copied()
+            .filter(|l| {
+                walked
+                    .iter()
+                    .any(|&t| t != s && c.swaths[t].ends.contains(l))
+            })
+            .collect()
+    };
+    let degree = |l: usize| walked.iter().filter(|&&i| ends_of(i).contains(&l)).count();
+    let mut lines: Vec<usize> = k.swaths.iter().flat_map(|&s| ends_of(s)).collect();
     lines.sort_unstable();
     lines.dedup();
     if !k.closed {
@@ -258,14 +269,15 @@ fn check_walk(c: &Computation, k: &Component) {
     }
     // the lines passed: from the first swath's entry onwards
     let mut passed: Vec<usize> = Vec::new();
-    let first = &c.swaths[k.swaths[0]].ends;
-    let last = &c.swaths[k.swaths[n - 1]].ends;
+    let first = &ends_of(k.swaths[0]);
+    let last = &ends_of(k.swaths[n - 1]);
     let mut from = *first
         .iter()
         .find(|l| last.contains(l))
         .expect("the walk closes");
     for i in 0..n {
-        let e = &c.swaths[k.swaths[i]].ends;
+        let e = &ends_of(k.swaths[i]);
+        assert_eq!(e.len(), 2, "swath {} walked between two lines", k.swaths[i]);
         assert!(e.contains(&from), "walk {:?} broken at {i}", k.swaths);
         let to = if e[0] == from { e[1] } else { e[0] };
         passed.push(to);
