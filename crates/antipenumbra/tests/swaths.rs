@@ -1147,13 +1147,9 @@ fn pencils_on_polytope_edges_are_swaths() {
 }
 
 /// Small scenes on an integer grid, some planes tilted, full of coplanar and
-/// parallel edges: every pencil swath (a polytope edge on the quadric) agrees
-/// with the view from points just off it. Also counts, without asserting, what
-/// is still open on such input (components that do not close, scenes failing
-/// `check`): `cargo test --release --test swaths grid -- --ignored --nocapture`.
-#[test]
-#[ignore = "exploration of harsher degenerate input"]
-fn grid_scenes_pencils_against_the_view() {
+/// parallel edges: the valid scenes among `draws` random draws (3000 draws
+/// give 1,894 scenes).
+fn grid_scenes(draws: usize) -> Vec<Scene> {
     let mut state = 0x9e3779b97f4a7c15u64;
     let mut next = |m: u64| {
         state ^= state << 13;
@@ -1161,9 +1157,8 @@ fn grid_scenes_pencils_against_the_view() {
         state ^= state << 17;
         state % m
     };
-    let (mut scenes, mut open, mut pencils, mut failed, mut unmade) = (0, 0, 0, 0, 0);
-    let (mut pencil_ok, mut pencil_wrong) = (0, 0);
-    for _ in 0..3000 {
+    let mut out = Vec::new();
+    for _ in 0..draws {
         let k = 3 + next(2) as usize;
         let mut polys = Vec::new();
         for layer in 0..k {
@@ -1186,51 +1181,209 @@ fn grid_scenes_pencils_against_the_view() {
             .collect();
             polys.push(p);
         }
-        let Ok(scene) = Scene::from_polygons(polys) else {
-            continue;
-        };
-        scenes += 1;
-        let c = compute(&scene);
-        open += c.components.iter().filter(|k| !k.closed).count();
-        if c.polytope.lineality().is_none() {
-            pencils += c
-                .swaths
-                .iter()
-                .filter(|s| matches!(s.face, SwathFace::Edge(_)))
-                .count();
+        if let Ok(scene) = Scene::from_polygons(polys) {
+            out.push(scene);
         }
-        // a family-bounding line ending no swath: a pencil left unmade
-        let mut ends = vec![0usize; c.extremal_lines.len()];
-        for s in &c.swaths {
-            for &l in &s.ends {
-                ends[l] += 1;
-            }
-        }
-        unmade += ends.iter().filter(|&&n| n % 2 == 1).count();
+    }
+    out
+}
+
+/// Every check on the grid scenes: `check` (samples, incidence, every
+/// extremal line ending a swath or isolated, closed walks, classes against
+/// the view), every pencil swath (a polytope edge on the quadric) against the
+/// view from points just off its plane, and the component count against the
+/// receiver flood fill where the grid resolves the lit set. Returns
+/// `(scenes, pencils, on a receiver, lone swaths, lines ending no swath)`.
+fn grid_run(scenes: &[Scene]) -> (usize, usize, usize, usize, usize) {
+    let (mut pencils, mut received, mut lone, mut isolated_lines) = (0, 0, 0, 0);
+    for scene in scenes {
+        let mut stats = ViewStats::default();
+        let c = check(scene, Mode::Degenerate, &mut stats);
         if c.polytope.lineality().is_none() {
             for si in 0..c.swaths.len() {
                 if matches!(c.swaths[si].face, SwathFace::Edge(_)) {
-                    let r = std::panic::catch_unwind(|| {
-                        let mut stats = ViewStats::default();
-                        view_check(&scene, &c, si, &mut stats);
-                    });
-                    if r.is_err() {
-                        pencil_wrong += 1;
-                    } else {
-                        pencil_ok += 1;
-                    }
+                    view_check(scene, &c, si, &mut stats);
+                    pencils += 1;
                 }
             }
         }
-        let ok = std::panic::catch_unwind(|| {
-            let mut stats = ViewStats::default();
-            check(&scene, Mode::Degenerate, &mut stats);
-        });
-        if ok.is_err() {
-            failed += 1;
+        lone += c.components.iter().filter(|k| k.swaths.len() == 1).count();
+        isolated_lines += (0..c.extremal_lines.len())
+            .filter(|&l| c.swaths.iter().all(|s| !s.ends.contains(&l)))
+            .count();
+        if !c.swaths.is_empty() {
+            let (pieces, holes, cells) = receiver_curves(scene, &c, 0.5, 40);
+            if cells >= 100 {
+                assert_eq!(
+                    pieces + holes,
+                    c.components.len(),
+                    "{:?}: {pieces} lit pieces, {holes} holes",
+                    scene.polygons()
+                );
+                received += 1;
+            }
         }
     }
-    println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
-    assert!(pencil_ok > 0);
-    assert_eq!(pencil_wrong, 0);
+    (scenes.len(), pencils, received, lone, isolated_lines)
+}
+
+/// The first 500 grid scenes (see [`grid_scenes`]) pass every check.
+#[test]
+fn grid_scenes_pass_check() {
+    let scenes: Vec<Scene> = grid_scenes(3000).into_iter().take(500).collect();
+    let r = grid_run(&scenes);
+    println!("grid: (scenes, pencils, on a receiver, lone swaths, lines ending no swath) = {r:?}");
+    assert_eq!(r.0, 500);
+    assert!(r.1 > 20 && r.2 > 100 && r.3 > 0 && r.4 > 0, "{r:?}");
+}
+
+/// All 1,894 grid scenes: `cargo test --release --test swaths grid_stress --
+/// --ignored --nocapture`.
+#[test]
+#[ignore = "stress: 1,894 grid scenes"]
+fn grid_stress() {
+    let scenes = grid_scenes(3000);
+    assert_eq!(scenes.len(), 1894);
+    let r = grid_run(&scenes);
+    println!("grid: (scenes, pencils, on a receiver, lone swaths, lines ending no swath) = {r:?}");
+}
+
+/// The smallest grid scene of each kind that used to fail `check`, by name.
+fn grid_regression(name: &str) -> Scene {
+    let polys: Vec<Vec<[f64; 3]>> = match name {
+        // the stabbing lines are one line (the polytope is one edge crossing
+        // the quadric once): it ends no swath
+        "isolated line" => vec![
+            vec![[0.0, 0.0, 0.0], [2.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+            vec![[2.0, 0.0, 2.0], [4.0, 0.0, 3.0], [2.0, 2.0, 2.0]],
+            vec![[1.0, 2.0, 2.25], [2.0, 2.0, 2.5], [1.0, 4.0, 2.25]],
+        ],
+        // the stabbing lines are one pencil (the polytope is one edge on the
+        // quadric): a flat antipenumbra, one swath
+        "lone pencil" => vec![
+            vec![[0.0, 2.0, 0.0], [2.0, 2.0, 1.0], [0.0, 3.0, 0.0]],
+            vec![[1.0, 0.0, 1.5], [3.0, 0.0, 2.5], [1.0, 2.0, 1.5]],
+            vec![[0.0, 2.0, 2.0], [1.0, 2.0, 2.5], [0.0, 4.0, 2.0]],
+        ],
+        // the stabbing lines are one two-parameter family in the plane y = 2
+        "lone family" => vec![
+            vec![
+                [0.0, 2.0, 0.0],
+                [2.0, 2.0, 0.5],
+                [2.0, 4.0, 0.5],
+                [0.0, 4.0, 0.0],
+            ],
+            vec![
+                [2.0, 1.0, 2.0],
+                [3.0, 1.0, 2.5],
+                [3.0, 2.0, 2.5],
+                [2.0, 2.0, 2.0],
+            ],
+            vec![[2.0, 2.0, 3.0], [3.0, 2.0, 3.5], [2.0, 4.0, 3.0]],
+        ],
+        // a planar piece in 2z = x + y, the plane of a light edge and a last
+        // hole edge whose lines cross outside both: a ring of three pencils
+        "ring of crossing edges" => vec![
+            vec![[2.0, 0.0, 1.0], [3.0, 0.0, 1.5], [2.0, 1.0, 1.0]],
+            vec![[2.0, 0.0, 1.5], [3.0, 0.0, 1.75], [2.0, 2.0, 1.5]],
+            vec![[2.0, 2.0, 2.5], [4.0, 2.0, 3.0], [2.0, 3.0, 2.5]],
+        ],
+        // two planar pieces (x = 2, and the plane of two parallel edges)
+        // whose rings meet at one line of degree four (parallel planes: a
+        // lineality line)
+        "rings meeting at a line" => vec![
+            vec![
+                [1.0, 1.0, 0.25],
+                [2.0, 1.0, 0.5],
+                [2.0, 3.0, 0.5],
+                [1.0, 3.0, 0.25],
+            ],
+            vec![[2.0, 2.0, 1.5], [4.0, 2.0, 2.0], [2.0, 4.0, 1.5]],
+            vec![[2.0, 0.0, 2.5], [3.0, 0.0, 2.75], [2.0, 2.0, 2.5]],
+        ],
+        // a two-parameter family (a 2-face on the quadric) on the boundary,
+        // crossed by the walk between the two lines the other swaths meet it at
+        "family in a walk" => vec![
+            vec![[0.0, 2.0, 0.0], [2.0, 2.0, 0.5], [0.0, 3.0, 0.0]],
+            vec![
+                [2.0, 2.0, 1.0],
+                [3.0, 2.0, 1.0],
+                [3.0, 3.0, 1.0],
+                [2.0, 3.0, 1.0],
+            ],
+            vec![
+                [2.0, 0.0, 3.0],
+                [4.0, 0.0, 4.0],
+                [4.0, 2.0, 4.0],
+                [2.0, 2.0, 3.0],
+            ],
+        ],
+        _ => unreachable!("no scene {name}"),
+    };
+    Scene::from_polygons(polys).expect("a valid scene")
+}
+
+#[test]
+fn grid_regressions() {
+    let mut stats = ViewStats::default();
+    // isolated line: no swath, no component, the views around it dark
+    // (asserted by `check`)
+    let scene = grid_regression("isolated line");
+    let c = check(&scene, Mode::Degenerate, &mut stats);
+    assert_eq!(c.extremal_lines.len(), 1);
+    assert!(c.swaths.is_empty() && c.components.is_empty());
+    // flat antipenumbrae: one swath, one closed component; no point near
+    // any of its lines sees any area
+    for (name, family) in [("lone pencil", false), ("lone family", true)] {
+        let scene = grid_regression(name);
+        let c = check(&scene, Mode::Degenerate, &mut stats);
+        assert_eq!(c.components.len(), 1, "{name}");
+        let k = &c.components[0];
+        assert!(
+            k.closed && k.swaths.len() == 1 && k.inner.is_empty(),
+            "{name}"
+        );
+        let s = &c.swaths[k.swaths[0]];
+        assert_eq!(s.family, family, "{name}");
+        assert_eq!(s.class, SwathClass::Penumbral, "{name}");
+        if !family {
+            assert!(matches!(s.face, SwathFace::Edge(_)), "{name}");
+        }
+        for &sm in &s.samples {
+            assert!(
+                isolated(&scene, sm),
+                "{name}: a point near the swath sees area"
+            );
+        }
+    }
+    // planar pieces and families: one closed walk, matching the receiver
+    for (name, rings, family) in [
+        ("ring of crossing edges", 1, false),
+        ("rings meeting at a line", 2, false),
+        ("family in a walk", 1, true),
+    ] {
+        let scene = grid_regression(name);
+        let c = check(&scene, Mode::Degenerate, &mut stats);
+        assert_eq!(c.components.len(), 1, "{name}");
+        let k = &c.components[0];
+        assert!(k.closed, "{name}");
+        // the half rings left off: each lies in one plane with its other half
+        let planes = if family {
+            assert!(
+                k.swaths.iter().any(|&s| c.swaths[s].family),
+                "{name}: the walk crosses the family"
+            );
+            k.inner.len()
+        } else {
+            assert!(!k.inner.is_empty(), "{name}");
+            rings
+        };
+        assert!(planes >= rings, "{name}: {:?}", k.inner);
+        for depth in [0.25, 0.5, 1.0] {
+            let (pieces, holes, cells) = receiver_curves(&scene, &c, depth, 48);
+            assert!(cells >= 100, "{name}: {cells} lit points");
+            assert_eq!(pieces + holes, 1, "{name}, depth {depth}");
+        }
+    }
+    println!("grid regressions: {stats:?}");
 }
