@@ -1110,7 +1110,8 @@ fn pencils_on_polytope_edges_are_swaths() {
 
 /// Small scenes on an integer grid, some planes tilted, full of coplanar and
 /// parallel edges: every pencil swath (a polytope edge on the quadric) agrees
-/// with the view from points just off it. Also counts, without asserting, what
+/// with the view from points just off it, every class is exact, and no
+/// interior line of a two-parameter family disagrees with the view. Also counts, without asserting, what
 /// is still open on such input (components that do not close, scenes failing
 /// `check`): `cargo test --release --test swaths grid -- --ignored --nocapture`.
 #[test]
@@ -1126,6 +1127,8 @@ fn grid_scenes_pencils_against_the_view() {
     let (mut scenes, mut open, mut pencils, mut failed, mut unmade) = (0, 0, 0, 0, 0);
     let (mut pencil_ok, mut pencil_wrong) = (0, 0);
     let (mut families, mut numeric) = (0, 0);
+    // interior lines of families against the view: agree, undecided, disagree
+    let mut family_lines = [0usize; 3];
     for _ in 0..3000 {
         let k = 3 + next(2) as usize;
         let mut polys = Vec::new();
@@ -1157,6 +1160,12 @@ fn grid_scenes_pencils_against_the_view() {
         open += c.components.iter().filter(|k| !k.closed).count();
         families += c.swaths.iter().filter(|s| s.family).count();
         numeric += c.swaths.iter().filter(|s| !s.exact_class).count();
+        for s in c.swaths.iter().filter(|s| s.family) {
+            let v = family_views(&scene, &c, s);
+            for k in 0..3 {
+                family_lines[k] += v[k];
+            }
+        }
         if c.polytope.lineality().is_none() {
             pencils += c
                 .swaths
@@ -1195,9 +1204,14 @@ fn grid_scenes_pencils_against_the_view() {
             failed += 1;
         }
     }
-    println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {families} two-parameter families, {numeric} classes not exact, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
+    println!("grid: {scenes} scenes, {open} open components, {pencils} pencils, {families} two-parameter families (interior lines against the view: agree, undecided, disagree {family_lines:?}), {numeric} classes not exact, {unmade} lines ending an odd number of swaths, {failed} failing check; pencils against the view: {pencil_ok} agree, {pencil_wrong} disagree");
     assert!(pencil_ok > 0);
     assert_eq!(pencil_wrong, 0);
+    assert_eq!(numeric, 0);
+    assert!(
+        family_lines[0] > 0 && family_lines[2] == 0,
+        "{family_lines:?}"
+    );
 }
 
 /// Small explicit scenes with two-parameter families (2-faces on the
@@ -1261,6 +1275,77 @@ fn family_scenes() -> Vec<(&'static str, Scene)> {
     ]
 }
 
+/// The class of a two-parameter family `s` against the exact view from
+/// points just off its plane on both sides: at six lines in the relative
+/// interior of its face (positive combinations of its corner lines), a point
+/// beyond the last hole is displaced by `±10⁻⁷` and `±10⁻⁹` of the line's
+/// length along the normal of the plane through its generator edges (input
+/// points). Lit on both sides: internal; on one side or neither: penumbral.
+/// Returns the lines `[agreeing, undecided (the two sizes differ),
+/// disagreeing]`.
+fn family_views(scene: &Scene, c: &Computation, s: &antipenumbra::Swath) -> [usize; 3] {
+    let edges = scene.edges();
+    // the plane of the generator edges, from input points
+    let a = &edges[s.edges[0]];
+    let normal = s
+        .edges
+        .iter()
+        .flat_map(|&g| [edges[g].from, edges[g].to])
+        .map(|x| cross(sub(a.to, a.from), sub(x, a.from)))
+        .find(|n| norm(*n) > 0.0)
+        .expect("the generators span a plane");
+    let normal = mul(normal, 1.0 / norm(normal));
+    for &g in &s.edges {
+        for x in [edges[g].from, edges[g].to] {
+            assert!(dot(sub(x, a.from), normal).abs() < 1e-12);
+        }
+    }
+    // lines in the relative interior: positive combinations of corners
+    let corners: Vec<[f64; 6]> = s
+        .ends
+        .iter()
+        .map(|&l| c.extremal_lines[l].plucker.0)
+        .collect();
+    assert!(corners.len() >= 3, "{} corners", corners.len());
+    let mut counts = [0usize; 3];
+    for trial in 0..6u64 {
+        let w: Vec<f64> = (0..corners.len())
+            .map(|i| 1.0 + ((trial * 7 + i as u64 * 3) % 5) as f64)
+            .collect();
+        let pl = Plucker(std::array::from_fn(|j| {
+            corners.iter().zip(&w).map(|(x, w)| w * x[j]).sum()
+        }));
+        let [p, q] = antipenumbra::stabbing::through_points(scene, &pl);
+        let d = sub(q, p);
+        assert!(
+            scene.stabs_closed(p, d, 1e-9),
+            "interior line does not stab"
+        );
+        let x = add(q, mul(d, 0.25));
+        let mut verdict = None;
+        let mut consistent = true;
+        for rel in [1e-7, 1e-9] {
+            let delta = rel * norm(d);
+            let lit = |y: [f64; 3]| view_from(scene, y).unwrap().region != Region::Umbra;
+            let v = if lit(add(x, mul(normal, delta))) && lit(sub(x, mul(normal, delta))) {
+                SwathClass::Internal
+            } else {
+                SwathClass::Penumbral
+            };
+            consistent &= verdict.is_none_or(|u| u == v);
+            verdict = Some(v);
+        }
+        counts[if !consistent {
+            1
+        } else if verdict == Some(s.class) {
+            0
+        } else {
+            2
+        }] += 1;
+    }
+    counts
+}
+
 /// Every two-parameter family of the architectural and explicit family
 /// scenes is classified exactly, and its class agrees with the exact view
 /// from points just off its plane on both sides: at lines in the relative
@@ -1322,70 +1407,14 @@ fn families_agree_with_the_view_on_both_sides() {
             }
             assert!(s.exact_class, "{name}: family {:?} not exact", s.edges);
             classes[(s.class == SwathClass::Internal) as usize] += 1;
-            // the plane of the generator edges, from input points
-            let a = &edges[s.edges[0]];
-            let normal = s
-                .edges
-                .iter()
-                .flat_map(|&g| [edges[g].from, edges[g].to])
-                .map(|x| cross(sub(a.to, a.from), sub(x, a.from)))
-                .find(|n| norm(*n) > 0.0)
-                .expect("the generators span a plane");
-            let normal = mul(normal, 1.0 / norm(normal));
-            for &g in &s.edges {
-                for x in [edges[g].from, edges[g].to] {
-                    assert!(dot(sub(x, a.from), normal).abs() < 1e-12, "{name}");
-                }
-            }
-            // lines in the relative interior: positive combinations of corners
-            let corners: Vec<[f64; 6]> = s
-                .ends
-                .iter()
-                .map(|&l| c.extremal_lines[l].plucker.0)
-                .collect();
-            assert!(corners.len() >= 3, "{name}: {} corners", corners.len());
-            let mut agree = 0;
-            for trial in 0..6u64 {
-                let w: Vec<f64> = (0..corners.len())
-                    .map(|i| 1.0 + ((trial * 7 + i as u64 * 3) % 5) as f64)
-                    .collect();
-                let pl = Plucker(std::array::from_fn(|j| {
-                    corners.iter().zip(&w).map(|(x, w)| w * x[j]).sum()
-                }));
-                let [p, q] = antipenumbra::stabbing::through_points(scene, &pl);
-                let d = sub(q, p);
-                assert!(
-                    scene.stabs_closed(p, d, 1e-9),
-                    "{name}: interior line does not stab"
-                );
-                let x = add(q, mul(d, 0.25));
-                let mut verdict = None;
-                let mut consistent = true;
-                for rel in [1e-7, 1e-9] {
-                    let delta = rel * norm(d);
-                    let lit = |y: [f64; 3]| view_from(scene, y).unwrap().region != Region::Umbra;
-                    let v = if lit(add(x, mul(normal, delta))) && lit(sub(x, mul(normal, delta))) {
-                        SwathClass::Internal
-                    } else {
-                        SwathClass::Penumbral
-                    };
-                    consistent &= verdict.is_none_or(|u| u == v);
-                    verdict = Some(v);
-                }
-                lines_checked += 1;
-                if !consistent {
-                    undecided += 1;
-                    continue;
-                }
-                assert_eq!(
-                    verdict,
-                    Some(s.class),
-                    "{name}: family {:?} classified {:?}, the view disagrees",
-                    s.edges,
-                    s.class
-                );
-                agree += 1;
-            }
+            let [agree, undecided_here, disagree] = family_views(scene, &c, s);
+            assert_eq!(
+                disagree, 0,
+                "{name}: family {:?} classified {:?}, the view disagrees",
+                s.edges, s.class
+            );
+            lines_checked += agree + undecided_here;
+            undecided += undecided_here;
             assert!(agree > 0, "{name}: family {:?} never decided", s.edges);
         }
     }
