@@ -32,7 +32,9 @@
 //! * definite, or rank 2 semidefinite: at most one point, no arc;
 //! * rank 0: all of `W` is on the quadric — a two-parameter family (all lines in
 //!   one plane, or all through one point). It is reported as one `degenerate`
-//!   swath whose ends are the extremal lines at `F`'s vertices.
+//!   swath whose ends are the extremal lines at `F`'s vertices, classified
+//!   exactly by the `family` module (the plane `V` of its generators and the
+//!   sides of `V` the tight polygons lie on; the point type cannot occur).
 //!
 //! The curve crosses the boundary of `F` exactly at the extremal lines on `F`'s
 //! edges ([`FaceRef::Edge`]) and at `F`'s vertices on the quadric
@@ -124,8 +126,8 @@
 //! non-generator constraint, `X` strictly beyond the last hole); the test
 //! cross-checks it against the separating-plane test on every VE swath.
 //! Only when no sample line certifies — a rank-3 face with four or more skew
-//! generators, a rank-1 face, or a face too thin for any sample — and for
-//! two-parameter families is the class still numerical: at three lines along the
+//! generators, a rank-1 face, or a face too thin for any sample; never seen
+//! in the tests — is the class still numerical: at three lines along the
 //! swath a point `X` beyond the last hole is displaced by `±10⁻⁶`, `±10⁻⁸` and
 //! `±10⁻¹⁰` of the line's length across the swath surface, each displaced point
 //! is tested for seeing a positive area of the light, lit on both sides at some
@@ -143,8 +145,9 @@
 //! the parametrisation of each arc (`f64` angles from rounded coordinates and
 //! an `f64` eigen-decomposition; `ArcOrderStats::f64_differs` counts the curves
 //! where those angles disagree with the exact order), the sample lines, and the
-//! class of two-parameter families (and of the rare degenerate swath no probe
-//! certifies, flagged by [`Swath::exact_class`]).
+//! class of a degenerate swath no probe certifies (flagged by
+//! [`Swath::exact_class`]; none in the tests). Two-parameter families are
+//! classified exactly (`family`).
 
 use rustc_hash::FxHashMap as HashMap;
 use smallvec::SmallVec;
@@ -231,9 +234,9 @@ pub struct Swath {
     /// Penumbral or internal.
     pub class: SwathClass,
     /// Whether `class` was decided exactly (VE and EEE swaths by the paper's
-    /// tests, degenerate ones by a certified probe line) rather than
-    /// numerically (two-parameter families, and degenerate swaths no probe
-    /// certifies).
+    /// tests, degenerate ones by a certified probe line, pencils and
+    /// two-parameter families by the sides of their plane) rather than
+    /// numerically (degenerate swaths no probe certifies).
     pub exact_class: bool,
     /// The face of the polytope whose trace it is.
     pub face: SwathFace,
