@@ -1108,15 +1108,10 @@ fn pencils_on_polytope_edges_are_swaths() {
     assert!(pencils.iter().any(|p| k.swaths.contains(p)));
 }
 
-/// Small scenes on an integer grid, some planes tilted, full of coplanar and
-/// parallel edges: every pencil swath (a polytope edge on the quadric) agrees
-/// with the view from points just off it, every class is exact, and no
-/// interior line of a two-parameter family disagrees with the view. Also counts, without asserting, what
-/// is still open on such input (components that do not close, scenes failing
-/// `check`): `cargo test --release --test swaths grid -- --ignored --nocapture`.
-#[test]
-#[ignore = "exploration of harsher degenerate input"]
-fn grid_scenes_pencils_against_the_view() {
+/// Small scenes on an integer grid (3 or 4 polygons: squares, triangles,
+/// diamonds, some planes tilted by a quarter or a half), from `count` draws of
+/// a fixed xorshift stream; the draws that are not valid scenes are dropped.
+fn grid_scenes(count: usize) -> Vec<Scene> {
     let mut state = 0x9e3779b97f4a7c15u64;
     let mut next = |m: u64| {
         state ^= state << 13;
@@ -1124,12 +1119,8 @@ fn grid_scenes_pencils_against_the_view() {
         state ^= state << 17;
         state % m
     };
-    let (mut scenes, mut open, mut pencils, mut failed, mut unmade) = (0, 0, 0, 0, 0);
-    let (mut pencil_ok, mut pencil_wrong) = (0, 0);
-    let (mut families, mut numeric) = (0, 0);
-    // interior lines of families against the view: agree, undecided, disagree
-    let mut family_lines = [0usize; 3];
-    for _ in 0..3000 {
+    let mut out = Vec::new();
+    for _ in 0..count {
         let k = 3 + next(2) as usize;
         let mut polys = Vec::new();
         for layer in 0..k {
@@ -1152,9 +1143,94 @@ fn grid_scenes_pencils_against_the_view() {
             .collect();
             polys.push(p);
         }
-        let Ok(scene) = Scene::from_polygons(polys) else {
-            continue;
-        };
+        if let Ok(scene) = Scene::from_polygons(polys) {
+            out.push(scene);
+        }
+    }
+    out
+}
+
+/// Axis-aligned rectangles with small integer coordinates in walls `x = 0, 1,
+/// …` and, half the time, a turn into a wall `y = 8` (as in `tests/lattice.rs`).
+fn random_doorways(rng: &mut generate::SplitMix64) -> Scene {
+    let walls = rng.range_inclusive(2, 5);
+    let mut polys = Vec::new();
+    for i in 0..walls {
+        let y0 = rng.range_inclusive(0, 3) as f64;
+        let y1 = y0 + rng.range_inclusive(1, 3) as f64;
+        let z0 = rng.range_inclusive(0, 2) as f64;
+        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
+        let x = i as f64;
+        polys.push(vec![[x, y0, z0], [x, y1, z0], [x, y1, z1], [x, y0, z1]]);
+    }
+    if rng.range_inclusive(0, 1) == 1 {
+        let a = walls as f64 + rng.range_inclusive(0, 2) as f64;
+        let b = a + rng.range_inclusive(1, 3) as f64;
+        let z0 = rng.range_inclusive(0, 2) as f64;
+        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
+        polys.push(vec![[a, 8.0, z0], [b, 8.0, z0], [b, 8.0, z1], [a, 8.0, z1]]);
+    }
+    Scene::from_polygons(polys).expect("separated doorways")
+}
+
+/// Harsh degenerate input, classes only: 300 random axis-aligned doorway
+/// scenes and the first 600 draws of the integer-grid scenes. Every swath's
+/// class is exact (no numerical fallback), and at interior lines of every
+/// two-parameter family the exact view from both sides of its plane agrees
+/// with its class.
+#[test]
+fn degenerate_suites_classify_exactly() {
+    let mut rng = generate::SplitMix64::new(0xD00D);
+    let mut scenes: Vec<Scene> = (0..300).map(|_| random_doorways(&mut rng)).collect();
+    scenes.extend(grid_scenes(600));
+    let (mut swaths, mut degenerate, mut families) = (0, 0, 0);
+    let mut lines = [0usize; 3];
+    for (k, scene) in scenes.iter().enumerate() {
+        let c = compute(scene);
+        for s in &c.swaths {
+            assert!(
+                s.exact_class,
+                "scene {k}: swath {:?} ({:?}, family {}) not exact: {:?}",
+                s.edges,
+                s.kind,
+                s.family,
+                scene.polygons()
+            );
+            swaths += 1;
+            degenerate += (s.kind == SwathKind::Degenerate) as usize;
+            if s.family {
+                families += 1;
+                let v = family_views(scene, &c, s);
+                assert_eq!(v[2], 0, "scene {k}: family {:?} against the view", s.edges);
+                for i in 0..3 {
+                    lines[i] += v[i];
+                }
+            }
+        }
+    }
+    println!(
+        "degenerate suites: {} scenes, {swaths} swaths ({degenerate} degenerate), {families} families, interior lines agree/undecided/disagree {lines:?}",
+        scenes.len()
+    );
+    assert!(families > 0 && lines[0] > 0);
+    assert!(lines[1] * 10 <= lines[0]);
+}
+
+/// Small scenes on an integer grid, some planes tilted, full of coplanar and
+/// parallel edges: every pencil swath (a polytope edge on the quadric) agrees
+/// with the view from points just off it, every class is exact, and no
+/// interior line of a two-parameter family disagrees with the view. Also counts, without asserting, what
+/// is still open on such input (components that do not close, scenes failing
+/// `check`): `cargo test --release --test swaths grid -- --ignored --nocapture`.
+#[test]
+#[ignore = "exploration of harsher degenerate input"]
+fn grid_scenes_pencils_against_the_view() {
+    let (mut scenes, mut open, mut pencils, mut failed, mut unmade) = (0, 0, 0, 0, 0);
+    let (mut pencil_ok, mut pencil_wrong) = (0, 0);
+    let (mut families, mut numeric) = (0, 0);
+    // interior lines of families against the view: agree, undecided, disagree
+    let mut family_lines = [0usize; 3];
+    for scene in grid_scenes(3000) {
         scenes += 1;
         let c = compute(&scene);
         open += c.components.iter().filter(|k| !k.closed).count();
@@ -1396,7 +1472,6 @@ fn families_agree_with_the_view_on_both_sides() {
         } else {
             check(scene, Mode::Degenerate, &mut stats)
         };
-        let edges = scene.edges();
         if si + n_explicit >= scenes.len() {
             assert!(c.swaths.iter().any(|s| s.family), "{name}: no family");
         }
