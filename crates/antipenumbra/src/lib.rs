@@ -47,6 +47,7 @@ pub mod plucker;
 pub mod polytope;
 pub mod receiver;
 pub mod render;
+mod ruling;
 pub mod scene;
 mod sorted;
 pub mod stabbing;

@@ -1453,9 +1453,15 @@ fn arc_swath(
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
     let probed = || probe_class(scene, frame.exact(scene), &generators, facets, &samples);
+    // faces of rank 3 no probe certifies: the other ruling (`ruling`)
+    let ruled = || match face {
+        SwathFace::Face(_) => crate::ruling::ruling_class(scene, &generators),
+        SwathFace::Edge(_) => None,
+    };
     let (class, exact_class) = match known
         .or_else(|| exact_class(scene, kind, &generators))
         .or_else(probed)
+        .or_else(ruled)
     {
         Some(c) => (c, true),
         None => {
@@ -2222,6 +2228,15 @@ fn loop_order(
 pub fn probe_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
     let ex = ExactScene::new(scene);
     probe_class(scene, &ex, &swath.edges, None, &swath.samples)
+}
+
+/// The class of a swath by the other ruling of its regulus (the private
+/// `ruling` module, documented in ARCHITECTURE.md): `None` unless its face's
+/// form has rank 3 (EEE swaths, and degenerate swaths with four or more
+/// generators on one regulus). For EEE swaths it must agree with the paper's
+/// test; tests use it as a second, independent exact classifier.
+pub fn ruling_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
+    crate::ruling::ruling_class(scene, &swath.edges)
 }
 
 #[cfg(test)]

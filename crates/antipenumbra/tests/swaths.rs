@@ -5,7 +5,7 @@
 //! beyond the last hole see on either side of the swath.
 
 use antipenumbra::stabbing::FaceRef;
-use antipenumbra::swath::{probe_class_of, SwathFace};
+use antipenumbra::swath::{probe_class_of, ruling_class_of, SwathFace};
 use antipenumbra::view::{view_from, Region};
 use antipenumbra::{
     compute, generate, Component, Computation, Plucker, Scene, SwathClass, SwathKind,
@@ -123,6 +123,17 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
                 Some(s.class),
                 "VE swath {si}: the probe line disagrees with the separating plane"
             );
+        }
+        // the other ruling (rank-3 faces): the paper's EEE test, and any
+        // degenerate swath on a regulus
+        match (s.kind, ruling_class_of(scene, s)) {
+            (SwathKind::EEE, r) => assert_eq!(
+                r,
+                Some(s.class),
+                "EEE swath {si}: the other ruling disagrees with the paper's test"
+            ),
+            (_, Some(r)) => assert_eq!(r, s.class, "swath {si}: the other ruling disagrees"),
+            (_, None) => {}
         }
         assert!(
             s.exact_class,
@@ -492,6 +503,7 @@ fn random_scenes() {
     let start = std::time::Instant::now();
     let mut stats = ViewStats::default();
     let (mut with_lines, mut swaths, mut loops, mut received) = (0, 0, 0, 0);
+    let mut eee = 0;
     for seed in 0..600u64 {
         let polygons = 2 + (seed % 5) as usize;
         let max_vertices = 3 + (seed / 5 % 4) as usize;
@@ -513,10 +525,11 @@ fn random_scenes() {
             }
         }
         swaths += c.swaths.len();
+        eee += c.swaths.iter().filter(|s| s.kind == SwathKind::EEE).count();
         loops += c.components.len();
     }
     println!(
-        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, {received} checked on a receiver plane, view test {stats:?}, {:?}",
+        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths ({eee} EEE, each also classified by the other ruling), {loops} loops, {received} checked on a receiver plane, view test {stats:?}, {:?}",
         start.elapsed()
     );
     assert!(
@@ -1183,7 +1196,7 @@ fn degenerate_suites_classify_exactly() {
     let mut rng = generate::SplitMix64::new(0xD00D);
     let mut scenes: Vec<Scene> = (0..300).map(|_| random_doorways(&mut rng)).collect();
     scenes.extend(grid_scenes(600));
-    let (mut swaths, mut degenerate, mut families) = (0, 0, 0);
+    let (mut swaths, mut degenerate, mut families, mut ruled) = (0, 0, 0, 0);
     let mut lines = [0usize; 3];
     for (k, scene) in scenes.iter().enumerate() {
         let c = compute(scene);
@@ -1198,6 +1211,9 @@ fn degenerate_suites_classify_exactly() {
             );
             swaths += 1;
             degenerate += (s.kind == SwathKind::Degenerate) as usize;
+            // rank-3 degenerate faces (four or more generators on a regulus)
+            ruled +=
+                (s.kind == SwathKind::Degenerate && ruling_class_of(scene, s).is_some()) as usize;
             if s.family {
                 families += 1;
                 let v = family_views(scene, &c, s);
@@ -1209,7 +1225,7 @@ fn degenerate_suites_classify_exactly() {
         }
     }
     println!(
-        "degenerate suites: {} scenes, {swaths} swaths ({degenerate} degenerate), {families} families, interior lines agree/undecided/disagree {lines:?}",
+        "degenerate suites: {} scenes, {swaths} swaths ({degenerate} degenerate, {ruled} of them on a regulus), {families} families, interior lines agree/undecided/disagree {lines:?}",
         scenes.len()
     );
     assert!(families > 0 && lines[0] > 0);
@@ -1500,4 +1516,55 @@ fn families_agree_with_the_view_on_both_sides() {
     assert!(families > 0 && explicit_families >= n_explicit);
     assert!(classes[0] > 0 && classes[1] > 0, "{classes:?}");
     assert!(undecided * 10 <= lines_checked);
+}
+
+/// Four or five holes each with an edge on one ruling of the hyperbolic
+/// paraboloid `z = xy` (the lines `x = k`, `z = k y`), in planes
+/// `z = k y + μ_k (x − k)` that share no line, each hole on either side of
+/// its edge: the swath of the lines `y = c`, `z = c x` meeting all of them
+/// lies on a regulus with four or more generators (a degenerate rank-3 face,
+/// which the probe line cannot certify). Every such swath is classified
+/// exactly by the other ruling, and every class agrees with the view from
+/// both sides (`view_check`).
+#[test]
+fn regulus_with_many_generators() {
+    let mut stats = ViewStats::default();
+    let (mut ruled, mut unprobed, mut classes) = (0, 0, [0usize; 2]);
+    for polygons in [4usize, 5] {
+        for sides in 0..1u32 << polygons {
+            let polys: Vec<Vec<[f64; 3]>> = (0..polygons)
+                .map(|k| {
+                    let kf = k as f64;
+                    let mu = -0.25 * (k as f64 + 1.0);
+                    let w = if sides >> k & 1 == 1 { 0.25 } else { -0.25 };
+                    let at = |x: f64, y: f64| [x, y, kf * y + mu * (x - kf)];
+                    vec![at(kf, 0.0), at(kf, 1.0), at(kf + w, 1.0), at(kf + w, 0.0)]
+                })
+                .collect();
+            let Ok(scene) = Scene::from_polygons(polys) else {
+                continue;
+            };
+            // classes only (some components of these scenes do not close
+            // yet: the walk, not the classes)
+            let c = compute(&scene);
+            for (si, s) in c.swaths.iter().enumerate() {
+                assert!(s.exact_class, "swath {si} {:?} not exact", s.edges);
+                if !s.family {
+                    view_check(&scene, &c, si, &mut stats);
+                }
+                if s.kind == SwathKind::Degenerate && s.edges.len() >= 4 {
+                    if let Some(r) = ruling_class_of(&scene, s) {
+                        assert!(s.exact_class);
+                        assert_eq!(r, s.class);
+                        ruled += 1;
+                        unprobed += probe_class_of(&scene, s).is_none() as usize;
+                        classes[(s.class == SwathClass::Internal) as usize] += 1;
+                    }
+                }
+            }
+        }
+    }
+    println!("regulus: {ruled} swaths with four or more generators on a regulus ({unprobed} with no probe line), penumbral/internal {classes:?}, view {stats:?}");
+    assert!(ruled > 0 && classes[0] > 0 && classes[1] > 0);
+    assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
 }
