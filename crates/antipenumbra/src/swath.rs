@@ -125,9 +125,12 @@
 //! rational centre and plane) and *certified* (`ℓ` strictly positive on every
 //! non-generator constraint, `X` strictly beyond the last hole); the test
 //! cross-checks it against the separating-plane test on every VE swath.
-//! Only when no sample line certifies — a rank-3 face with four or more skew
-//! generators, a rank-1 face, or a face too thin for any sample; never seen
-//! in the tests — is the class still numerical: at three lines along the
+//! A rank-3 face with four or more skew generators (on one regulus) has no
+//! rational probe line; it is classified exactly by the other ruling (the
+//! `ruling` module: the probe's `y` lives on the conic `W^⊥ ∩ Q` through the
+//! generators, and its arc beyond the last hole is found combinatorially).
+//! Only when neither applies — a rank-1 face, or a rank-2 face too thin for
+//! any sample; never seen in the tests — is the class still numerical: at three lines along the
 //! swath a point `X` beyond the last hole is displaced by `±10⁻⁶`, `±10⁻⁸` and
 //! `±10⁻¹⁰` of the line's length across the swath surface, each displaced point
 //! is tested for seeing a positive area of the light, lit on both sides at some
@@ -235,8 +238,10 @@ pub struct Swath {
     pub class: SwathClass,
     /// Whether `class` was decided exactly (VE and EEE swaths by the paper's
     /// tests, degenerate ones by a certified probe line, pencils and
-    /// two-parameter families by the sides of their plane) rather than
-    /// numerically (degenerate swaths no probe certifies).
+    /// two-parameter families by the sides of their plane, swaths on a
+    /// regulus with many generators by the other ruling) rather than
+    /// numerically (degenerate swaths of rank 1, or of rank 2 with no
+    /// certified probe; none in the tests).
     pub exact_class: bool,
     /// The face of the polytope whose trace it is.
     pub face: SwathFace,
