@@ -634,28 +634,197 @@ pub(crate) fn probe_class(
             if sign != Some(1) || !ex.beyond_last(&x) {
                 continue;
             }
-            // y: the line through x in span(basis): Σ c_i (w m_i − x × d_i) = 0
-            let cols: [V; 3] = pen
-                .basis
-                .map(|l| sub(&scale(&l.m, &x.w), &cross(&x.x, &l.d)));
-            let rows_y: Vec<V> = (0..3)
-                .map(|t| [cols[0][t].clone(), cols[1][t].clone(), cols[2][t].clone()])
-                .collect();
-            let Some(c) = kernel_rank2(&rows_y) else {
-                continue;
-            };
-            let y = combine(&pen.basis, &c);
-            let yc = proj(&as6(&y));
-            let neg = yc.clone().map(|v| -v);
-            let penumbral = in_cone(&yc, &gcoords) || in_cone(&neg, &gcoords);
-            return Some(if penumbral {
-                SwathClass::Penumbral
-            } else {
-                SwathClass::Internal
-            });
+            if let Some(class) = class_at(&pen, &gcoords, &x) {
+                return Some(class);
+            }
         }
     }
     None
+}
+
+/// The probe-line criterion at a certified point `x` (beyond the last hole,
+/// on a certified line of the swath): `y` is the line through `x` in the span
+/// of the basis, `Σ c_i (w m_i − x × d_i) = 0`, and the swath is penumbral iff
+/// `±y ∈ cone(G)` (`gcoords`: the generators on [`Pencils::coords`]).
+fn class_at(pen: &Pencils<'_>, gcoords: &[V], x: &Point) -> Option<SwathClass> {
+    let cols: [V; 3] = pen
+        .basis
+        .map(|l| sub(&scale(&l.m, &x.w), &cross(&x.x, &l.d)));
+    let rows_y: Vec<V> = (0..3)
+        .map(|t| [cols[0][t].clone(), cols[1][t].clone(), cols[2][t].clone()])
+        .collect();
+    let c = kernel_rank2(&rows_y)?;
+    let y = combine(&pen.basis, &c);
+    let yc = pen.coords.map(|i| as6(&y)[i].clone());
+    let neg = yc.clone().map(|v| -v);
+    let penumbral = in_cone(&yc, gcoords) || in_cone(&neg, gcoords);
+    Some(if penumbral {
+        SwathClass::Penumbral
+    } else {
+        SwathClass::Internal
+    })
+}
+
+/// The probe-line class of a rank-2 degenerate swath without sample lines
+/// (for faces too thin for any sample to certify): in each of the pencils'
+/// planes, two exact lines `u`, `v` tight on every generator span the pencil;
+/// the constraints `h` (the face's `facets`, or every non-generator) cut from
+/// it the cone `{λu + μv : λ (u ⊙ h) + μ (v ⊙ h) ≥ 0}`, whose extreme rays are
+/// among the constraints' boundary directions; the sum of two distinct
+/// extreme rays is a line strictly inside it, certified like a sample's
+/// (strictly positive on every constraint), and a point of it beyond the last
+/// hole decides. All in big integers; `None` when no pencil has such a line.
+pub(crate) fn interval_class(
+    scene: &Scene,
+    ex: &ExactScene,
+    generators: &[usize],
+    facets: Option<&[usize]>,
+) -> Option<SwathClass> {
+    let pen = Pencils::new(scene, ex, generators)?;
+    let gcoords: Vec<V> = pen
+        .gens
+        .iter()
+        .map(|l| pen.coords.map(|i| as6(l)[i].clone()))
+        .collect();
+    let others: Vec<usize> = match facets {
+        Some(f) => f.to_vec(),
+        None => (0..ex.lines.len())
+            .filter(|h| !generators.contains(h))
+            .collect(),
+    };
+    // points to project onto each plane: the generators' endpoints
+    let seeds: Vec<Point> = generators
+        .iter()
+        .flat_map(|&g| [scene.edges()[g].from, scene.edges()[g].to])
+        .filter_map(|p| ex.point(p))
+        .collect();
+    let mut classes: Vec<Option<SwathClass>> = Vec::new();
+    for (n, n0) in &pen.planes {
+        let nn = dot(n, n);
+        // lines of the pencil through projected seeds, two independent ones
+        let mut pencil: Vec<Line> = Vec::new();
+        for x0 in &seeds {
+            let off = dot(n, &x0.x) + n0 * &x0.w;
+            let x = Point {
+                x: sub(&scale(&x0.x, &nn), &scale(n, &off)),
+                w: &x0.w * &nn,
+            };
+            let rows: Vec<V> = pen
+                .gens
+                .iter()
+                .map(|g| add(&scale(&g.m, &x.w), &cross(&g.d, &x.x)))
+                .collect();
+            let Some(d) = kernel_rank2(&rows) else {
+                continue;
+            };
+            let ell = Line {
+                d: scale(&d, &x.w),
+                m: cross(&x.x, &d),
+            };
+            if pencil.iter().all(|u| !proportional6(&as6(u), &as6(&ell))) {
+                pencil.push(ell);
+            }
+            if pencil.len() == 2 {
+                break;
+            }
+        }
+        let [u, v] = match <[Line; 2]>::try_from(pencil) {
+            Ok(p) => p,
+            Err(_) => {
+                // the pencil could not be examined: undecided
+                classes.push(None);
+                continue;
+            }
+        };
+        let ab: Vec<(I, I)> = others
+            .iter()
+            .map(|&h| (side(&u, &ex.lines[h]), side(&v, &ex.lines[h])))
+            .collect();
+        let value =
+            |r: &(I, I)| -> Vec<I> { ab.iter().map(|(a, b)| a * &r.0 + b * &r.1).collect() };
+        let feasible = |r: &(I, I)| value(r).iter().all(|x| !x.is_negative());
+        let mut rays: Vec<(I, I)> = Vec::new();
+        for (a, b) in &ab {
+            for r in [(b.clone(), -a.clone()), (-b.clone(), a.clone())] {
+                if !(r.0.is_zero() && r.1.is_zero()) && feasible(&r) {
+                    rays.push(r);
+                }
+            }
+        }
+        // directions strictly inside the cone if it has an interior: the sum
+        // of its two extreme rays (a pointed cone: every feasible boundary
+        // direction is a multiple of one of them), a constraint's normal (a
+        // half-plane), a unit direction (no constraint)
+        let mut inner: Vec<(I, I)> = Vec::new();
+        if let Some(r1) = rays.first() {
+            if let Some(r2) = rays[1..]
+                .iter()
+                .find(|r2| !(&r1.0 * &r2.1 - &r1.1 * &r2.0).is_zero())
+            {
+                inner.push((&r1.0 + &r2.0, &r1.1 + &r2.1));
+            }
+        }
+        inner.extend(ab.iter().cloned());
+        for (a, b) in [(1, 0), (0, 1), (-1, 0), (0, -1)] {
+            inner.push((I::from(a), I::from(b)));
+        }
+        let Some(r) = inner
+            .into_iter()
+            .find(|r| value(r).iter().all(|x| x.is_positive()))
+        else {
+            continue;
+        };
+        {
+            let mut ell = combine(&[&u, &v], &[r.0.clone(), r.1.clone()]);
+            let sign = strict_sign_on(ex, generators, &others, &ell);
+            if sign == Some(-1) {
+                ell = Line {
+                    d: ell.d.map(|x| -x),
+                    m: ell.m.map(|x| -x),
+                };
+            } else if sign != Some(1) {
+                classes.push(None);
+                continue;
+            }
+            if facets.is_some() && strict_sign(ex, generators, &ell) != Some(1) {
+                classes.push(None);
+                continue;
+            }
+            // a point of it beyond the last hole: p0 + t d, p0 = d × m / d·d
+            let dd = dot(&ell.d, &ell.d);
+            if dd.is_zero() {
+                classes.push(None);
+                continue;
+            }
+            let (ln, ln0) = &ex.last;
+            let p0 = cross(&ell.d, &ell.m);
+            let a = dot(ln, &p0) + ln0 * &dd;
+            let b = &dd * dot(ln, &ell.d);
+            if !b.is_positive() {
+                classes.push(None);
+                continue;
+            }
+            let t = if a.is_positive() {
+                I::zero()
+            } else {
+                (-&a) / &b + I::one()
+            };
+            let x = Point {
+                x: add(&p0, &scale(&ell.d, &(&t * &dd))),
+                w: dd,
+            };
+            if !ex.beyond_last(&x) {
+                classes.push(None);
+                continue;
+            }
+            // this pencil meets the relative interior of the face
+            classes.push(class_at(&pen, &gcoords, &x));
+        }
+    }
+    // the swath lies on a pencil meeting the face's relative interior: if
+    // only one does, or all of them give one class, that is its class
+    let first = (*classes.first()?)?;
+    classes.iter().all(|&c| c == Some(first)).then_some(first)
 }
 
 /// How to put an exact rational line on a face's curve next to a numerical

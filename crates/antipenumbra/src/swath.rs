@@ -1458,14 +1458,25 @@ fn arc_swath(
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
     let probed = || probe_class(scene, frame.exact(scene), &generators, facets, &samples);
-    // faces of rank 3 no probe certifies: the other ruling (`ruling`)
-    let ruled = || match face {
-        SwathFace::Face(_) => crate::ruling::ruling_class(scene, &generators),
-        SwathFace::Edge(_) => None,
+    // no sample certifies: rank 2, a probe line from the face's constraints
+    // alone; rank 3, the other ruling (`ruling`)
+    let on_face = matches!(face, SwathFace::Face(_));
+    let unsampled = || {
+        on_face
+            .then(|| {
+                crate::containment::interval_class(scene, frame.exact(scene), &generators, facets)
+            })
+            .flatten()
+    };
+    let ruled = || {
+        on_face
+            .then(|| crate::ruling::ruling_class(scene, &generators))
+            .flatten()
     };
     let (class, exact_class) = match known
         .or_else(|| exact_class(scene, kind, &generators))
         .or_else(probed)
+        .or_else(unsampled)
         .or_else(ruled)
     {
         Some(c) => (c, true),
@@ -2242,6 +2253,15 @@ pub fn probe_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
 /// test; tests use it as a second, independent exact classifier.
 pub fn ruling_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
     crate::ruling::ruling_class(scene, &swath.edges)
+}
+
+/// The class of a swath by the probe-line criterion with a probe line built
+/// from the face's constraints alone, without sample lines (the fallback for
+/// rank-2 faces too thin for any sample; `containment::interval_class`):
+/// `None` unless the face's form has rank 2. Tests compare it with the class.
+pub fn interval_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
+    let ex = ExactScene::new(scene);
+    crate::containment::interval_class(scene, &ex, &swath.edges, None)
 }
 
 #[cfg(test)]

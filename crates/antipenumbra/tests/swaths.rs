@@ -5,7 +5,7 @@
 //! beyond the last hole see on either side of the swath.
 
 use antipenumbra::stabbing::FaceRef;
-use antipenumbra::swath::{probe_class_of, ruling_class_of, SwathFace};
+use antipenumbra::swath::{interval_class_of, probe_class_of, ruling_class_of, SwathFace};
 use antipenumbra::view::{view_from, Region};
 use antipenumbra::{
     compute, generate, Component, Computation, Plucker, Scene, SwathClass, SwathKind,
@@ -134,6 +134,12 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
             ),
             (_, Some(r)) => assert_eq!(r, s.class, "swath {si}: the other ruling disagrees"),
             (_, None) => {}
+        }
+        // the probe line from the face's constraints alone (no samples)
+        if s.kind == SwathKind::Degenerate {
+            if let Some(r) = interval_class_of(scene, s) {
+                assert_eq!(r, s.class, "swath {si}: the sample-free probe disagrees");
+            }
         }
         assert!(
             s.exact_class,
@@ -1198,6 +1204,8 @@ fn degenerate_suites_classify_exactly() {
     scenes.extend(grid_scenes(600));
     let (mut swaths, mut degenerate, mut families, mut ruled) = (0, 0, 0, 0);
     let mut lines = [0usize; 3];
+    // VE and degenerate swaths: the sample-free probe [agrees, undecided]
+    let mut unsampled = [0usize; 2];
     for (k, scene) in scenes.iter().enumerate() {
         let c = compute(scene);
         for s in &c.swaths {
@@ -1214,6 +1222,20 @@ fn degenerate_suites_classify_exactly() {
             // rank-3 degenerate faces (four or more generators on a regulus)
             ruled +=
                 (s.kind == SwathKind::Degenerate && ruling_class_of(scene, s).is_some()) as usize;
+            // the sample-free probe on rank-2 faces (VE and degenerate)
+            if s.kind != SwathKind::EEE && !s.family {
+                match interval_class_of(scene, s) {
+                    Some(r) => {
+                        assert_eq!(
+                            r, s.class,
+                            "scene {k}: sample-free probe, swath {:?}",
+                            s.edges
+                        );
+                        unsampled[0] += 1;
+                    }
+                    None => unsampled[1] += 1,
+                }
+            }
             if s.family {
                 families += 1;
                 let v = family_views(scene, &c, s);
@@ -1225,11 +1247,12 @@ fn degenerate_suites_classify_exactly() {
         }
     }
     println!(
-        "degenerate suites: {} scenes, {swaths} swaths ({degenerate} degenerate, {ruled} of them on a regulus), {families} families, interior lines agree/undecided/disagree {lines:?}",
+        "degenerate suites: {} scenes, {swaths} swaths ({degenerate} degenerate, {ruled} of them on a regulus), {families} families, interior lines agree/undecided/disagree {lines:?}, sample-free probe on VE and degenerate swaths agrees/undecided {unsampled:?}",
         scenes.len()
     );
     assert!(families > 0 && lines[0] > 0);
     assert!(lines[1] * 10 <= lines[0]);
+    assert!(unsampled[0] > 0);
 }
 
 /// Small scenes on an integer grid, some planes tilted, full of coplanar and
