@@ -55,7 +55,9 @@
 //!
 //! Everything is done with big integers on the input scaled by one power of
 //! two. When no sample certifies (a sliver of a face, a rank-3 face with more
-//! than three generators, a rank 0 or 1 face) the function returns `None`.
+//! than three generators, a rank 0 or 1 face) the function returns `None`;
+//! for rank-2 faces [`interval_class`] then builds the probe line from the
+//! face's constraints alone (rank-3 faces: the `ruling` module).
 //!
 //! # Exact lines on a face's curve
 //!

@@ -129,8 +129,12 @@
 //! rational probe line; it is classified exactly by the other ruling (the
 //! `ruling` module: the probe's `y` lives on the conic `W^⊥ ∩ Q` through the
 //! generators, and its arc beyond the last hole is found combinatorially).
-//! Only when neither applies — a rank-1 face, or a rank-2 face too thin for
-//! any sample; never seen in the tests — is the class still numerical: at three lines along the
+//! A rank-2 face no sample certifies gets a probe line built from its
+//! constraints alone (`containment::interval_class`, decided when every
+//! pencil through the face's interior gives one class). Only when none of
+//! this applies — a rank-1 face, or a rank-2 face with two pencils of
+//! different classes through it and no certified sample; never seen in the
+//! tests — is the class still numerical: at three lines along the
 //! swath a point `X` beyond the last hole is displaced by `±10⁻⁶`, `±10⁻⁸` and
 //! `±10⁻¹⁰` of the line's length across the swath surface, each displaced point
 //! is tested for seeing a positive area of the light, lit on both sides at some
