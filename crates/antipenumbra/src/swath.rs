@@ -32,7 +32,9 @@
 //! * definite, or rank 2 semidefinite: at most one point, no arc;
 //! * rank 0: all of `W` is on the quadric — a two-parameter family (all lines in
 //!   one plane, or all through one point). It is reported as one `degenerate`
-//!   swath whose ends are the extremal lines at `F`'s vertices.
+//!   swath whose ends are the extremal lines at `F`'s vertices, classified
+//!   exactly by the `family` module (the plane `V` of its generators and the
+//!   sides of `V` the tight polygons lie on; the point type cannot occur).
 //!
 //! The curve crosses the boundary of `F` exactly at the extremal lines on `F`'s
 //! edges ([`FaceRef::Edge`]) and at `F`'s vertices on the quadric
@@ -123,9 +125,16 @@
 //! rational centre and plane) and *certified* (`ℓ` strictly positive on every
 //! non-generator constraint, `X` strictly beyond the last hole); the test
 //! cross-checks it against the separating-plane test on every VE swath.
-//! Only when no sample line certifies — a rank-3 face with four or more skew
-//! generators, a rank-1 face, or a face too thin for any sample — and for
-//! two-parameter families is the class still numerical: at three lines along the
+//! A rank-3 face with four or more skew generators (on one regulus) has no
+//! rational probe line; it is classified exactly by the other ruling (the
+//! `ruling` module: the probe's `y` lives on the conic `W^⊥ ∩ Q` through the
+//! generators, and its arc beyond the last hole is found combinatorially).
+//! A rank-2 face no sample certifies gets a probe line built from its
+//! constraints alone (`containment::interval_class`, decided when every
+//! pencil through the face's interior gives one class). Only when none of
+//! this applies — a rank-1 face, or a rank-2 face with two pencils of
+//! different classes through it and no certified sample; never seen in the
+//! tests — is the class still numerical: at three lines along the
 //! swath a point `X` beyond the last hole is displaced by `±10⁻⁶`, `±10⁻⁸` and
 //! `±10⁻¹⁰` of the line's length across the swath surface, each displaced point
 //! is tested for seeing a positive area of the light, lit on both sides at some
@@ -143,8 +152,9 @@
 //! the parametrisation of each arc (`f64` angles from rounded coordinates and
 //! an `f64` eigen-decomposition; `ArcOrderStats::f64_differs` counts the curves
 //! where those angles disagree with the exact order), the sample lines, and the
-//! class of two-parameter families (and of the rare degenerate swath no probe
-//! certifies, flagged by [`Swath::exact_class`]).
+//! class of a degenerate swath no probe certifies (flagged by
+//! [`Swath::exact_class`]; none in the tests). Two-parameter families are
+//! classified exactly (`family`).
 
 use rustc_hash::FxHashMap as HashMap;
 use smallvec::SmallVec;
@@ -232,9 +242,11 @@ pub struct Swath {
     /// Penumbral or internal.
     pub class: SwathClass,
     /// Whether `class` was decided exactly (VE and EEE swaths by the paper's
-    /// tests, degenerate ones by a certified probe line) rather than
-    /// numerically (two-parameter families, and degenerate swaths no probe
-    /// certifies).
+    /// tests, degenerate ones by a certified probe line, pencils and
+    /// two-parameter families by the sides of their plane, swaths on a
+    /// regulus with many generators by the other ruling) rather than
+    /// numerically (degenerate swaths of rank 1, or of rank 2 with no
+    /// certified probe; none in the tests).
     pub exact_class: bool,
     /// The face of the polytope whose trace it is.
     pub face: SwathFace,
@@ -1462,9 +1474,26 @@ fn arc_swath(
     samples.push(lines[ends[1]].through);
     pls.push(lines[ends[1]].plucker);
     let probed = || probe_class(scene, frame.exact(scene), &generators, facets, &samples);
+    // no sample certifies: rank 2, a probe line from the face's constraints
+    // alone; rank 3, the other ruling (`ruling`)
+    let on_face = matches!(face, SwathFace::Face(_));
+    let unsampled = || {
+        on_face
+            .then(|| {
+                crate::containment::interval_class(scene, frame.exact(scene), &generators, facets)
+            })
+            .flatten()
+    };
+    let ruled = || {
+        on_face
+            .then(|| crate::ruling::ruling_class(scene, &generators))
+            .flatten()
+    };
     let (class, exact_class) = match known
         .or_else(|| exact_class(scene, kind, &generators))
         .or_else(probed)
+        .or_else(unsampled)
+        .or_else(ruled)
     {
         Some(c) => (c, true),
         None => {
@@ -2352,6 +2381,24 @@ fn loop_order(
 pub fn probe_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
     let ex = ExactScene::new(scene);
     probe_class(scene, &ex, &swath.edges, None, &swath.samples)
+}
+
+/// The class of a swath by the other ruling of its regulus (the private
+/// `ruling` module, documented in ARCHITECTURE.md): `None` unless its face's
+/// form has rank 3 (EEE swaths, and degenerate swaths with four or more
+/// generators on one regulus). For EEE swaths it must agree with the paper's
+/// test; tests use it as a second, independent exact classifier.
+pub fn ruling_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
+    crate::ruling::ruling_class(scene, &swath.edges)
+}
+
+/// The class of a swath by the probe-line criterion with a probe line built
+/// from the face's constraints alone, without sample lines (the fallback for
+/// rank-2 faces too thin for any sample; `containment::interval_class`):
+/// `None` unless the face's form has rank 2. Tests compare it with the class.
+pub fn interval_class_of(scene: &Scene, swath: &Swath) -> Option<SwathClass> {
+    let ex = ExactScene::new(scene);
+    crate::containment::interval_class(scene, &ex, &swath.edges, None)
 }
 
 #[cfg(test)]

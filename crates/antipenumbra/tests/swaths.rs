@@ -5,7 +5,7 @@
 //! beyond the last hole see on either side of the swath.
 
 use antipenumbra::stabbing::FaceRef;
-use antipenumbra::swath::{probe_class_of, SwathFace};
+use antipenumbra::swath::{interval_class_of, probe_class_of, ruling_class_of, SwathFace};
 use antipenumbra::view::{view_from, Region};
 use antipenumbra::{
     compute, generate, Component, Computation, Plucker, Scene, SwathClass, SwathKind,
@@ -123,6 +123,23 @@ fn check(scene: &Scene, mode: Mode, stats: &mut ViewStats) -> Computation {
                 Some(s.class),
                 "VE swath {si}: the probe line disagrees with the separating plane"
             );
+        }
+        // the other ruling (rank-3 faces): the paper's EEE test, and any
+        // degenerate swath on a regulus
+        match (s.kind, ruling_class_of(scene, s)) {
+            (SwathKind::EEE, r) => assert_eq!(
+                r,
+                Some(s.class),
+                "EEE swath {si}: the other ruling disagrees with the paper's test"
+            ),
+            (_, Some(r)) => assert_eq!(r, s.class, "swath {si}: the other ruling disagrees"),
+            (_, None) => {}
+        }
+        // the probe line from the face's constraints alone (no samples)
+        if s.kind == SwathKind::Degenerate {
+            if let Some(r) = interval_class_of(scene, s) {
+                assert_eq!(r, s.class, "swath {si}: the sample-free probe disagrees");
+            }
         }
         assert!(
             s.exact_class,
@@ -541,6 +558,7 @@ fn random_scenes() {
     let start = std::time::Instant::now();
     let mut stats = ViewStats::default();
     let (mut with_lines, mut swaths, mut loops, mut received) = (0, 0, 0, 0);
+    let mut eee = 0;
     for seed in 0..600u64 {
         let polygons = 2 + (seed % 5) as usize;
         let max_vertices = 3 + (seed / 5 % 4) as usize;
@@ -562,10 +580,11 @@ fn random_scenes() {
             }
         }
         swaths += c.swaths.len();
+        eee += c.swaths.iter().filter(|s| s.kind == SwathKind::EEE).count();
         loops += c.components.len();
     }
     println!(
-        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths, {loops} loops, {received} checked on a receiver plane, view test {stats:?}, {:?}",
+        "600 random scenes: {with_lines} with stabbing lines, {swaths} swaths ({eee} EEE, each also classified by the other ruling), {loops} loops, {received} checked on a receiver plane, view test {stats:?}, {:?}",
         start.elapsed()
     );
     assert!(
@@ -1199,6 +1218,92 @@ fn grid_scenes(draws: usize) -> Vec<Scene> {
     out
 }
 
+/// Axis-aligned rectangles with small integer coordinates in walls `x = 0, 1,
+/// …` and, half the time, a turn into a wall `y = 8` (as in `tests/lattice.rs`).
+fn random_doorways(rng: &mut generate::SplitMix64) -> Scene {
+    let walls = rng.range_inclusive(2, 5);
+    let mut polys = Vec::new();
+    for i in 0..walls {
+        let y0 = rng.range_inclusive(0, 3) as f64;
+        let y1 = y0 + rng.range_inclusive(1, 3) as f64;
+        let z0 = rng.range_inclusive(0, 2) as f64;
+        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
+        let x = i as f64;
+        polys.push(vec![[x, y0, z0], [x, y1, z0], [x, y1, z1], [x, y0, z1]]);
+    }
+    if rng.range_inclusive(0, 1) == 1 {
+        let a = walls as f64 + rng.range_inclusive(0, 2) as f64;
+        let b = a + rng.range_inclusive(1, 3) as f64;
+        let z0 = rng.range_inclusive(0, 2) as f64;
+        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
+        polys.push(vec![[a, 8.0, z0], [b, 8.0, z0], [b, 8.0, z1], [a, 8.0, z1]]);
+    }
+    Scene::from_polygons(polys).expect("separated doorways")
+}
+
+/// Harsh degenerate input, classes only: 300 random axis-aligned doorway
+/// scenes and the first 600 draws of the integer-grid scenes. Every swath's
+/// class is exact (no numerical fallback), and at interior lines of every
+/// two-parameter family the exact view from both sides of its plane agrees
+/// with its class.
+#[test]
+fn degenerate_suites_classify_exactly() {
+    let mut rng = generate::SplitMix64::new(0xD00D);
+    let mut scenes: Vec<Scene> = (0..300).map(|_| random_doorways(&mut rng)).collect();
+    scenes.extend(grid_scenes(600));
+    let (mut swaths, mut degenerate, mut families, mut ruled) = (0, 0, 0, 0);
+    let mut lines = [0usize; 3];
+    // VE and degenerate swaths: the sample-free probe [agrees, undecided]
+    let mut unsampled = [0usize; 2];
+    for (k, scene) in scenes.iter().enumerate() {
+        let c = compute(scene);
+        for s in &c.swaths {
+            assert!(
+                s.exact_class,
+                "scene {k}: swath {:?} ({:?}, family {}) not exact: {:?}",
+                s.edges,
+                s.kind,
+                s.family,
+                scene.polygons()
+            );
+            swaths += 1;
+            degenerate += (s.kind == SwathKind::Degenerate) as usize;
+            // rank-3 degenerate faces (four or more generators on a regulus)
+            ruled +=
+                (s.kind == SwathKind::Degenerate && ruling_class_of(scene, s).is_some()) as usize;
+            // the sample-free probe on rank-2 faces (VE and degenerate)
+            if s.kind != SwathKind::EEE && !s.family {
+                match interval_class_of(scene, s) {
+                    Some(r) => {
+                        assert_eq!(
+                            r, s.class,
+                            "scene {k}: sample-free probe, swath {:?}",
+                            s.edges
+                        );
+                        unsampled[0] += 1;
+                    }
+                    None => unsampled[1] += 1,
+                }
+            }
+            if s.family {
+                families += 1;
+                let v = family_views(scene, &c, s);
+                assert_eq!(v[2], 0, "scene {k}: family {:?} against the view", s.edges);
+                for i in 0..3 {
+                    lines[i] += v[i];
+                }
+            }
+        }
+    }
+    println!(
+        "degenerate suites: {} scenes, {swaths} swaths ({degenerate} degenerate, {ruled} of them on a regulus), {families} families, interior lines agree/undecided/disagree {lines:?}, sample-free probe on VE and degenerate swaths agrees/undecided {unsampled:?}",
+        scenes.len()
+    );
+    assert!(families > 0 && lines[0] > 0);
+    assert!(lines[1] * 10 <= lines[0]);
+    assert!(unsampled[0] > 0);
+}
+
 /// Every check on the grid scenes: `check` (samples, incidence, every
 /// extremal line ending a swath or isolated, closed walks, classes against
 /// the view), every pencil swath (a polytope edge on the quadric) against the
@@ -1210,6 +1315,16 @@ fn grid_run(scenes: &[Scene]) -> (usize, usize, usize, usize, usize) {
     for scene in scenes {
         let mut stats = ViewStats::default();
         let c = check(scene, Mode::Degenerate, &mut stats);
+        for s in c.swaths.iter().filter(|s| s.family) {
+            let v = family_views(scene, &c, s);
+            assert_eq!(
+                v[2],
+                0,
+                "family {:?} against the view: {:?}",
+                s.edges,
+                scene.polygons()
+            );
+        }
         if c.polytope.lineality().is_none() {
             for si in 0..c.swaths.len() {
                 if matches!(c.swaths[si].face, SwathFace::Edge(_)) {
@@ -1460,6 +1575,77 @@ fn family_scenes() -> Vec<(&'static str, Scene)> {
     ]
 }
 
+/// The class of a two-parameter family `s` against the exact view from
+/// points just off its plane on both sides: at six lines in the relative
+/// interior of its face (positive combinations of its corner lines), a point
+/// beyond the last hole is displaced by `±10⁻⁷` and `±10⁻⁹` of the line's
+/// length along the normal of the plane through its generator edges (input
+/// points). Lit on both sides: internal; on one side or neither: penumbral.
+/// Returns the lines `[agreeing, undecided (the two sizes differ),
+/// disagreeing]`.
+fn family_views(scene: &Scene, c: &Computation, s: &antipenumbra::Swath) -> [usize; 3] {
+    let edges = scene.edges();
+    // the plane of the generator edges, from input points
+    let a = &edges[s.edges[0]];
+    let normal = s
+        .edges
+        .iter()
+        .flat_map(|&g| [edges[g].from, edges[g].to])
+        .map(|x| cross(sub(a.to, a.from), sub(x, a.from)))
+        .find(|n| norm(*n) > 0.0)
+        .expect("the generators span a plane");
+    let normal = mul(normal, 1.0 / norm(normal));
+    for &g in &s.edges {
+        for x in [edges[g].from, edges[g].to] {
+            assert!(dot(sub(x, a.from), normal).abs() < 1e-12);
+        }
+    }
+    // lines in the relative interior: positive combinations of corners
+    let corners: Vec<[f64; 6]> = s
+        .ends
+        .iter()
+        .map(|&l| c.extremal_lines[l].plucker.0)
+        .collect();
+    assert!(corners.len() >= 3, "{} corners", corners.len());
+    let mut counts = [0usize; 3];
+    for trial in 0..6u64 {
+        let w: Vec<f64> = (0..corners.len())
+            .map(|i| 1.0 + ((trial * 7 + i as u64 * 3) % 5) as f64)
+            .collect();
+        let pl = Plucker(std::array::from_fn(|j| {
+            corners.iter().zip(&w).map(|(x, w)| w * x[j]).sum()
+        }));
+        let [p, q] = antipenumbra::stabbing::through_points(scene, &pl);
+        let d = sub(q, p);
+        assert!(
+            scene.stabs_closed(p, d, 1e-9),
+            "interior line does not stab"
+        );
+        let x = add(q, mul(d, 0.25));
+        let mut verdict = None;
+        let mut consistent = true;
+        for rel in [1e-7, 1e-9] {
+            let delta = rel * norm(d);
+            let lit = |y: [f64; 3]| view_from(scene, y).unwrap().region != Region::Umbra;
+            let v = if lit(add(x, mul(normal, delta))) && lit(sub(x, mul(normal, delta))) {
+                SwathClass::Internal
+            } else {
+                SwathClass::Penumbral
+            };
+            consistent &= verdict.is_none_or(|u| u == v);
+            verdict = Some(v);
+        }
+        counts[if !consistent {
+            1
+        } else if verdict == Some(s.class) {
+            0
+        } else {
+            2
+        }] += 1;
+    }
+    counts
+}
+
 /// Every two-parameter family of the architectural and explicit family
 /// scenes is classified exactly, and its class agrees with the exact view
 /// from points just off its plane on both sides: at lines in the relative
@@ -1510,7 +1696,6 @@ fn families_agree_with_the_view_on_both_sides() {
         } else {
             check(scene, Mode::Degenerate, &mut stats)
         };
-        let edges = scene.edges();
         if si + n_explicit >= scenes.len() {
             assert!(c.swaths.iter().any(|s| s.family), "{name}: no family");
         }
@@ -1521,70 +1706,14 @@ fn families_agree_with_the_view_on_both_sides() {
             }
             assert!(s.exact_class, "{name}: family {:?} not exact", s.edges);
             classes[(s.class == SwathClass::Internal) as usize] += 1;
-            // the plane of the generator edges, from input points
-            let a = &edges[s.edges[0]];
-            let normal = s
-                .edges
-                .iter()
-                .flat_map(|&g| [edges[g].from, edges[g].to])
-                .map(|x| cross(sub(a.to, a.from), sub(x, a.from)))
-                .find(|n| norm(*n) > 0.0)
-                .expect("the generators span a plane");
-            let normal = mul(normal, 1.0 / norm(normal));
-            for &g in &s.edges {
-                for x in [edges[g].from, edges[g].to] {
-                    assert!(dot(sub(x, a.from), normal).abs() < 1e-12, "{name}");
-                }
-            }
-            // lines in the relative interior: positive combinations of corners
-            let corners: Vec<[f64; 6]> = s
-                .ends
-                .iter()
-                .map(|&l| c.extremal_lines[l].plucker.0)
-                .collect();
-            assert!(corners.len() >= 3, "{name}: {} corners", corners.len());
-            let mut agree = 0;
-            for trial in 0..6u64 {
-                let w: Vec<f64> = (0..corners.len())
-                    .map(|i| 1.0 + ((trial * 7 + i as u64 * 3) % 5) as f64)
-                    .collect();
-                let pl = Plucker(std::array::from_fn(|j| {
-                    corners.iter().zip(&w).map(|(x, w)| w * x[j]).sum()
-                }));
-                let [p, q] = antipenumbra::stabbing::through_points(scene, &pl);
-                let d = sub(q, p);
-                assert!(
-                    scene.stabs_closed(p, d, 1e-9),
-                    "{name}: interior line does not stab"
-                );
-                let x = add(q, mul(d, 0.25));
-                let mut verdict = None;
-                let mut consistent = true;
-                for rel in [1e-7, 1e-9] {
-                    let delta = rel * norm(d);
-                    let lit = |y: [f64; 3]| view_from(scene, y).unwrap().region != Region::Umbra;
-                    let v = if lit(add(x, mul(normal, delta))) && lit(sub(x, mul(normal, delta))) {
-                        SwathClass::Internal
-                    } else {
-                        SwathClass::Penumbral
-                    };
-                    consistent &= verdict.is_none_or(|u| u == v);
-                    verdict = Some(v);
-                }
-                lines_checked += 1;
-                if !consistent {
-                    undecided += 1;
-                    continue;
-                }
-                assert_eq!(
-                    verdict,
-                    Some(s.class),
-                    "{name}: family {:?} classified {:?}, the view disagrees",
-                    s.edges,
-                    s.class
-                );
-                agree += 1;
-            }
+            let [agree, undecided_here, disagree] = family_views(scene, &c, s);
+            assert_eq!(
+                disagree, 0,
+                "{name}: family {:?} classified {:?}, the view disagrees",
+                s.edges, s.class
+            );
+            lines_checked += agree + undecided_here;
+            undecided += undecided_here;
             assert!(agree > 0, "{name}: family {:?} never decided", s.edges);
         }
     }
@@ -1595,4 +1724,55 @@ fn families_agree_with_the_view_on_both_sides() {
     assert!(families > 0 && explicit_families >= n_explicit);
     assert!(classes[0] > 0 && classes[1] > 0, "{classes:?}");
     assert!(undecided * 10 <= lines_checked);
+}
+
+/// Four or five holes each with an edge on one ruling of the hyperbolic
+/// paraboloid `z = xy` (the lines `x = k`, `z = k y`), in planes
+/// `z = k y + μ_k (x − k)` that share no line, each hole on either side of
+/// its edge: the swath of the lines `y = c`, `z = c x` meeting all of them
+/// lies on a regulus with four or more generators (a degenerate rank-3 face,
+/// which the probe line cannot certify). Every such swath is classified
+/// exactly by the other ruling, and every class agrees with the view from
+/// both sides (`view_check`).
+#[test]
+fn regulus_with_many_generators() {
+    let mut stats = ViewStats::default();
+    let (mut ruled, mut unprobed, mut classes) = (0, 0, [0usize; 2]);
+    for polygons in [4usize, 5] {
+        for sides in 0..1u32 << polygons {
+            let polys: Vec<Vec<[f64; 3]>> = (0..polygons)
+                .map(|k| {
+                    let kf = k as f64;
+                    let mu = -0.25 * (k as f64 + 1.0);
+                    let w = if sides >> k & 1 == 1 { 0.25 } else { -0.25 };
+                    let at = |x: f64, y: f64| [x, y, kf * y + mu * (x - kf)];
+                    vec![at(kf, 0.0), at(kf, 1.0), at(kf + w, 1.0), at(kf + w, 0.0)]
+                })
+                .collect();
+            let Ok(scene) = Scene::from_polygons(polys) else {
+                continue;
+            };
+            // classes only (some components of these scenes do not close
+            // yet: the walk, not the classes)
+            let c = compute(&scene);
+            for (si, s) in c.swaths.iter().enumerate() {
+                assert!(s.exact_class, "swath {si} {:?} not exact", s.edges);
+                if !s.family {
+                    view_check(&scene, &c, si, &mut stats);
+                }
+                if s.kind == SwathKind::Degenerate && s.edges.len() >= 4 {
+                    if let Some(r) = ruling_class_of(&scene, s) {
+                        assert!(s.exact_class);
+                        assert_eq!(r, s.class);
+                        ruled += 1;
+                        unprobed += probe_class_of(&scene, s).is_none() as usize;
+                        classes[(s.class == SwathClass::Internal) as usize] += 1;
+                    }
+                }
+            }
+        }
+    }
+    println!("regulus: {ruled} swaths with four or more generators on a regulus ({unprobed} with no probe line), penumbral/internal {classes:?}, view {stats:?}");
+    assert!(ruled > 0 && classes[0] > 0 && classes[1] > 0);
+    assert!(stats.skipped * 10 <= stats.checked, "{stats:?}");
 }
