@@ -867,9 +867,12 @@ fn edge_family_swath(
 /// exists increasing (every `−` polygon before every `+` one) or decreasing
 /// (the reverse), and points just beyond the last polygon on the `+` side,
 /// resp. the `−` side, are lit. Lit on one side only: penumbral; on both:
-/// internal. `None` (no swath is made) when `V` is not given by input points,
-/// a tight polygon lies in `V` or straddles it with an edge missing `v`, or
-/// neither order is possible.
+/// internal. When neither order is possible, `f` is constant, so every
+/// stabbing line near the pencil lies in `V`: the pencil bounds a flat piece
+/// (the whole stabbing set, or a planar piece inside a 3-face it rings) and
+/// is penumbral, dark on both sides. `None` (no swath is made) when `V` is
+/// not given by input points, or a tight polygon lies in `V` or straddles it
+/// with an edge missing `v`.
 fn pencil_class(scene: &Scene, generators: &[usize]) -> Option<SwathClass> {
     let edges = scene.edges();
     let polys = scene.polygons();
@@ -915,8 +918,10 @@ fn pencil_class(scene: &Scene, generators: &[usize]) -> Option<SwathClass> {
     let (increasing, decreasing) = (before(&neg, &pos), before(&pos, &neg));
     match (increasing, decreasing) {
         (true, true) => Some(SwathClass::Internal),
-        (true, false) | (false, true) => Some(SwathClass::Penumbral),
-        (false, false) => None,
+        // neither: every stabbing line near the pencil lies in V (f ≡ 0), so
+        // no point off V near it sees any area; the pencil bounds a flat
+        // piece (the whole stabbing set, or a planar piece it rings)
+        (true, false) | (false, true) | (false, false) => Some(SwathClass::Penumbral),
     }
 }
 

@@ -1265,6 +1265,15 @@ fn grid_regression(name: &str) -> Scene {
             vec![[1.0, 0.0, 1.5], [3.0, 0.0, 2.5], [1.0, 2.0, 1.5]],
             vec![[0.0, 2.0, 2.0], [1.0, 2.0, 2.5], [0.0, 4.0, 2.0]],
         ],
+        // the stabbing lines are one pencil through (1, 2, 1) in y = 2, the
+        // plane of a light edge and a last hole edge with the middle polygon
+        // on the other side: no stabbing line near it leaves the plane
+        // (neither crossing order is possible)
+        "pencil in a plane" => vec![
+            vec![[1.0, 2.0, 0.0], [2.0, 2.0, 0.0], [1.0, 4.0, 0.0]],
+            vec![[1.0, 0.0, 1.0], [2.0, 0.0, 1.0], [1.0, 2.0, 1.0]],
+            vec![[0.0, 2.0, 2.0], [2.0, 2.0, 2.5], [0.0, 3.0, 2.0]],
+        ],
         // the stabbing lines are one two-parameter family in the plane y = 2
         "lone family" => vec![
             vec![
@@ -1334,7 +1343,11 @@ fn grid_regressions() {
     assert!(c.swaths.is_empty() && c.components.is_empty());
     // flat antipenumbrae: one swath, one closed component; no point near
     // any of its lines sees any area
-    for (name, family) in [("lone pencil", false), ("lone family", true)] {
+    for (name, family) in [
+        ("lone pencil", false),
+        ("pencil in a plane", false),
+        ("lone family", true),
+    ] {
         let scene = grid_regression(name);
         let c = check(&scene, Mode::Degenerate, &mut stats);
         assert_eq!(c.components.len(), 1, "{name}");
