@@ -2,8 +2,10 @@
 //! holes, `n` edges in all, always with stabbing lines):
 //!
 //! * `compute/extremal_lines/n`: `Polytope::new` then `extremal_lines`;
-//! * `compute/full/n`: `compute` (also the face lattice, the swaths and their
-//!   loops);
+//! * `compute/full/n`: `compute` (the 1- and 2-faces, the swaths and their
+//!   loops; the rest of the face lattice is built only when asked for);
+//! * `compute/full_with_lattice/n`: `compute`, then its f-vector (which
+//!   builds the whole face lattice);
 //! * `compute/lattice/n` and `compute/lattice_full/n`: the face lattice of an
 //!   already built polytope, fast (`Polytope::face_lattice`) and the top-down
 //!   reference (`Polytope::face_lattice_full`), as an in-run baseline;
@@ -120,6 +122,20 @@ fn bench_compute(c: &mut Criterion) {
             t_polytope + t_lines + t_lattice,
             || {
                 black_box(compute(&scene));
+            },
+        );
+        // `compute` builds the face lattice above the 2-faces only when asked:
+        // this asks for it (the f-vector), as the CLI's reports do
+        sample_or_report(
+            &mut group,
+            "compute",
+            "full_with_lattice",
+            n,
+            t_polytope + t_lines + t_lattice,
+            || {
+                let c = compute(&scene);
+                black_box(c.lattice.f_vector());
+                black_box(c);
             },
         );
     }

@@ -5,8 +5,9 @@
 //! doorways in `W` parallel walls, shift 0.75), where `PHASES` is a subset of
 //! `p` (polytope), `l` (extremal lines), `f` (face lattice), `s` (swaths), `F` (the
 //! reference face lattice instead of the fast one), `x` (vertex statistics
-//! only), `c` (the whole `compute`, with the loops, timed as one), default
-//! `plfs`.
+//! only), `c` (the whole `compute`, with the loops, timed as one), `C` (the
+//! same, then its f-vector, which builds the rest of the face lattice),
+//! default `plfs`.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -42,10 +43,15 @@ fn main() {
         println!("tight sizes {th:?}\ndegrees {dh:?}");
         return;
     }
-    if phases.contains('c') {
+    if phases.contains('c') || phases.contains('C') {
         let s = Instant::now();
         for _ in 0..reps {
-            black_box(antipenumbra::compute(black_box(&scene)));
+            let c = antipenumbra::compute(black_box(&scene));
+            if phases.contains('C') {
+                // the whole face lattice too (built when first asked for)
+                black_box(c.lattice.f_vector());
+            }
+            black_box(c);
         }
         println!(
             "{which}: compute {:.1} us",

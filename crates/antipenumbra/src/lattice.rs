@@ -335,7 +335,14 @@ fn two_faces(z: &[&[usize]], edges: &[(usize, usize)], dim: usize, sk: &mut Skel
         adj[fill[b]] = e;
         fill[b] += 1;
     }
-    let key = |c: usize| mix64(c as u64 ^ 0x2FACE);
+    // the hash key of each constraint, tabulated
+    let nc = z
+        .iter()
+        .filter_map(|t| t.last())
+        .max()
+        .map_or(0, |&c| c + 1);
+    let keys: Vec<u64> = (0..nc).map(|c| mix64(c as u64 ^ 0x2FACE)).collect();
+    let key = |c: usize| keys[c];
     // tight sets of the 2-faces found so far, and one record (face, vertex,
     // its two edges) per vertex of each
     // (flat, in the order found: face k's is tflat[toff[k]..toff[k + 1]])
