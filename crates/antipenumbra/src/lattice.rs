@@ -88,6 +88,35 @@ impl Plan {
         self.zoff.windows(2).map(|w| &self.z[w[0]..w[1]]).collect()
     }
 
+    /// The f-vector of the lattice [`Plan::build`] gives, without building
+    /// the faces of dimension at most two as [`Face`]s (the levels of three
+    /// and more are found top down as there, and counted).
+    pub(crate) fn f_vector(&self) -> Vec<usize> {
+        let zs = self.zs();
+        let nv = zs.len();
+        let mut f = vec![nv, self.edges.len(), self.skel.count()];
+        let top = Face {
+            vertices: (0..nv).collect(),
+            tight: self.top_tight.clone(),
+            subfaces: Vec::new(),
+        };
+        let mut high: Vec<Vec<Face>> = vec![vec![top]];
+        let mut tops = TopDown::new(self.n, nv);
+        for _ in 3..self.dim {
+            let parents = high.last_mut().expect("non-empty");
+            let next = tops.facets(&zs, parents);
+            high.push(next);
+        }
+        // high[1..] holds the levels dim − 1 down to 3
+        f.extend(high[1..].iter().rev().map(|l| l.len()));
+        f
+    }
+
+    /// The projective dimension of the polytope.
+    pub(crate) fn dim(&self) -> usize {
+        self.dim
+    }
+
     /// The whole face lattice.
     pub(crate) fn build(&self) -> FaceLattice {
         let zs = self.zs();

@@ -97,12 +97,16 @@ impl FaceLattice {
     /// `Σ (−1)^j f_j`, which Euler's relation says is `1 − (−1)^D` for a
     /// polytope of dimension `D`.
     pub fn euler_characteristic(&self) -> i64 {
-        self.f_vector()
-            .iter()
-            .enumerate()
-            .map(|(j, &f)| if j % 2 == 0 { f as i64 } else { -(f as i64) })
-            .sum()
+        euler(&self.f_vector())
     }
+}
+
+/// `Σ (−1)^j f_j`.
+fn euler(f: &[usize]) -> i64 {
+    f.iter()
+        .enumerate()
+        .map(|(j, &f)| if j % 2 == 0 { f as i64 } else { -(f as i64) })
+        .sum()
 }
 
 /// The face lattice of a polytope, built when first used: dereferences to
@@ -125,6 +129,30 @@ impl LazyFaceLattice {
                 .expect("a lattice without a plan is built at once")
                 .build()
         })
+    }
+
+    /// [`FaceLattice::f_vector`] of the lattice; when it is not yet built,
+    /// counted without building it (the faces of dimension three and more are
+    /// found, the others are counted where they were found).
+    pub fn f_vector(&self) -> Vec<usize> {
+        match (self.cell.get(), &self.plan) {
+            (None, Some(p)) => p.f_vector(),
+            _ => self.get().f_vector(),
+        }
+    }
+
+    /// [`FaceLattice::dimension`] of the lattice, without building it.
+    pub fn dimension(&self) -> isize {
+        match (self.cell.get(), &self.plan) {
+            (None, Some(p)) => p.dim() as isize,
+            _ => self.get().dimension(),
+        }
+    }
+
+    /// [`FaceLattice::euler_characteristic`] of the lattice, from
+    /// [`LazyFaceLattice::f_vector`].
+    pub fn euler_characteristic(&self) -> i64 {
+        euler(&self.f_vector())
     }
 
     /// The 1- and 2-faces, without building the rest when it is not built.

@@ -4,7 +4,9 @@
 //! benchmark scenes, the shipped examples and degenerate architectural scenes
 //! (doorways in parallel and perpendicular walls, random axis-aligned doorways
 //! with small integer coordinates); with Euler's relation and the lattice's
-//! 1-faces equal to the double description's edge graph.
+//! 1-faces equal to the double description's edge graph; the lazy lattice that
+//! `compute` keeps counts the same f-vector before it is built and builds the
+//! same lattice.
 
 use antipenumbra::generate::{self, SplitMix64};
 use antipenumbra::{Polytope, Scene};
@@ -21,6 +23,21 @@ fn check(what: &str, scene: &Scene) -> Vec<usize> {
         }
     }
     assert_eq!(fast, full, "{what}: lattices differ");
+    // the lattice `compute` keeps: counted before it is built, then built
+    let lazy = p.lazy_face_lattice();
+    assert_eq!(lazy.f_vector(), full.f_vector(), "{what}: lazy f-vector");
+    assert_eq!(lazy.dimension(), full.dimension(), "{what}: lazy dimension");
+    assert_eq!(
+        lazy.euler_characteristic(),
+        full.euler_characteristic(),
+        "{what}: lazy Euler characteristic"
+    );
+    assert_eq!(*lazy.get(), full, "{what}: lazy lattice differs");
+    assert_eq!(
+        lazy.f_vector(),
+        full.f_vector(),
+        "{what}: f-vector once built"
+    );
     let f = fast.f_vector();
     let chi = fast.euler_characteristic();
     let want = if f.len() % 2 == 0 { 0 } else { 2 };
