@@ -563,14 +563,7 @@ impl Cone {
         if !genuine(&implicit) {
             return Decision::Hidden;
         }
-        let units: Vec<[f64; 6]> = self
-            .rays
-            .iter()
-            .map(|r| {
-                let n = norm(&r.approx);
-                r.approx.map(|v| v / n)
-            })
-            .collect();
+        let units: Vec<[f64; 6]> = self.rays.iter().map(|r| self.unit(r)).collect();
         let mut mean = [0.0; 6];
         for u in &units {
             for k in 0..6 {
@@ -614,8 +607,9 @@ impl Cone {
         let posv = (0..qs.len()).find(|&i| qs[i] == Sign::Positive);
         let negv = (0..qs.len()).find(|&i| qs[i] == Sign::Negative);
         if let (Some(p), Some(m)) = (posv, negv) {
-            let x = crossing(&units[p], &units[m], &mean);
-            return Decision::Visible(vec![x], Vec::new());
+            let mut xs = interior_roots(&mean, &units);
+            xs.push(crossing(&units[p], &units[m], &mean));
+            return Decision::Visible(xs, Vec::new());
         }
         // Edges: interior signs and zeros.
         let mut zeros: Vec<([f64; 6], Tight2)> = Vec::new();
@@ -698,7 +692,9 @@ impl Cone {
                         Sign::Zero => {}
                     }
                     if let (Some(p), Some(m)) = (pos_pt, neg_pt) {
-                        return Decision::Visible(vec![crossing(&p, &m, &mean)], Vec::new());
+                        let mut xs = interior_roots(&mean, &[p, m]);
+                        xs.push(crossing(&p, &m, &mean));
+                        return Decision::Visible(xs, Vec::new());
                     }
                 }
                 if touch && genuine(&common) {
@@ -712,6 +708,28 @@ impl Cone {
             let (xs, ts): (Vec<[f64; 6]>, Vec<Tight2>) = zeros.into_iter().unzip();
             Decision::Visible(xs, ts)
         }
+    }
+
+    /// The ray's direction as a unit `f64` vector in the filters' scaled
+    /// coordinates, accurate to a few units in the last place: its `f64`
+    /// cross product when the error bound allows, else rounded from the
+    /// exact vector (the `f64` product can lose every digit to
+    /// cancellation, and candidate witness lines built from it then miss
+    /// the cone).
+    fn unit(&self, r: &Ray) -> [f64; 6] {
+        let n = norm(&r.approx);
+        let err = r
+            .perm
+            .iter()
+            .map(|p| filter::K * p + filter::TINY)
+            .fold(0.0f64, f64::max);
+        let v = if r.filter && n.is_finite() && err <= 1e-12 * n {
+            r.approx
+        } else {
+            Row::approx_point(self.ray_exact(r), self.grid)
+        };
+        let n = norm(&v);
+        v.map(|x| x / n)
     }
 
     fn disc_sign(&self, a: &Ray, b: &Ray) -> Sign {
@@ -765,6 +783,42 @@ fn crossing(p: &[f64; 6], m: &[f64; 6], mean: &[f64; 6]) -> [f64; 6] {
     }
     let t = 0.5 * (lo + hi);
     std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+}
+
+/// Points where `q` vanishes on the segments from `mean` (a point of the
+/// cone's relative interior) to those of `targets` where `q` has the other
+/// sign, nearest `mean` first (constructions: their segments lie in the
+/// relative interior but for the far end, so these points are as deep in
+/// the cone as the segments allow). Empty when `q(mean)` is zero or no
+/// target has the other sign; `mean` itself first when `q(mean)` is tiny.
+fn interior_roots(mean: &[f64; 6], targets: &[[f64; 6]]) -> Vec<[f64; 6]> {
+    let qm = q_approx(mean);
+    let mut out: Vec<(f64, [f64; 6])> = Vec::new();
+    if qm == 0.0 {
+        return vec![*mean];
+    }
+    for r in targets {
+        let qr = q_approx(r);
+        if qr * qm >= 0.0 || qr.is_nan() {
+            continue;
+        }
+        // q(mean + t (r − mean)) for t in [0, 1]: bisection.
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..80 {
+            let t = 0.5 * (lo + hi);
+            let x: [f64; 6] = std::array::from_fn(|k| mean[k] + t * (r[k] - mean[k]));
+            if (q_approx(&x) > 0.0) == (qm > 0.0) {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        let t = 0.5 * (lo + hi);
+        out.push((t, std::array::from_fn(|k| mean[k] + t * (r[k] - mean[k]))));
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.truncate(6);
+    out.into_iter().map(|(_, x)| x).collect()
 }
 
 /// The root of `q` on the edge `[u, w]` (construction; a double root or any
