@@ -1453,6 +1453,25 @@ fn grid_regression(name: &str) -> Scene {
                 [2.0, 2.0, 3.0],
             ],
         ],
+        // a degenerate swath with four generators (edges 3, 5, 7, 10) on one
+        // regulus whose sample lines certify no probe: found with another
+        // seed of the grid generator, classified only by the other ruling
+        "four generators on a regulus" => vec![
+            vec![
+                [2.0, 0.0, 0.0],
+                [3.0, 0.0, 0.0],
+                [3.0, 1.0, 0.0],
+                [2.0, 1.0, 0.0],
+            ],
+            vec![[1.0, 0.0, 1.5], [2.0, 0.0, 2.0], [1.0, 2.0, 1.5]],
+            vec![[1.0, 1.0, 2.5], [2.0, 1.0, 3.0], [1.0, 2.0, 2.5]],
+            vec![
+                [1.0, 1.0, 3.5],
+                [2.0, 2.0, 4.0],
+                [1.0, 3.0, 3.5],
+                [0.0, 2.0, 3.0],
+            ],
+        ],
         _ => unreachable!("no scene {name}"),
     };
     Scene::from_polygons(polys).expect("a valid scene")
@@ -1524,6 +1543,17 @@ fn grid_regressions() {
             assert_eq!(pieces + holes, 1, "{name}, depth {depth}");
         }
     }
+    // four generators on a regulus: every check (classes exact, against the
+    // view) and the class from the other ruling
+    let scene = grid_regression("four generators on a regulus");
+    let c = check(&scene, Mode::Degenerate, &mut stats);
+    let s = c
+        .swaths
+        .iter()
+        .find(|s| s.edges == [3, 5, 7, 10])
+        .expect("the four-generator swath");
+    assert!(s.exact_class);
+    assert_eq!(ruling_class_of(&scene, s), Some(s.class));
     println!("grid regressions: {stats:?}");
 }
 
