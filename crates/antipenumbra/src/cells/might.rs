@@ -559,6 +559,27 @@ fn flood(
     (out, passed)
 }
 
+/// Whether a sight line may cross portal `a` and later portal `b`, each
+/// forward (`*_into_second`: entered into `cells[1]`), by the test of the
+/// [module documentation](self) for a source and a later portal: the two
+/// touch, or `b` has a point strictly in front of `a` and `a` a point
+/// strictly behind `b`. It holds for any two portals of a chain, `a` before
+/// `b`, not only for the source: a forward line crosses `a`'s plane once.
+pub(crate) fn in_order(
+    fronts: &[PortalFront],
+    a: usize,
+    a_into_second: bool,
+    b: usize,
+    b_into_second: bool,
+) -> bool {
+    let (fa, fb) = (&fronts[a], &fronts[b]);
+    let a_side = fa.side(a_into_second);
+    let b_side = fb.side(b_into_second);
+    let b_wrt_a = fa.sides_of(fb);
+    touches(fa, a_side, fb, b_side, b_wrt_a)
+        || (b_wrt_a.strictly(a_side) && fb.sides_of(fa).strictly(-b_side))
+}
+
 /// Whether a line may cross `S` and `T` forward at one common point: their
 /// boxes meet, unless they are exactly coplanar with opposite fronts.
 fn touches(fs: &PortalFront, s_side: i8, ft: &PortalFront, t_side: i8, t_wrt_s: Sides) -> bool {

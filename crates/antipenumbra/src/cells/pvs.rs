@@ -38,6 +38,23 @@
 //!   subtrees that can add nothing, and starts from the cells of `might(S)`
 //!   that can still see `a` back through one of their portals (by those
 //!   portals' bounds).
+//! * Before any clipping, a new portal `T` must be *in order* after every
+//!   portal `P` of the path, the source included ([`super::might`]'s test
+//!   for a source, which holds for any earlier portal since a forward line
+//!   crosses `P`'s plane once): `T` touches `P`, or `T` has a point strictly
+//!   in front of `P` and `P` a point strictly behind `T` (decided exactly,
+//!   cached per pair). This removes chains that only limit lines lying in
+//!   portal planes pass, which the closed separator clips keep (a line
+//!   along an edge shared by many portals touches all of them).
+//! * A flood that follows [`STALL`] sequences in a row without reaching a
+//!   new cell may no longer grow paths past the current depth (minus one;
+//!   again after each further stall, down to the first portal beyond the
+//!   source): an extension that would go deeper is not followed, and the
+//!   cells of its bound, which hold every cell its subtree can reach, are
+//!   taken as reached. This keeps fans of cells around a shared edge (many
+//!   orders of portals pass lines near the edge) from exploding; it can
+//!   only add cells. `AP_BASELINE_STALL=N` sets the limit (diagnostics;
+//!   `AP_BASELINE_STATS=1` prints every flood).
 //! * Per step the target is clipped by all separators of the source and
 //!   the pass (cached per pass); a target that survives marks its cell
 //!   seen, and only if something beyond may be new is the source clipped,
@@ -296,6 +313,22 @@ pub fn exact_pvs_progress(
 /// that results do not depend on the number of threads).
 const WINDOW: usize = 16;
 
+/// A flood that follows this many sequences in a row without reaching a
+/// new cell caps the depth of its paths (see the [module
+/// documentation](self); a count, so that results do not depend on
+/// timing or threads).
+const STALL: u64 = 1_000;
+
+fn stall_limit() -> u64 {
+    static S: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *S.get_or_init(|| {
+        std::env::var("AP_BASELINE_STALL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(STALL)
+    })
+}
+
 /// The conservative baseline PVS (see the [module documentation](self));
 /// `opts.method` is ignored.
 pub fn baseline_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
@@ -416,6 +449,7 @@ fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -
 /// reached through every directed portal (`2 p`: into `cells[1]`).
 fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
     let windings: Vec<Winding> = model.portals.iter().map(Winding::of_portal).collect();
+    let fronts = might::fronts(model);
     let mut directed = Vec::with_capacity(2 * model.portals.len());
     for (i, p) in model.portals.iter().enumerate() {
         directed.push(Directed {
@@ -446,7 +480,22 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
         |i, finished: &window::Finished<'_, (Vec<u32>, u64)>| {
             let done =
                 |e: usize| -> Option<&[u32]> { finished.get(position[e]).map(|r| r.0.as_slice()) };
-            flood(model, &windings, &done, &might, directed[order[i]])
+            let t0 = Instant::now();
+            let r = flood(model, &fronts, &windings, &done, &might, directed[order[i]]);
+            if std::env::var_os("AP_BASELINE_STATS").is_some() {
+                let d = directed[order[i]];
+                eprintln!(
+                    "flood {i} portal {} {}->{} might {} vis {} seq {} {:.3} s",
+                    d.portal,
+                    d.from,
+                    d.to,
+                    might[order[i]].len(),
+                    r.0.len(),
+                    r.1,
+                    t0.elapsed().as_secs_f64()
+                );
+            }
+            r
         },
     );
     let mut sequences = 0u64;
@@ -512,6 +561,7 @@ struct Frame {
 /// included), and the number of sequences followed.
 fn flood<'a>(
     model: &Model,
+    fronts: &[might::PortalFront],
     windings: &[Winding],
     done: &dyn Fn(usize) -> Option<&'a [u32]>,
     might_sets: &[Vec<u32>],
@@ -545,6 +595,13 @@ fn flood<'a>(
                 })
         })
         .collect();
+    let mut last_new = sequences;
+    let mut depth_cap = usize::MAX;
+    let mut stalls = 0u32;
+    // The directed portals of the path, and whether a line may cross one
+    // and then another (cached per ordered pair).
+    let mut path_dir: Vec<u32> = vec![directed_index(model, d.portal, d.to) as u32];
+    let mut order_cache: rustc_hash::FxHashMap<(u32, u32), bool> = Default::default();
     let mut stack = vec![Frame {
         source: windings[d.portal].clone(),
         cell: d.to,
@@ -559,6 +616,7 @@ fn flood<'a>(
             let c = top.cell;
             arena.truncate(top.might.0);
             stack.pop();
+            path_dir.pop();
             on_path[c / 64] &= !(1 << (c % 64));
             continue;
         }
@@ -598,6 +656,17 @@ fn flood<'a>(
             arena.truncate(base);
             continue;
         }
+        // A forward line crosses every portal of the path, then this one.
+        let in_order = path_dir.iter().all(|&a| {
+            *order_cache.entry((a, e as u32)).or_insert_with(|| {
+                let a = a as usize;
+                might::in_order(fronts, a / 2, a % 2 == 0, p, e % 2 == 0)
+            })
+        });
+        if !in_order {
+            arena.truncate(base);
+            continue;
+        }
         let target = &windings[p];
         let clipped = match &top.pass {
             None => Some(target.clone()),
@@ -611,7 +680,25 @@ fn flood<'a>(
             continue;
         };
         sequences += 1;
-        set(&mut seen, next);
+        if !get(&seen, next) {
+            set(&mut seen, next);
+            last_new = sequences;
+        } else if sequences - last_new >= stall_limit() {
+            // A long search without a new cell: paths may no longer grow
+            // past the current depth.
+            depth_cap = depth_cap.min(path_dir.len()).saturating_sub(1).max(1);
+            last_new = sequences;
+            stalls += 1;
+        }
+        if path_dir.len() >= depth_cap {
+            // Not followed: every cell its subtree reaches is in its
+            // bound, which is taken as reached.
+            for &c in &arena[base..] {
+                set(&mut seen, c as usize);
+            }
+            arena.truncate(base);
+            continue;
+        }
         if !arena[base..].iter().any(|&c| !get(&seen, c as usize)) {
             // Nothing beyond can be new: no need to go on (or to clip the
             // source).
@@ -631,6 +718,7 @@ fn flood<'a>(
         };
         set(&mut on_path, next);
         let top_end = arena.len();
+        path_dir.push(e as u32);
         stack.push(Frame {
             source,
             cell: next,
@@ -639,6 +727,12 @@ fn flood<'a>(
             might: (base, top_end),
             next: 0,
         });
+    }
+    if stalls > 0 && std::env::var_os("AP_BASELINE_STATS").is_some() {
+        eprintln!(
+            "flood of portal {} into {} stalled {stalls}",
+            d.portal, d.to
+        );
     }
     let mut out = Vec::new();
     for (w, &bits) in seen.iter().enumerate() {
