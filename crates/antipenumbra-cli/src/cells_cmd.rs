@@ -104,6 +104,11 @@ pub struct PvsArgs {
     #[arg(long)]
     pub baseline: bool,
 
+    /// Use the cheap conservative bound `might` (Quake vis's base pass,
+    /// decided exactly) instead of the exact PVS.
+    #[arg(long, conflicts_with = "baseline")]
+    pub might: bool,
+
     /// Also report the baseline's totals next to the exact ones.
     #[arg(long)]
     pub compare: bool,
@@ -312,6 +317,8 @@ fn totals_of(visible: &[Vec<usize>], sequences: u64, seconds: f64) -> TotalsDoc 
 fn method(args: &PvsArgs) -> PvsMethod {
     if args.baseline {
         PvsMethod::Baseline
+    } else if args.might {
+        PvsMethod::Might
     } else {
         PvsMethod::Exact
     }
@@ -344,9 +351,9 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
     let Some(path) = args.model.as_ref() else {
         return Err(InputError("pvs: a MODEL file is required".to_string()).into());
     };
-    if method == PvsMethod::Baseline && (args.witnesses || args.shard.is_some() || args.compare) {
+    if method != PvsMethod::Exact && (args.witnesses || args.shard.is_some() || args.compare) {
         return Err(InputError(
-            "pvs: --witnesses, --shard and --compare need the exact method (drop --baseline)"
+            "pvs: --witnesses, --shard and --compare need the exact method (drop --baseline/--might)"
                 .to_string(),
         )
         .into());
@@ -362,7 +369,7 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
         },
     };
     let mut doc;
-    if method == PvsMethod::Baseline {
+    if method != PvsMethod::Exact {
         let result = pvs::pvs(&model, &opts);
         let t = result.totals();
         doc = PvsDoc {
@@ -620,6 +627,7 @@ mod tests {
             command: None,
             model: None,
             baseline: false,
+            might: false,
             compare: false,
             witnesses: false,
             compact: false,
@@ -730,6 +738,7 @@ mod tests {
         let bytes = pvs(PvsArgs {
             model: Some(prt.clone()),
             baseline: true,
+            might: false,
             threads: Some(2),
             ..args(PathBuf::from("-"))
         })
@@ -740,6 +749,25 @@ mod tests {
         assert_eq!(doc["visible"].as_array().unwrap().len(), a.cells);
         for key in ["average", "max", "pairs", "sequences", "seconds"] {
             assert!(doc["totals"][key].is_number(), "{key}");
+        }
+        // `--might`: a superset of the baseline, cell by cell.
+        let bytes = pvs(PvsArgs {
+            model: Some(prt.clone()),
+            might: true,
+            threads: Some(2),
+            ..args(PathBuf::from("-"))
+        })
+        .unwrap();
+        let mi: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+        assert_eq!(mi["method"], "might");
+        for (m, b) in mi["visible"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(doc["visible"].as_array().unwrap())
+        {
+            let m = m.as_array().unwrap();
+            assert!(b.as_array().unwrap().iter().all(|c| m.contains(c)));
         }
         let err = pvs(PvsArgs {
             model: Some(dir.join("missing.prt")),

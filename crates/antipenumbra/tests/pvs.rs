@@ -655,3 +655,111 @@ fn might_holds_the_baseline_and_the_exact_pvs_on_portal_file_pieces() {
     }
     assert!(inexact > 0, "the pieces hold no inexact winding");
 }
+
+// ---------------------------------------------------------------------------
+// Chains whose crossings can all be one point: the separating-plane
+// argument needs the source and the pass met at distinct points, so these
+// are where a baseline could lose lines.
+
+/// `k` wedge cells around the z axis, cell `i` between the vertical
+/// half-planes at angles `angles[i]` and `angles[i + 1]`, joined by the
+/// portals on those half-planes (portal `i` between cells `i` and
+/// `i + 1`, its normal into cell `i`). `edge`: each portal is a rectangle
+/// on the axis segment `0 ≤ z ≤ 1` (all share that edge); otherwise a
+/// triangle touching the axis only at the origin.
+fn fan(angles: &[f64], edge: bool) -> Model {
+    let portals = angles[1..angles.len() - 1]
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| {
+            let (c, s) = (t.cos(), t.sin());
+            let poly = if edge {
+                vec![[0.0, 0.0, 0.0], [c, s, 0.0], [c, s, 1.0], [0.0, 0.0, 1.0]]
+            } else {
+                vec![[0.0, 0.0, 0.0], [c, s, -1.0], [c, s, 1.0]]
+            };
+            // Into cell i: towards smaller angles, (sin t, −cos t, 0).
+            let (a, b, q) = (poly[0], poly[1], poly[2]);
+            let u = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+            let v = [q[0] - b[0], q[1] - b[1], q[2] - b[2]];
+            let n = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            let poly = if n[0] * s - n[1] * c > 0.0 {
+                poly
+            } else {
+                poly.into_iter().rev().collect()
+            };
+            Portal::new([i, i + 1], poly)
+        })
+        .collect();
+    Model::new(angles.len() - 1, portals, None).unwrap()
+}
+
+#[test]
+fn baseline_keeps_chains_that_meet_in_one_point_or_edge() {
+    let mut rng = SplitMix64::new(23);
+    let mut through_all = 0;
+    let mut models = 0;
+    for round in 0..12 {
+        // 4 or 5 wedges; total turn below or above half a turn.
+        let k = 4 + round % 2;
+        let spread = if round % 3 == 2 { 4.5 } else { 2.8 };
+        let mut angles = vec![0.0];
+        for _ in 0..k {
+            let step = spread / k as f64 * (0.6 + 0.8 * rng.next_f64());
+            angles.push(angles.last().unwrap() + step);
+        }
+        for edge in [true, false] {
+            let m = fan(&angles, edge);
+            models += 1;
+            let (_, base, ex) = check_chain(&m, &format!("fan {round} edge {edge}"));
+            // Sampled lines through the shared point (on the axis, in the
+            // shared range of z) and, for contrast, through nearby points.
+            for sample in 0..400 {
+                let z = if edge { rng.next_f64() } else { 0.0 };
+                let off = if sample % 4 == 3 { 1e-3 } else { 0.0 };
+                let x = [off * rng.next_f64(), off * rng.next_f64(), z];
+                let d = [
+                    rng.next_f64() * 2.0 - 1.0,
+                    rng.next_f64() * 2.0 - 1.0,
+                    rng.next_f64() * 2.0 - 1.0,
+                ];
+                let line = [
+                    [x[0] - d[0], x[1] - d[1], x[2] - d[2]],
+                    [x[0] + d[0], x[1] + d[1], x[2] + d[2]],
+                ];
+                // Forward through portal i (cell i into i + 1): along
+                // (−sin, cos, 0) of its angle, by a clear margin.
+                let forward = |i: usize| {
+                    let t: f64 = angles[i + 1];
+                    -t.sin() * d[0] + t.cos() * d[1] > 1e-9
+                };
+                for a in 0..m.cells {
+                    for b in a + 1..m.cells {
+                        let seq: Vec<usize> = (a..b).collect();
+                        if seq.iter().all(|&i| forward(i)) && line_passes(&m, &seq, line).is_ok() {
+                            if a == 0 && b + 1 == m.cells && off == 0.0 {
+                                through_all += 1;
+                            }
+                            assert!(
+                                base.sees(a, b) && base.sees(b, a),
+                                "fan {round} edge {edge}: {a} -> {b} lost ({line:?})"
+                            );
+                            assert!(
+                                ex.sees(a, b),
+                                "fan {round} edge {edge}: exact loses {a} -> {b} ({line:?})"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(models, 24);
+    // Lines through the shared point see along the whole fan (turns under
+    // half a turn), so the test is not vacuous.
+    assert!(through_all > 0, "no sampled line passes a whole fan");
+}
