@@ -404,7 +404,7 @@ impl Separation {
             } else {
                 return;
             };
-            let overlap = if m_s > m_p { up(m_s - m_p) } else { 0.0 };
+            let overlap = if m_s >= m_p { up(m_s - m_p) } else { 0.0 };
             out.separators.push(Separator {
                 plane,
                 m_p,

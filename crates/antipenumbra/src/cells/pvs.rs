@@ -100,6 +100,21 @@
 //!    the new point added to the slack). If the kept vertices do not form one
 //!    run the winding is left whole.
 //!
+//! 5. *Crossings at one point.* The identity needs `s ≠ p`: a line through
+//!    a point that the source and the pass share (portals with a common
+//!    vertex or edge, common in `.prt` files) may leave it in any forward
+//!    direction, so no plane bounds where it meets the target. Such a
+//!    point `x` gives every candidate plane bounds with `max_S g ≥ g(x) ≥
+//!    min_P g`, so the plane counts as tight (its overlap is at least the
+//!    smallest positive margin, also when the two bounds are equal), and a
+//!    tight plane is used only with a direction `u` that puts the pass
+//!    strictly beyond the source, which a common point rules out. So when
+//!    the source and the pass may touch, only their non-tight planes clip
+//!    (there are none: every separator passes through `x`), and the target
+//!    is kept whole. The same holds for the source clip (target and pass
+//!    sharing a point). Test: fans of portals sharing an edge or only a
+//!    point, with sampled lines through it (`tests/pvs.rs`).
+//!
 //! Every decision thus errs towards keeping a portal, so the baseline never
 //! drops a cell that a line sees, grazing lines through exactly aligned
 //! doorways included.
