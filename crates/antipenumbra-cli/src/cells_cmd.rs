@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o model.json]
-//! antipenumbra pvs MODEL(.json|.prt) [--baseline | --compare] [--witnesses] [--compact]
+//! antipenumbra pvs MODEL(.json|.prt) [--baseline | --might | --compare] [--witnesses] [--compact]
 //!                  [--shard K/N] [--threads T] [-o pvs.json]
 //! antipenumbra pvs merge SHARD.json... [--compact] [-o pvs.json]
 //! ```

@@ -8,7 +8,7 @@
 //! antipenumbra receiver SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent U0,V0,U1,V1] [--format text|json]
 //! antipenumbra export  SCENE.json -o OUT.glb|OUT.gltf|OUT.obj [--depth D]
 //! antipenumbra render   SCENE.json --plane X,Y,Z,NX,NY,NZ [--extent ...] [--size WxH] -o FILE.png|FILE.svg
-//! antipenumbra pvs      MODEL(.json|.prt) [--baseline|--compare] [--witnesses] [--shard K/N] [-o PVS.json]
+//! antipenumbra pvs      MODEL(.json|.prt) [--baseline|--might|--compare] [--witnesses] [--shard K/N] [-o PVS.json]
 //! antipenumbra pvs merge SHARD.json... [-o PVS.json]
 //! antipenumbra region   MODEL --from A --cell B --box X0,Y0,Z0,X1,Y1,Z1 [--from-box ...] | --queries Q.json
 //! ```
