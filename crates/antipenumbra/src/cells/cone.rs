@@ -74,6 +74,9 @@ struct Ray {
     filter: bool,
     tight: Tight,
     exact: OnceLock<Arc<[BigInt; 6]>>,
+    /// The exact ray in machine integers, when its rows are small enough
+    /// ([`small_cross`]).
+    small: OnceLock<Option<[i128; 6]>>,
 }
 
 /// The cone of a sequence's rows (see the module documentation).
@@ -84,8 +87,6 @@ pub(crate) struct Cone {
     rays: Vec<Ray>,
     lineality: Option<Arc<[BigInt; 6]>>,
     empty: bool,
-    /// The grid exponent of the rows' `f64` copies.
-    grid: i64,
 }
 
 /// What [`Cone::decide`] found.
@@ -133,7 +134,6 @@ impl Cone {
         rows: Vec<Arc<Row>>,
         tags: Vec<u16>,
         lineality: Option<[BigInt; 6]>,
-        grid: i64,
     ) -> Option<Cone> {
         let mut cone = Cone {
             rows,
@@ -141,7 +141,6 @@ impl Cone {
             rays: Vec::new(),
             lineality: lineality.map(Arc::new),
             empty: false,
-            grid,
         };
         let real = cone.rows.len();
         let want = if cone.lineality.is_some() { 5 } else { 6 };
@@ -322,6 +321,16 @@ impl Cone {
         (c, p, filt)
     }
 
+    /// [`Self::raw_exact`] in machine integers, when every row has a
+    /// small copy and the minors fit.
+    fn raw_small(&self, b: &[u32; 5]) -> Option<[i128; 6]> {
+        let mut rows = [[0i64; 6]; 5];
+        for (r, &i) in rows.iter_mut().zip(b) {
+            *r = self.rows[i as usize].small?;
+        }
+        small_cross(&rows)
+    }
+
     fn raw_exact(&self, b: &[u32; 5]) -> [BigInt; 6] {
         let rows: Vec<&[BigInt; 6]> = b.iter().map(|&i| &self.rows[i as usize].exact).collect();
         exact::cross(&rows, 6)
@@ -331,12 +340,17 @@ impl Cone {
         let (c, p, filt) = self.approx_cross(&basis);
         let k = &self.rows[kref as usize];
         let mut exact_c = None;
+        let mut small_c = None;
         let s = if filt && k.filter {
             filter::sign_dot(&k.approx, &k.mag, &c, &p, 6)
         } else {
             None
         };
         let s = s.unwrap_or_else(|| {
+            if let (Some(a), Some(x)) = (k.small, self.raw_small(&basis)) {
+                small_c = Some(x);
+                return small_dot_sign(&a, &x);
+            }
             let e = self.raw_exact(&basis);
             let s = exact::sign(&exact::dot(&k.exact, &e, 6));
             exact_c = Some(e);
@@ -353,7 +367,11 @@ impl Cone {
             filter: filt && finite,
             tight,
             exact: OnceLock::new(),
+            small: OnceLock::new(),
         };
+        if let Some(x) = small_c {
+            let _ = ray.small.set(Some(if negate { x.map(|v| -v) } else { x }));
+        }
         if let Some(mut e) = exact_c {
             if negate {
                 e = e.map(|v| -v);
@@ -363,8 +381,20 @@ impl Cone {
         ray
     }
 
+    fn ray_small<'a>(&self, r: &'a Ray) -> Option<&'a [i128; 6]> {
+        r.small
+            .get_or_init(|| {
+                let x = self.raw_small(&r.basis)?;
+                Some(if r.negate { x.map(|v| -v) } else { x })
+            })
+            .as_ref()
+    }
+
     fn ray_exact<'a>(&self, r: &'a Ray) -> &'a [BigInt; 6] {
         r.exact.get_or_init(|| {
+            if let Some(x) = self.ray_small(r) {
+                return Arc::new(x.map(BigInt::from));
+            }
             let e = self.raw_exact(&r.basis);
             Arc::new(if r.negate { e.map(|v| -v) } else { e })
         })
@@ -375,6 +405,11 @@ impl Cone {
         if r.filter && row.filter {
             if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
                 return s;
+            }
+        }
+        if let Some(a) = &row.small {
+            if let Some(x) = self.ray_small(r) {
+                return small_dot_sign(a, x);
             }
         }
         exact::sign(&exact::dot(&row.exact, self.ray_exact(r), 6))
@@ -572,7 +607,7 @@ impl Cone {
         }
         // 3. lineality
         if let Some(l) = &self.lineality {
-            let lapprox = Row::approx_point(l, self.grid);
+            let lapprox = Row::approx_point(l);
             let lb: [Ball; 6] = std::array::from_fn(|j| Ball {
                 m: lapprox[j],
                 r: lapprox[j].abs() * (4.0 / 9007199254740992.0),
@@ -726,7 +761,7 @@ impl Cone {
         let v = if r.filter && n.is_finite() && err <= 1e-12 * n {
             r.approx
         } else {
-            Row::approx_point(self.ray_exact(r), self.grid)
+            Row::approx_point(self.ray_exact(r))
         };
         let n = norm(&v);
         v.map(|x| x / n)
@@ -754,6 +789,86 @@ impl Cone {
         let uu = Self::side_value_exact(x, x);
         let ww = Self::side_value_exact(y, y);
         exact::sign(&(&uw * &uw - uu * ww))
+    }
+}
+
+/// The generalised cross product of five rows (as [`exact::cross`]) in
+/// `i128`, when it provably fits: with `|a_ic| < 2^(b_c)`, every minor on
+/// a set `S` of columns (and every partial sum of its expansion) is below
+/// `|S|! · 2^(Σ_S b_c)`, so below `2^(7 + Σ b_c − min b_c)` for the sets of
+/// at most five columns met here. `None` when that bound exceeds `2^125`.
+fn small_cross(rows: &[[i64; 6]; 5]) -> Option<[i128; 6]> {
+    let bits: [u32; 6] = std::array::from_fn(|c| {
+        rows.iter()
+            .map(|r| 64 - r[c].unsigned_abs().leading_zeros())
+            .max()
+            .unwrap_or(0)
+    });
+    let total: u32 = bits.iter().sum::<u32>() - bits.iter().min().copied().unwrap_or(0);
+    if total + 7 > 125 {
+        return None;
+    }
+    // minors[mask]: the last |mask| rows on the columns of mask.
+    let mut minors = [0i128; 64];
+    for c in 0..6 {
+        minors[1 << c] = rows[4][c] as i128;
+    }
+    for t in 2..=5usize {
+        let r = &rows[5 - t];
+        for mask in 0usize..64 {
+            if mask.count_ones() as usize != t {
+                continue;
+            }
+            let mut acc = 0i128;
+            let mut pos = 0;
+            for c in 0..6 {
+                if mask & (1 << c) == 0 {
+                    continue;
+                }
+                let term = r[c] as i128 * minors[mask & !(1 << c)];
+                if pos % 2 == 0 {
+                    acc += term;
+                } else {
+                    acc -= term;
+                }
+                pos += 1;
+            }
+            minors[mask] = acc;
+        }
+    }
+    Some(std::array::from_fn(|j| {
+        let m = minors[63 & !(1 << j)];
+        if (5 + j) % 2 == 0 {
+            m
+        } else {
+            -m
+        }
+    }))
+}
+
+/// The exact sign of `a · x` for a small row (`|a_i| < 2^40`) and a ray
+/// of [`small_cross`] (`|x_i| < 2^125`): with `x_i = h_i 2^64 + l_i`,
+/// `0 ≤ l_i < 2^64`, both `Σ a_i h_i` and `Σ a_i l_i` fit in `i128`.
+fn small_dot_sign(a: &[i64; 6], x: &[i128; 6]) -> Sign {
+    let mut hi = 0i128;
+    let mut lo = 0i128;
+    for i in 0..6 {
+        let h = x[i] >> 64;
+        let l = x[i] & ((1i128 << 64) - 1);
+        hi += a[i] as i128 * h;
+        lo += a[i] as i128 * l;
+    }
+    // a · x = hi 2^64 + lo = (hi + ⌊lo / 2^64⌋) 2^64 + (lo mod 2^64).
+    let hi = hi + (lo >> 64);
+    let lo = lo & ((1i128 << 64) - 1);
+    if hi > 0 {
+        Sign::Positive
+    } else if hi < 0 {
+        Sign::Negative
+    } else if lo > 0 {
+        Sign::Positive
+    } else {
+        Sign::Zero
     }
 }
 
@@ -830,4 +945,60 @@ fn edge_root(u: &[f64; 6], w: &[f64; 6]) -> [f64; 6] {
     let t = if t.is_finite() && t > 0.0 { t } else { 1.0 };
     let _ = qu;
     std::array::from_fn(|k| u[k] + t * w[k])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic pseudo-random stream (xorshift).
+    fn stream(mut s: u64) -> impl FnMut() -> u64 {
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        }
+    }
+
+    /// The machine-integer cross product and dot sign agree with the big
+    /// integers wherever the bound lets them answer, with and without
+    /// dependent rows (exact zeros).
+    #[test]
+    fn small_cross_and_dot_agree_with_big_integers() {
+        let mut next = stream(0x9e37_79b9_7f4a_7c15);
+        let mut answered = 0;
+        for case in 0..3000 {
+            let bits = [3u32, 12, 20, 26, 40][case % 5];
+            let mut val = || {
+                let v = (next() >> (64 - bits)) as i64;
+                if next() % 2 == 0 {
+                    -v
+                } else {
+                    v
+                }
+            };
+            let mut rows = [[0i64; 6]; 5];
+            for r in rows.iter_mut() {
+                *r = std::array::from_fn(|_| val());
+            }
+            if case % 7 == 0 {
+                // A dependent row: the cross product vanishes.
+                rows[4] = std::array::from_fn(|c| rows[0][c] - rows[1][c]);
+            }
+            let h: [i64; 6] = std::array::from_fn(|_| val());
+            let big: Vec<[BigInt; 6]> = rows.iter().map(|r| r.map(BigInt::from)).collect();
+            let refs: Vec<&[BigInt; 6]> = big.iter().collect();
+            let want = exact::cross(&refs, 6);
+            if let Some(x) = small_cross(&rows) {
+                answered += 1;
+                assert_eq!(x.map(BigInt::from), want, "case {case}");
+                let d = exact::dot(&h.map(BigInt::from), &want, 6);
+                assert_eq!(small_dot_sign(&h, &x), exact::sign(&d), "case {case}");
+            } else {
+                assert!(bits >= 26, "case {case}: {bits}-bit rows fit");
+            }
+        }
+        assert!(answered >= 1800, "{answered}");
+    }
 }

@@ -299,7 +299,8 @@ pub(crate) fn build_cone(steps: &[&Step], grid: i64) -> Option<Cone> {
             tags.push(i as u16);
         }
     }
-    Cone::build(rows, tags, common_line(steps), grid)
+    let lineality = common_line(steps).map(|l| sight::real_units(&l, grid));
+    Cone::build(rows, tags, lineality)
 }
 
 /// A directed portal: `2 p` is portal `p` entered into `cells[1]`, `2 p + 1`

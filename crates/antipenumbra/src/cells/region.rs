@@ -607,7 +607,7 @@ fn det3(m: &[V3; 3]) -> BigInt {
 /// constraints on the crossing point; a point satisfying all of them, as
 /// exact homogeneous grid coordinates, at a vertex of the feasible polygon,
 /// for every vertex found (empty: no line).
-fn plane_vertices(step: &Step) -> Vec<(V3, BigInt)> {
+fn plane_vertices(step: &Step, grid: i64) -> Vec<(V3, BigInt)> {
     let n = &step.n;
     let zero = || BigInt::zero();
     // Row · Π(probe through X/w along n) = α · X + β w.
@@ -622,9 +622,13 @@ fn plane_vertices(step: &Step) -> Vec<(V3, BigInt)> {
         .iter()
         .map(|r| {
             let alpha: V3 = std::array::from_fn(|i| {
-                exact::dot(&r.exact, &sight::pi_of(&zero3, &cross(&unit(i), n)), 6)
+                // Rows are in real units ([`sight::real_units`]): the
+                // probes too, scaled alike (one positive factor per row).
+                let probe = sight::pi_of(&zero3, &cross(&unit(i), n));
+                exact::dot(&r.exact, &sight::real_units_unreduced(&probe, grid), 6)
             });
-            let beta = exact::dot(&r.exact, &sight::pi_of(n, &zero3), 6);
+            let probe = sight::pi_of(n, &zero3);
+            let beta = exact::dot(&r.exact, &sight::real_units_unreduced(&probe, grid), 6);
             (alpha, beta)
         })
         .collect();
@@ -754,7 +758,7 @@ impl Ctx<'_> {
 
     /// A sequence of the single step `step`.
     fn single(&self, step: &Step) -> Option<Found> {
-        let verts = plane_vertices(step);
+        let verts = plane_vertices(step, self.geom.grid);
         if verts.is_empty() {
             return None;
         }

@@ -38,7 +38,12 @@
 //! line meets the plane once, at a point on the inner side of every edge
 //! line in the plane.) Rows are exact big integers (any positive multiple);
 //! an `f64` copy with a magnitude bound feeds the filters of
-//! [`crate::kernel::filter`].
+//! [`crate::kernel::filter`]. Rows, and every line vector dotted with them,
+//! are in *real units* ([`real_units`]): the Plücker vector of the real
+//! line, scaled to integers and stripped of common powers of two, so rows
+//! of edges with short coordinates stay short whatever the grid exponent
+//! (the grid is for points and planes). Rows below `2^40` also carry an
+//! `i64` copy for the cone's machine-integer exact path.
 
 use std::sync::Arc;
 
@@ -63,6 +68,9 @@ pub(crate) struct Row {
     /// Whether `approx`/`mag` may be used by the filters (no entry too small
     /// after scaling).
     pub filter: bool,
+    /// `exact` in machine integers when every entry is below `2^40` in
+    /// magnitude (the cone's fast exact path).
+    pub small: Option<[i64; 6]>,
 }
 
 /// `2^k` as an `f64` (0 or infinity out of range).
@@ -100,64 +108,105 @@ pub(crate) fn scaled_f64(x: &BigInt, s: i64) -> f64 {
 }
 
 /// Row entries that pair with a line's moment (`J Π` puts the moment in
-/// entries 2, 4, 5). Their `f64` copies are scaled down by `2^-E` (the grid
-/// exponent), the same for every row: a fixed positive diagonal change of
-/// coordinates, which keeps every sign the filters decide equal to the exact
-/// one (rays built from scaled rows are the matching positive multiples of
-/// `D⁻¹ x`, and each pair of `⊙` couples a moment with a direction, so
-/// quadric signs are kept too) and balances moments against directions, as
-/// in real coordinates.
+/// entries 2, 4, 5; `Π` puts the direction in entries 2, 4, 5).
 pub(crate) const MOMENT_ENTRIES: [usize; 3] = [2, 4, 5];
 
+/// A Plücker vector in grid units (`Π` order: direction `u` and moment
+/// `m = p × u` of grid points) as a positive multiple in real units:
+/// directions times `2^E` (a grid point is a real one times `2^E`, so the
+/// grid moment is `2^E` times the real moment of the same `u`), common
+/// powers of two removed. Every Plücker vector the exact walk dots with a
+/// row is in real units: there, a line between integer points has small
+/// integer coordinates whatever `E` is (some windings of real portal files
+/// need `E` above 140, which made every row several hundred bits long).
+pub(crate) fn real_units(pi: &[BigInt; 6], grid: i64) -> [BigInt; 6] {
+    reduce2(real_units_unreduced(pi, grid))
+}
+
+/// [`real_units`] without the common powers of two removed (the same
+/// factor for every vector: for affine forms of one row).
+pub(crate) fn real_units_unreduced(pi: &[BigInt; 6], grid: i64) -> [BigInt; 6] {
+    std::array::from_fn(|i| {
+        if MOMENT_ENTRIES.contains(&i) && grid > 0 {
+            &pi[i] << grid as usize
+        } else {
+            pi[i].clone()
+        }
+    })
+}
+
+/// `x / 2^k` for the largest `k` that keeps every entry an integer.
+fn reduce2(x: [BigInt; 6]) -> [BigInt; 6] {
+    let k = x
+        .iter()
+        .filter_map(|v| v.trailing_zeros())
+        .min()
+        .unwrap_or(0);
+    if k == 0 {
+        x
+    } else {
+        x.map(|v| v >> k as usize)
+    }
+}
+
+/// The entries as `i64` when each is below `2^40` in magnitude.
+fn small_entries(x: &[BigInt; 6]) -> Option<[i64; 6]> {
+    let mut out = [0i64; 6];
+    for (o, v) in out.iter_mut().zip(x) {
+        if v.bits() > 40 {
+            return None;
+        }
+        *o = v.to_i64()?;
+    }
+    Some(out)
+}
+
 impl Row {
-    /// The row of a Plücker vector `pi` (in `Π` order, grid units): `J Π`.
+    /// The row of a Plücker vector `pi` (in `Π` order, grid units): `J Π`
+    /// of its [`real_units`] multiple.
     pub fn of_pi(pi: &[BigInt; 6], grid: i64) -> Row {
-        let exact = jmap(pi);
-        Row::of_row(exact, grid)
+        Row::of_real(jmap(&real_units(pi, grid)))
     }
 
-    /// A row given directly (grid exponent `grid`, see [`MOMENT_ENTRIES`]).
+    /// A row `J Π` given directly, `Π` in grid units (exponent `grid`; 0
+    /// for rows that are already in real units).
     pub fn of_row(exact: [BigInt; 6], grid: i64) -> Row {
-        let shift: [i64; 6] =
-            std::array::from_fn(|i| if MOMENT_ENTRIES.contains(&i) { grid } else { 0 });
+        Row::of_pi(&jmap(&exact), grid)
+    }
+
+    /// A row in real units.
+    fn of_real(exact: [BigInt; 6]) -> Row {
         let top = (0..6)
             .filter(|&i| !exact[i].is_zero())
-            .map(|i| exact[i].bits() as i64 - shift[i])
+            .map(|i| exact[i].bits() as i64)
             .max()
             .unwrap_or(0);
         let s = top - 1;
-        let approx: [f64; 6] = std::array::from_fn(|i| scaled_f64(&exact[i], s + shift[i]));
+        let approx: [f64; 6] = std::array::from_fn(|i| scaled_f64(&exact[i], s));
         let mag = approx.map(|v| 2.0 * v.abs());
         let filter = exact
             .iter()
             .zip(&approx)
             .all(|(e, a)| e.is_zero() || (a.abs() >= pow2(-200) && a.is_finite()));
+        let small = small_entries(&exact);
         Row {
             exact,
             approx,
             mag,
             filter,
+            small,
         }
     }
 
-    /// The `f64` copy of a vector of the cone's space (`Π` order, grid
-    /// units) in the scaled coordinates of the filters: directions (entries
-    /// 2, 4, 5 of `Π`) times `2^E`, which makes it a positive multiple of
-    /// the line's Plücker vector in real coordinates.
-    pub fn approx_point(x: &[BigInt; 6], grid: i64) -> [f64; 6] {
-        let shift: [i64; 6] = std::array::from_fn(|i| {
-            if MOMENT_ENTRIES.contains(&i) {
-                -grid
-            } else {
-                0
-            }
-        });
+    /// The `f64` copy of a vector of the cone's space (`Π` order, real
+    /// units), scaled so that its largest entry is about 1.
+    pub fn approx_point(x: &[BigInt; 6]) -> [f64; 6] {
         let top = (0..6)
             .filter(|&i| !x[i].is_zero())
-            .map(|i| x[i].bits() as i64 - shift[i])
+            .map(|i| x[i].bits() as i64)
             .max()
             .unwrap_or(0);
-        std::array::from_fn(|i| scaled_f64(&x[i], top - 1 + shift[i]))
+        std::array::from_fn(|i| scaled_f64(&x[i], top - 1))
     }
 
     /// The same row negated.
@@ -167,6 +216,7 @@ impl Row {
             approx: self.approx.map(|v| -v),
             mag: self.mag,
             filter: self.filter,
+            small: self.small.map(|v| v.map(|x| -x)),
         }
     }
 
@@ -430,8 +480,8 @@ impl Geometry {
         self.steps[k].as_ref()
     }
 
-    /// The exact Plücker vector (Π, grid units) of the line through real
-    /// points `a → b`, a positive multiple.
+    /// The exact Plücker vector (Π, real units, see [`real_units`]) of the
+    /// line through real points `a → b`, a positive multiple.
     pub fn pi_real(&self, a: [f64; 3], b: [f64; 3]) -> [BigInt; 6] {
         let da = a.map(dy);
         let db = b.map(dy);
@@ -439,14 +489,14 @@ impl Geometry {
             .iter()
             .chain(db.iter())
             .filter(|d| !d.0.is_zero())
-            .map(|d| d.1 + self.grid)
+            .map(|d| d.1)
             .min()
             .unwrap_or(0);
         let int = |d: &Dy| -> BigInt {
             if d.0.is_zero() {
                 BigInt::zero()
             } else {
-                &d.0 << (d.1 + self.grid - emin) as usize
+                &d.0 << (d.1 - emin) as usize
             }
         };
         let ai: V3 = [int(&da[0]), int(&da[1]), int(&da[2])];
@@ -459,7 +509,7 @@ impl Geometry {
         } else {
             m = m.map(|v| v << emin as usize);
         }
-        pi_of(&u, &m)
+        reduce2(pi_of(&u, &m))
     }
 }
 
@@ -546,7 +596,7 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
         &g.verts[0][1] + &g.verts[1][1] + &g.verts[2][1],
         &g.verts[0][2] + &g.verts[1][2] + &g.verts[2][2],
     ];
-    let pr = probe(&gsum, 3, &n);
+    let pr = real_units(&probe(&gsum, 3, &n), grid);
     if rows[0].side(&pr) == Sign::Negative {
         rows = rows.iter().map(Row::negated).collect();
     }
@@ -607,7 +657,7 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
         .iter()
         .position(|&x| x == Sign::Positive)
         .expect("checked");
-    let pr = probe(&g.verts[front], 1, &next.n);
+    let pr = real_units(&probe(&g.verts[front], 1, &next.n), geom.grid);
     match row.side(&pr) {
         Sign::Negative => row = row.negated(),
         Sign::Positive => {}
@@ -643,7 +693,7 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
     Some(out)
 }
 
-/// Whether the line with exact Plücker vector `pi` (grid units) crosses
+/// Whether the line with exact Plücker vector `pi` (real units) crosses
 /// `step`'s plane forward at a point of its closed polygon.
 pub(crate) fn passes(pi: &[BigInt; 6], step: &Step) -> bool {
     let u = direction(pi);
