@@ -65,9 +65,14 @@
 //!    demand, the same way from its parent's ([`Ctx::ensure_cone`]), so the
 //!    cone of a sequence never depends on what was built before. Its
 //!    candidate points give witness lines, checked exactly; when none
-//!    passes (cones of lower dimension, whose lines a rounded construction
-//!    rarely hits), the witness is kept as an `f64` construction and marked
-//!    inexact.
+//!    passes (thin cones, whose lines a rounded construction rarely hits),
+//!    the witness is kept as an `f64` construction and marked inexact (the
+//!    pair is visible by the cone's exact decision). The candidates are
+//!    built from ray directions rounded from the exact rays where the `f64`
+//!    ones lost their digits, as roots of `q` on segments from the cone's
+//!    mean (so inside it): on `start.prt` that left 1,742 of 187,827
+//!    visible cones without an exact line (its cell 1 alone: 6,769 of
+//!    15,591 before).
 //!
 //! # Bounds and reuse
 //!
