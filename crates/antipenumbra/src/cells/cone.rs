@@ -166,7 +166,7 @@ impl Cone {
             let mut tight: Tight = others.iter().copied().collect();
             tight.sort_unstable();
             let b: [u32; 5] = others.try_into().expect("five");
-            let ray = cone.make_ray(b, basis[i], tight);
+            let ray = cone.make_ray(b, &[basis[i]], tight);
             cone.rays.push(ray);
         }
         let mut inserted = vec![false; cone.rows.len()];
@@ -336,13 +336,24 @@ impl Cone {
         exact::cross(&rows, 6)
     }
 
-    fn make_ray(&self, basis: [u32; 5], kref: u32, tight: Tight) -> Ray {
+    /// The ray with tight rows `basis` (five independent rows), oriented so
+    /// that it is positive on the rows `refs` (all strictly positive on the
+    /// ray; the first one decided by the filter orients it, else `refs[0]`
+    /// exactly).
+    fn make_ray(&self, basis: [u32; 5], refs: &[u32], tight: Tight) -> Ray {
         let (c, p, filt) = self.approx_cross(&basis);
-        let k = &self.rows[kref as usize];
+        let k = &self.rows[refs[0] as usize];
         let mut exact_c = None;
         let mut small_c = None;
-        let s = if filt && k.filter {
-            filter::sign_dot(&k.approx, &k.mag, &c, &p, 6)
+        let s = if filt {
+            refs.iter().find_map(|&i| {
+                let k = &self.rows[i as usize];
+                if k.filter {
+                    filter::sign_dot(&k.approx, &k.mag, &c, &p, 6)
+                } else {
+                    None
+                }
+            })
         } else {
             None
         };
@@ -497,15 +508,24 @@ impl Cone {
                 if blocked {
                     continue;
                 }
-                let kref = *self.rays[p]
-                    .tight
-                    .iter()
-                    .find(|t| self.rays[m].tight.binary_search(t).is_err())
-                    .expect("adjacent extreme rays have incomparable tight sets");
+                // Rows tight on exactly one of the two rays are strictly
+                // positive on the new one (`α p + β m`, `α, β > 0`).
+                let mut refs: SmallVec<[u32; 8]> = SmallVec::new();
+                for (a, b) in [(p, m), (m, p)] {
+                    for &t in &self.rays[a].tight {
+                        if refs.len() < 8 && self.rays[b].tight.binary_search(&t).is_err() {
+                            refs.push(t);
+                        }
+                    }
+                }
+                assert!(
+                    !refs.is_empty(),
+                    "adjacent extreme rays have incomparable tight sets"
+                );
                 let basis = self.choose_basis(&common, h);
                 let mut tight = common;
                 insert_sorted(&mut tight, h);
-                created.push(self.make_ray(basis, kref, tight));
+                created.push(self.make_ray(basis, &refs, tight));
             }
         }
         let mut kept: Vec<Ray> = Vec::with_capacity(self.rays.len() - neg.len() + created.len());
