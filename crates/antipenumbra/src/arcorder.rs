@@ -204,12 +204,12 @@ fn rational_roots(ex: &Exact<'_>, u: usize, w: usize) -> Option<Vec<X6>> {
 /// `by_edge` give the extremal lines at a vertex and inside an edge (in the
 /// order of [`crate::stabbing::extremal_lines`]). See the module
 /// documentation; `None` when something is inconsistent.
-pub(crate) fn pair(
+pub(crate) fn pair<'a>(
     polytope: &Polytope,
     cycle: &[usize],
     cycle_edges: &[usize],
-    by_vertex: &dyn Fn(usize) -> Vec<usize>,
-    by_edge: &dyn Fn(usize) -> Vec<usize>,
+    by_vertex: &dyn Fn(usize) -> &'a [usize],
+    by_edge: &dyn Fn(usize) -> &'a [usize],
     shape: Shape,
 ) -> Option<Pairing> {
     let m = cycle.len();

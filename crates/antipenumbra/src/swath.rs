@@ -1142,7 +1142,7 @@ fn face_swaths(
         },
         SwathKind::Degenerate => ExactCurve::rank2(scene, frame.exact(scene), &generators),
     };
-    let facets: Vec<usize> = face
+    let facets: SmallVec<[usize; 8]> = face
         .subfaces
         .iter()
         .filter_map(|&s| {
@@ -1153,7 +1153,7 @@ fn face_swaths(
                 .find(|h| generators.binary_search(h).is_err())
         })
         .collect();
-    let us: Vec<(usize, V3)> = ends
+    let us: SmallVec<[(usize, V3); 8]> = ends
         .iter()
         .map(|&l| {
             (
@@ -1211,17 +1211,17 @@ fn face_swaths(
                 polytope,
                 &cyc,
                 &ce,
-                &|v| inc.vertex(v).to_vec(),
-                &|e| inc.edge(e).to_vec(),
+                &|v| inc.vertex(v),
+                &|e| inc.edge(e),
                 sh,
             )
         })
         .filter(|pg| {
             // every crossing placed
-            let mut got: Vec<usize> = pg.groups.iter().flatten().copied().collect();
+            let mut got: SmallVec<[usize; 8]> = pg.groups.iter().flatten().copied().collect();
             got.sort_unstable();
             got.dedup();
-            let mut want = ends.to_vec();
+            let mut want: SmallVec<[usize; 8]> = ends.iter().copied().collect();
             want.sort_unstable();
             want.dedup();
             got == want
@@ -1232,7 +1232,7 @@ fn face_swaths(
         let mut curve_of = Vec::with_capacity(pairing.groups.len());
         let mut taken = vec![false; curves.len()];
         for g in &pairing.groups {
-            let located: Vec<Vec<(f64, f64)>> = g
+            let located: SmallVec<[Located; 4]> = g
                 .iter()
                 .map(|&l| {
                     let u = u_of(l);
@@ -1250,7 +1250,7 @@ fn face_swaths(
                 stats.exact += 1;
                 stats.exact_four_or_more += usize::from(g.len() >= 4);
                 // the f64 angles in the exact order, up to rotation and reversal
-                let th: Vec<f64> = located.iter().map(|x| x[best].0).collect();
+                let th: SmallVec<[f64; 4]> = located.iter().map(|x| x[best].0).collect();
                 let tau = 2.0 * std::f64::consts::PI;
                 let wind = |sgn: f64| -> f64 {
                     (0..th.len())
@@ -1275,7 +1275,7 @@ fn face_swaths(
                 let x = lo + (t - lo).rem_euclid(tau);
                 x > lo && x < hi
             };
-            let others: Vec<f64> = g
+            let others: SmallVec<[f64; 4]> = g
                 .iter()
                 .filter(|&&l| l != a && l != b)
                 .map(|&l| curve.locate(u_of(l)).0)
@@ -1364,6 +1364,16 @@ fn face_swaths(
     }
 }
 
+/// A few polytope ids (vertices, edges) of one face, without allocating.
+type Ids = SmallVec<[usize; 8]>;
+
+/// One vertex of a face's boundary with its (neighbour, edge) pairs and how
+/// many of them are filled.
+type Adjacent = (usize, [(usize, usize); 2], usize);
+
+/// Where one crossing lies on each f64 curve of a face (angle, distance).
+type Located = SmallVec<[(f64, f64); 2]>;
+
 /// The vertex cycle of a 2-face (polytope vertices in boundary order) and the
 /// polytope edge from each to the next; `None` if `edges` is not one cycle
 /// through `vertices`.
@@ -1371,22 +1381,39 @@ fn face_cycle(
     polytope: &Polytope,
     vertices: &[usize],
     edges: &[(usize, usize)],
-) -> Option<(Vec<usize>, Vec<usize>)> {
+) -> Option<(Ids, Ids)> {
     let pe = polytope.edges();
-    let mut adj: HashMap<usize, Vec<(usize, usize)>> = HashMap::default();
+    // each vertex with its (neighbour, edge) pairs in the order of `edges`;
+    // a vertex on more than two of them fails
+    let mut adj: SmallVec<[Adjacent; 8]> = SmallVec::new();
     for &(_, e) in edges {
         let (u, w) = pe[e];
-        adj.entry(u).or_default().push((w, e));
-        adj.entry(w).or_default().push((u, e));
+        for (a, b) in [(u, w), (w, u)] {
+            match adj.iter_mut().find(|x| x.0 == a) {
+                Some(x) => {
+                    if x.2 >= 2 {
+                        return None;
+                    }
+                    x.1[x.2] = (b, e);
+                    x.2 += 1;
+                }
+                None => adj.push((a, [(b, e), (usize::MAX, usize::MAX)], 1)),
+            }
+        }
     }
-    if adj.len() != vertices.len() || adj.values().any(|n| n.len() != 2) {
+    if adj.len() != vertices.len() || adj.iter().any(|x| x.2 != 2) {
         return None;
     }
     let start = *vertices.first()?;
-    let (mut cyc, mut ce) = (vec![start], Vec::new());
+    let (mut cyc, mut ce): (Ids, Ids) = (smallvec::smallvec![start], SmallVec::new());
     let (mut prev, mut cur) = (usize::MAX, start);
     loop {
-        let &(next, e) = adj.get(&cur)?.iter().find(|&&(_, e)| e != prev)?;
+        let &(next, e) = adj
+            .iter()
+            .find(|x| x.0 == cur)?
+            .1
+            .iter()
+            .find(|&&(_, e)| e != prev)?;
         ce.push(e);
         if next == start {
             break;
