@@ -1728,7 +1728,11 @@ pub fn swath_kind(scene: &Scene, generators: &[usize]) -> SwathKind {
         return SwathKind::Degenerate;
     }
     let edges = scene.edges();
-    let g: Vec<&crate::scene::Edge> = generators.iter().map(|&i| &edges[i]).collect();
+    let g: [&crate::scene::Edge; 3] = [
+        &edges[generators[0]],
+        &edges[generators[1]],
+        &edges[generators[2]],
+    ];
     let polys = [g[0].polygon, g[1].polygon, g[2].polygon];
     if polys[0] != polys[1] && polys[1] != polys[2] && polys[0] != polys[2] {
         let skew = (0..3).all(|i| {
