@@ -10,27 +10,6 @@ use antipenumbra::generate::{self, SplitMix64};
 use antipenumbra::{compute, Scene};
 use std::fmt::Write;
 
-fn random_doorways(rng: &mut SplitMix64) -> Option<Scene> {
-    let walls = rng.range_inclusive(2, 5);
-    let mut polys = Vec::new();
-    for i in 0..walls {
-        let y0 = rng.range_inclusive(0, 3) as f64;
-        let y1 = y0 + rng.range_inclusive(1, 3) as f64;
-        let z0 = rng.range_inclusive(0, 2) as f64;
-        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
-        let x = i as f64;
-        polys.push(vec![[x, y0, z0], [x, y1, z0], [x, y1, z1], [x, y0, z1]]);
-    }
-    if rng.range_inclusive(0, 1) == 1 {
-        let a = walls as f64 + rng.range_inclusive(0, 2) as f64;
-        let b = a + rng.range_inclusive(1, 3) as f64;
-        let z0 = rng.range_inclusive(0, 2) as f64;
-        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
-        polys.push(vec![[a, 8.0, z0], [b, 8.0, z0], [b, 8.0, z1], [a, 8.0, z1]]);
-    }
-    Scene::from_polygons(polys).ok()
-}
-
 fn near_copy(seed: u64, polygons: usize, turn: f64, dz: f64) -> Option<Scene> {
     let base = generate::random_scene(seed, polygons, 3);
     let mut polys = base.polygons().to_vec();
@@ -106,9 +85,7 @@ fn main() {
     }
     let mut rng = SplitMix64::new(0xD00B);
     for k in 0..40 {
-        if let Some(s) = random_doorways(&mut rng) {
-            scenes.push((format!("rdoors {k}"), s));
-        }
+        scenes.push((format!("rdoors {k}"), generate::random_doorways(&mut rng)));
     }
     for seed in 0..10u64 {
         if let Some(s) = near_copy(

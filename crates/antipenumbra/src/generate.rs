@@ -355,6 +355,34 @@ pub fn doorways_perpendicular(shift: f64) -> Scene {
     Scene::from_polygons(polys).expect("doorways_perpendicular builds a valid scene")
 }
 
+/// Random doorways with small integer coordinates, for degenerate-input tests:
+/// 2 to 5 axis-aligned rectangles in the walls `x = 0, 1, …` (corners at
+/// integers, `y` in `[0, 6]`, `z` in `[0, 5]`) and, half the time, one more in
+/// the wall `y = 8` beyond them (`x ≥` the number of walls). Coplanar and
+/// parallel edges everywhere, shared heights, polytopes of every dimension;
+/// many of these scenes have no stabbing line.
+pub fn random_doorways(rng: &mut SplitMix64) -> Scene {
+    let walls = rng.range_inclusive(2, 5);
+    let mut polys = Vec::new();
+    for i in 0..walls {
+        let y0 = rng.range_inclusive(0, 3) as f64;
+        let y1 = y0 + rng.range_inclusive(1, 3) as f64;
+        let z0 = rng.range_inclusive(0, 2) as f64;
+        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
+        let x = i as f64;
+        polys.push(vec![[x, y0, z0], [x, y1, z0], [x, y1, z1], [x, y0, z1]]);
+    }
+    if rng.range_inclusive(0, 1) == 1 {
+        // separated from the walls by the plane x = walls - 1/2
+        let a = walls as f64 + rng.range_inclusive(0, 2) as f64;
+        let b = a + rng.range_inclusive(1, 3) as f64;
+        let z0 = rng.range_inclusive(0, 2) as f64;
+        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
+        polys.push(vec![[a, 8.0, z0], [b, 8.0, z0], [b, 8.0, z1], [a, 8.0, z1]]);
+    }
+    Scene::from_polygons(polys).expect("random_doorways builds a valid scene")
+}
+
 /// A polygon with round coordinates: vertices at the angles `degrees` on the
 /// ellipse with centre `c` and semi-axes `r`, rounded to sixteenths, in the plane
 /// `z = z0 + slope[0]·x + slope[1]·y` (slopes and `z0` multiples of 1/16, so `z`

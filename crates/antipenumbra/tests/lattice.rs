@@ -107,37 +107,12 @@ fn doorways() {
     }
 }
 
-/// Axis-aligned rectangles with small integer coordinates in walls `x = 0, 1,
-/// 2, …` and, optionally, a turn into walls `y = c`: coplanar and parallel edges
-/// everywhere, degenerate vertices, polytopes of every dimension.
-fn random_doorways(rng: &mut SplitMix64) -> Scene {
-    let walls = rng.range_inclusive(2, 5);
-    let mut polys = Vec::new();
-    for i in 0..walls {
-        let y0 = rng.range_inclusive(0, 3) as f64;
-        let y1 = y0 + rng.range_inclusive(1, 3) as f64;
-        let z0 = rng.range_inclusive(0, 2) as f64;
-        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
-        let x = i as f64;
-        polys.push(vec![[x, y0, z0], [x, y1, z0], [x, y1, z1], [x, y0, z1]]);
-    }
-    if rng.range_inclusive(0, 1) == 1 {
-        // a door in a wall y = 8 beyond, spanning x in [a, b] with a > last wall
-        let a = walls as f64 + rng.range_inclusive(0, 2) as f64;
-        let b = a + rng.range_inclusive(1, 3) as f64;
-        let z0 = rng.range_inclusive(0, 2) as f64;
-        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
-        polys.push(vec![[a, 8.0, z0], [b, 8.0, z0], [b, 8.0, z1], [a, 8.0, z1]]);
-    }
-    Scene::from_polygons(polys).expect("separated doorways")
-}
-
 #[test]
 fn random_axis_aligned_doorways() {
     let mut rng = SplitMix64::new(0xD00D);
     let mut sizes = std::collections::BTreeMap::new();
     for k in 0..300 {
-        let scene = random_doorways(&mut rng);
+        let scene = generate::random_doorways(&mut rng);
         let f = check(&format!("random doorways {k}"), &scene);
         *sizes.entry(f.len()).or_insert(0) += 1;
     }

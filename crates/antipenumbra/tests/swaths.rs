@@ -1218,29 +1218,6 @@ fn grid_scenes(draws: usize) -> Vec<Scene> {
     out
 }
 
-/// Axis-aligned rectangles with small integer coordinates in walls `x = 0, 1,
-/// …` and, half the time, a turn into a wall `y = 8` (as in `tests/lattice.rs`).
-fn random_doorways(rng: &mut generate::SplitMix64) -> Scene {
-    let walls = rng.range_inclusive(2, 5);
-    let mut polys = Vec::new();
-    for i in 0..walls {
-        let y0 = rng.range_inclusive(0, 3) as f64;
-        let y1 = y0 + rng.range_inclusive(1, 3) as f64;
-        let z0 = rng.range_inclusive(0, 2) as f64;
-        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
-        let x = i as f64;
-        polys.push(vec![[x, y0, z0], [x, y1, z0], [x, y1, z1], [x, y0, z1]]);
-    }
-    if rng.range_inclusive(0, 1) == 1 {
-        let a = walls as f64 + rng.range_inclusive(0, 2) as f64;
-        let b = a + rng.range_inclusive(1, 3) as f64;
-        let z0 = rng.range_inclusive(0, 2) as f64;
-        let z1 = z0 + rng.range_inclusive(1, 3) as f64;
-        polys.push(vec![[a, 8.0, z0], [b, 8.0, z0], [b, 8.0, z1], [a, 8.0, z1]]);
-    }
-    Scene::from_polygons(polys).expect("separated doorways")
-}
-
 /// Harsh degenerate input, classes only: 300 random axis-aligned doorway
 /// scenes and the first 600 draws of the integer-grid scenes. Every swath's
 /// class is exact (no numerical fallback), and at interior lines of every
@@ -1249,7 +1226,9 @@ fn random_doorways(rng: &mut generate::SplitMix64) -> Scene {
 #[test]
 fn degenerate_suites_classify_exactly() {
     let mut rng = generate::SplitMix64::new(0xD00D);
-    let mut scenes: Vec<Scene> = (0..300).map(|_| random_doorways(&mut rng)).collect();
+    let mut scenes: Vec<Scene> = (0..300)
+        .map(|_| generate::random_doorways(&mut rng))
+        .collect();
     scenes.extend(grid_scenes(600));
     let (mut swaths, mut degenerate, mut families, mut ruled) = (0, 0, 0, 0);
     let mut lines = [0usize; 3];
