@@ -72,7 +72,7 @@
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 
-use crate::kernel::exact::decompose;
+use crate::kernel::exact::{decompose, min_exponent, to_int};
 use crate::kernel::filter::Ball;
 use crate::kernel::Sign;
 use crate::scene::Scene;
@@ -204,25 +204,8 @@ pub(crate) struct ExactScene {
 impl ExactScene {
     /// Converts the scene (all coordinates share the smallest exponent).
     pub(crate) fn new(scene: &Scene) -> ExactScene {
-        let e = scene
-            .polygons()
-            .iter()
-            .flatten()
-            .flatten()
-            .filter(|&&x| x != 0.0)
-            .map(|&x| decompose(x).1)
-            .min()
-            .unwrap_or(0);
-        let int = |p: [f64; 3]| -> V {
-            p.map(|x| {
-                let (m, ex) = decompose(x);
-                if m == 0 {
-                    I::zero()
-                } else {
-                    I::from(m) << (ex - e) as usize
-                }
-            })
-        };
+        let e = min_exponent(scene.polygons().iter().flatten().flatten().copied());
+        let int = |p: [f64; 3]| -> V { p.map(|x| to_int(x, e)) };
         let lines = scene
             .edges()
             .iter()
@@ -309,13 +292,7 @@ impl ExactScene {
             .chain(std::iter::once(self.e))
             .min()
             .unwrap_or(self.e);
-        let x = parts.map(|(m, ex)| {
-            if m == 0 {
-                I::zero()
-            } else {
-                I::from(m) << (ex - e0) as usize
-            }
-        });
+        let x = p.map(|c| to_int(c, e0));
         Some(Point {
             x,
             w: I::one() << (self.e - e0) as usize,

@@ -52,7 +52,7 @@
 use num_bigint::BigInt;
 use num_traits::{Signed, Zero};
 
-use crate::kernel::exact::decompose;
+use crate::kernel::exact::{min_exponent, to_int};
 use crate::scene::Scene;
 use crate::swath::SwathClass;
 
@@ -91,23 +91,8 @@ fn exact_lines(scene: &Scene, generators: &[usize]) -> Vec<L6> {
         .iter()
         .flat_map(|&g| [edges[g].from, edges[g].to])
         .collect();
-    let e = pts
-        .iter()
-        .flatten()
-        .filter(|&&x| x != 0.0)
-        .map(|&x| decompose(x).1)
-        .min()
-        .unwrap_or(0);
-    let int = |p: [f64; 3]| -> V3 {
-        p.map(|x| {
-            let (m, ex) = decompose(x);
-            if m == 0 {
-                I::zero()
-            } else {
-                I::from(m) << (ex - e) as usize
-            }
-        })
-    };
+    let e = min_exponent(pts.iter().flatten().copied());
+    let int = |p: [f64; 3]| -> V3 { p.map(|x| to_int(x, e)) };
     generators
         .iter()
         .map(|&g| {

@@ -718,7 +718,8 @@ pub(crate) mod arith {
     use num_bigint::BigInt;
     use num_traits::{Signed, ToPrimitive, Zero};
 
-    use crate::kernel::exact::decompose;
+    use crate::kernel::exact;
+    pub(crate) use crate::kernel::exact::to_int;
     use crate::kernel::predicates::Sign;
 
     /// `2^e` for `|e| ≤ 1000`.
@@ -757,21 +758,7 @@ pub(crate) mod arith {
     /// The smallest exponent `e` such that every value is an integer times
     /// `2^e`, and at most 0.
     pub(crate) fn common_exponent(values: &[f64]) -> i32 {
-        values
-            .iter()
-            .filter(|&&v| v != 0.0)
-            .map(|&v| decompose(v).1)
-            .fold(0, i32::min)
-    }
-
-    /// `x / 2^e0` as an integer (exact when `e0` is at most `x`'s exponent).
-    pub(crate) fn to_int(x: f64, e0: i32) -> BigInt {
-        let (m, e) = decompose(x);
-        if m == 0 {
-            return BigInt::zero();
-        }
-        debug_assert!(e >= e0);
-        BigInt::from(m) << ((e - e0) as usize)
+        exact::min_exponent(values.iter().copied()).min(0)
     }
 
     /// The exact sign.

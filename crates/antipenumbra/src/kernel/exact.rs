@@ -32,6 +32,28 @@ pub fn decompose(x: f64) -> (i64, i32) {
     (sign * m, e)
 }
 
+/// The smallest exponent `e` of the nonzero values' decompositions ([`decompose`]),
+/// or 0 when all are zero: every value is then an integer times `2^e`.
+pub fn min_exponent(values: impl IntoIterator<Item = f64>) -> i32 {
+    values
+        .into_iter()
+        .filter(|&x| x != 0.0)
+        .map(|x| decompose(x).1)
+        .min()
+        .unwrap_or(0)
+}
+
+/// `x / 2^e` as an integer; exact when `e` is at most `x`'s exponent (for
+/// example `e = min_exponent(..)` over values including `x`).
+pub fn to_int(x: f64, e: i32) -> BigInt {
+    let (m, ex) = decompose(x);
+    if m == 0 {
+        return BigInt::zero();
+    }
+    debug_assert!(ex >= e, "{x} is not a multiple of 2^{e}");
+    BigInt::from(m) << (ex - e) as usize
+}
+
 /// An exact dyadic number `mant · 2^exp`.
 #[derive(Debug, Clone)]
 struct Dyadic {
