@@ -3,7 +3,7 @@
 //! ```text
 //! antipenumbra generate building --rooms N [--floors F] [--seed S] [-o model.json]
 //! antipenumbra pvs MODEL(.json|.prt) [--baseline | --might | --compare] [--witnesses] [--compact]
-//!                  [--shard K/N] [--threads T] [-o pvs.json]
+//!                  [--lines closed|open] [--shard K/N] [--threads T] [-o pvs.json]
 //! antipenumbra pvs merge SHARD.json... [--compact] [-o pvs.json]
 //! ```
 //!
@@ -17,6 +17,9 @@
 //! "sequences": s, "seconds": t}}`: the sorted cells every cell sees (itself
 //! included), the mean and largest set sizes, the number of (cell, visible
 //! cell) pairs, the portal sequences explored and the wall-clock time.
+//! The exact method adds `"lines": "closed"` or `"open"`, the sight-line
+//! convention (`--lines`: closed polygons, grazing lines count, the
+//! default; or open polygons, only lines through portal interiors).
 //! Further fields: `"baseline"` (the baseline's totals, `--compare`),
 //! `"witnesses": [{"from", "to", "portals": [ids in order], "line": [[x, y,
 //! z], [x, y, z]], "exact": bool}]` for every visible pair `a ≠ b`
@@ -25,7 +28,8 @@
 //! first id and then the gaps), and for `--shard K/N` `"shard": [K, N]` and
 //! `"sources"`: the cells `c` with `c mod N = K`, whose lists `"visible"`
 //! holds in that order. `pvs merge` joins the shards of one run into the
-//! document one run writes (timings summed). Without `-o` (or with `-o -`)
+//! document one run writes (timings summed; shards of different methods,
+//! conventions or shard counts are refused). Without `-o` (or with `-o -`)
 //! documents go to standard output; a one-line summary goes to standard
 //! error, with a progress bar while it runs when standard error is a
 //! terminal.
@@ -38,7 +42,7 @@ use anyhow::Context as _;
 use clap::{Subcommand, ValueEnum};
 
 use antipenumbra::cells::building::{self, BuildingOptions, PortalKind};
-use antipenumbra::cells::pvs::{self, Prune, PvsMethod, PvsOptions};
+use antipenumbra::cells::pvs::{self, Lines, Prune, PvsMethod, PvsOptions};
 use antipenumbra::cells::{Model, PrtFormat};
 
 use crate::InputError;
@@ -139,6 +143,14 @@ pub struct PvsArgs {
     #[arg(long, value_enum, default_value_t = PruneArg::Might)]
     pub prune: PruneArg,
 
+    /// Which sight lines the exact PVS counts: `closed` (lines through the
+    /// closed portal polygons; grazing lines along an edge or through a
+    /// vertex count, the default) or `open` (only lines through the portals'
+    /// relative interiors, strictly in order: every visible pair then has a
+    /// full-dimensional set of sight lines, as a renderer sees).
+    #[arg(long, value_enum, default_value_t = LinesArg::Closed)]
+    pub lines: LinesArg,
+
     /// Output file (`-`: standard output).
     #[arg(short, long, value_name = "FILE", default_value = "-")]
     pub output: PathBuf,
@@ -153,6 +165,24 @@ pub enum PruneArg {
     Might,
     /// The full baseline.
     Baseline,
+}
+
+/// The values of `--lines`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LinesArg {
+    /// Closed portal polygons (grazing lines count).
+    Closed,
+    /// Relative interiors of the portals only.
+    Open,
+}
+
+impl LinesArg {
+    fn lines(self) -> Lines {
+        match self {
+            LinesArg::Closed => Lines::Closed,
+            LinesArg::Open => Lines::Open,
+        }
+    }
 }
 
 /// Subcommands of `pvs`.
@@ -249,6 +279,10 @@ struct PvsDoc {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     visible_delta: Option<Vec<Vec<usize>>>,
     method: String,
+    /// The sight-line convention of the exact method (`"closed"` when
+    /// absent, as written before the field existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    lines: Option<String>,
     totals: TotalsDoc,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     baseline: Option<TotalsDoc>,
@@ -351,9 +385,14 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
     let Some(path) = args.model.as_ref() else {
         return Err(InputError("pvs: a MODEL file is required".to_string()).into());
     };
-    if method != PvsMethod::Exact && (args.witnesses || args.shard.is_some() || args.compare) {
+    if method != PvsMethod::Exact
+        && (args.witnesses
+            || args.shard.is_some()
+            || args.compare
+            || args.lines != LinesArg::Closed)
+    {
         return Err(InputError(
-            "pvs: --witnesses, --shard and --compare need the exact method (drop --baseline/--might)"
+            "pvs: --witnesses, --shard, --compare and --lines open need the exact method (drop --baseline/--might)"
                 .to_string(),
         )
         .into());
@@ -367,6 +406,7 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
             PruneArg::Might => Prune::Might,
             PruneArg::Baseline => Prune::Baseline,
         },
+        lines: args.lines.lines(),
     };
     let mut doc;
     if method != PvsMethod::Exact {
@@ -377,6 +417,7 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
             visible: Some(result.visible),
             visible_delta: None,
             method: method.name().to_string(),
+            lines: None,
             totals: TotalsDoc {
                 average: t.average,
                 max: t.max,
@@ -427,6 +468,7 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
             visible: Some(exact.visible),
             visible_delta: None,
             method: method.name().to_string(),
+            lines: Some(opts.lines.name().to_string()),
             totals,
             baseline,
             witnesses,
@@ -461,6 +503,9 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
     if let Some((k, n)) = args.shard {
         line += &format!(" (shard {k}/{n})");
     }
+    if opts.lines == Lines::Open {
+        line += " [open lines]";
+    }
     eprintln!("{line}");
     let mut bytes = serde_json::to_vec(&doc).context("cannot serialise the PVS")?;
     bytes.push(b'\n');
@@ -488,10 +533,27 @@ fn merge(args: MergeArgs) -> anyhow::Result<Vec<u8>> {
     let mut base_vis_pairs = 0u64;
     let mut base_max = 0usize;
     let method = docs[0].1.method.clone();
+    // The convention of an exact document ("closed" before the field).
+    let lines_of = |d: &PvsDoc| -> Option<String> {
+        match &d.lines {
+            Some(l) => Some(l.clone()),
+            None if d.method == PvsMethod::Exact.name() => Some(Lines::Closed.name().to_string()),
+            None => None,
+        }
+    };
+    let lines = lines_of(&docs[0].1);
     for (name, doc) in docs {
         if doc.cells != cells || doc.method != method || doc.shard.map(|s| s[1]) != count {
             return Err(InputError(format!(
                 "{name}: a shard of another run (cells, method or shard count differ)"
+            ))
+            .into());
+        }
+        if lines_of(&doc) != lines {
+            return Err(InputError(format!(
+                "{name}: a shard of another run (sight-line convention {} where the first has {})",
+                lines_of(&doc).unwrap_or_else(|| "none".to_string()),
+                lines.clone().unwrap_or_else(|| "none".to_string())
             ))
             .into());
         }
@@ -564,6 +626,7 @@ fn merge(args: MergeArgs) -> anyhow::Result<Vec<u8>> {
         visible: Some(visible),
         visible_delta: None,
         method,
+        lines,
         totals,
         baseline,
         witnesses: any_witness.then(|| witnesses.into_iter().flatten().collect()),
@@ -634,6 +697,7 @@ mod tests {
             shard: None,
             threads: None,
             prune: PruneArg::Might,
+            lines: LinesArg::Closed,
             output,
         }
     }
@@ -706,6 +770,69 @@ mod tests {
         .unwrap_err();
         assert!(err.to_string().contains("no shard"), "{err}");
         assert!(parse_shard("3/3").is_err() && parse_shard("1/4").is_ok());
+        assert_eq!(a["lines"], "closed");
+        // Open lines: shards merge to the one run, a subset of the closed
+        // PVS; shards of different conventions are refused.
+        let open_one = dir.join("open.json");
+        pvs(PvsArgs {
+            model: Some(model.clone()),
+            witnesses: true,
+            lines: LinesArg::Open,
+            ..args(open_one.clone())
+        })
+        .unwrap();
+        let mut open_parts = Vec::new();
+        for k in 0..3 {
+            let out = dir.join(format!("open{k}.json"));
+            pvs(PvsArgs {
+                model: Some(model.clone()),
+                witnesses: true,
+                shard: Some((k, 3)),
+                lines: LinesArg::Open,
+                ..args(out.clone())
+            })
+            .unwrap();
+            open_parts.push(out);
+        }
+        let open_merged = dir.join("open_merged.json");
+        merge(MergeArgs {
+            shards: open_parts.clone(),
+            compact: false,
+            output: open_merged.clone(),
+        })
+        .unwrap();
+        let (o, om) = (read(&open_one), read(&open_merged));
+        assert_eq!(o["lines"], "open");
+        assert_eq!(om["lines"], "open");
+        assert_eq!(o["visible"], om["visible"]);
+        assert_eq!(o["witnesses"], om["witnesses"]);
+        let lists = |v: &serde_json::Value| -> Vec<Vec<u64>> {
+            serde_json::from_value(v["visible"].clone()).unwrap()
+        };
+        for (c, (x, y)) in lists(&o).iter().zip(lists(&a)).enumerate() {
+            assert!(x.iter().all(|t| y.contains(t)), "cell {c}: open ⊄ closed");
+        }
+        let mixed = vec![
+            parts[0].clone(),
+            open_parts[1].clone(),
+            open_parts[2].clone(),
+        ];
+        let err = merge(MergeArgs {
+            shards: mixed,
+            compact: false,
+            output: PathBuf::from("-"),
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("convention"), "{err}");
+        // The baseline has no convention to choose.
+        let err = pvs(PvsArgs {
+            model: Some(model.clone()),
+            baseline: true,
+            lines: LinesArg::Open,
+            ..args(PathBuf::from("-"))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("--lines open"), "{err}");
         std::fs::remove_dir_all(&dir).ok();
     }
 

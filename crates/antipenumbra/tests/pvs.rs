@@ -7,7 +7,7 @@ mod common;
 
 use antipenumbra::cells::building::{self, Building, BuildingOptions};
 use antipenumbra::cells::pvs::{
-    baseline_pvs, exact_pvs, exact_pvs_of, might_pvs, Prune, Pvs, PvsMethod, PvsOptions,
+    baseline_pvs, exact_pvs, exact_pvs_of, might_pvs, Lines, Prune, Pvs, PvsMethod, PvsOptions,
 };
 use antipenumbra::cells::{Model, Portal};
 use antipenumbra::generate::SplitMix64;
@@ -27,6 +27,15 @@ fn exact(threads: usize, prune: bool) -> PvsOptions {
         method: PvsMethod::Exact,
         threads: Some(threads),
         prune: if prune { Prune::Might } else { Prune::None },
+        lines: Lines::Closed,
+    }
+}
+
+/// `o` with the open sight-line convention.
+fn open_lines(o: PvsOptions) -> PvsOptions {
+    PvsOptions {
+        lines: Lines::Open,
+        ..o
     }
 }
 
@@ -275,6 +284,9 @@ fn every_sampled_sight_line_is_visible() {
     for (rooms, floors, seed) in [(100, 1, 1), (250, 3, 2)] {
         let b = build(rooms, floors, seed);
         let p = exact_pvs(&b.model, &exact(2, true));
+        // The segments cross portal interiors, strictly in order: visible
+        // under the open convention too.
+        let open = exact_pvs(&b.model, &open_lines(exact(2, true)));
         let lines = sample_sight_lines(&b, seed * 1000 + 17, 20_000);
         assert!(lines.len() >= 5000, "only {} sight lines", lines.len());
         assert!(lines.iter().map(|(_, c)| c.len()).max().unwrap() >= 4);
@@ -283,6 +295,10 @@ fn every_sampled_sight_line_is_visible() {
                 assert!(
                     p.sees(*start, c),
                     "building {rooms}/{floors}/{seed}: a segment from {start} reaches {c} through {cells:?}; exact says hidden"
+                );
+                assert!(
+                    open.sees(*start, c),
+                    "building {rooms}/{floors}/{seed}: a segment from {start} reaches {c} through {cells:?}; open lines say hidden"
                 );
             }
         }
@@ -446,6 +462,8 @@ fn rotated_buildings_keep_every_sampled_sight_line() {
     assert!(m.portals.iter().filter(|p| !p.convex).count() > m.portals.len() / 4);
     let p = exact_pvs(&m, &exact(2, false));
     check_pvs(&m, &p);
+    let open = exact_pvs(&m, &open_lines(exact(2, true)));
+    check_pvs(&m, &open);
     let base = baseline_pvs(&m, &PvsOptions::default());
     for c in 0..m.cells {
         for &o in &p.visible[c] {
@@ -465,6 +483,10 @@ fn rotated_buildings_keep_every_sampled_sight_line() {
                 p.sees(*start, c),
                 "rotated: {start} should see {c} (through {cells:?})"
             );
+            assert!(
+                open.sees(*start, c),
+                "rotated, open lines: {start} should see {c} (through {cells:?})"
+            );
         }
     }
 }
@@ -477,6 +499,7 @@ fn might(threads: usize) -> PvsOptions {
         method: PvsMethod::Might,
         threads: Some(threads),
         prune: Prune::None,
+        lines: Lines::Closed,
     }
 }
 

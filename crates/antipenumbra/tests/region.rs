@@ -7,7 +7,7 @@
 mod common;
 
 use antipenumbra::cells::building::{self, Building, BuildingOptions};
-use antipenumbra::cells::pvs::{exact_pvs, Prune, Pvs, PvsMethod, PvsOptions};
+use antipenumbra::cells::pvs::{exact_pvs, Lines, Prune, Pvs, PvsMethod, PvsOptions};
 use antipenumbra::cells::region::{
     region_visibility, Aabb, Contact, RegionAnswer, RegionErrorKind, RegionOptions, RegionQuery,
 };
@@ -43,6 +43,7 @@ fn exact_pvs_of_model(m: &Model) -> Pvs {
             method: PvsMethod::Exact,
             threads: Some(2),
             prune: Prune::Might,
+            lines: Lines::Closed,
         },
     )
 }
@@ -684,6 +685,7 @@ fn boxes_on_exact_pvs_witness_lines_of_a_portal_file_are_visible() {
         method: PvsMethod::Exact,
         threads: Some(2),
         prune: Prune::None,
+        lines: Lines::Closed,
     };
     let (p, _) = antipenumbra::cells::pvs::exact_pvs_of(&m, &opts_none, &sources);
     let unit = |v: [f64; 3]| {

@@ -47,12 +47,69 @@
 //! portal plane would be missed. We know of no sequence where this happens;
 //! the conservativeness tests would show it as a sampled sight line
 //! reported hidden.
+//!
+//! # The open convention ([`Lines::Open`])
+//!
+//! Under the open convention a line counts only if it crosses the
+//! *relative interior* of every portal, forward, strictly in order: it is a
+//! real point of `int C = {x : x · a_k > 0 for every real row}` (a line
+//! strictly positive on a portal's edge rows crosses its plane forward — the
+//! rows sum, with positive weights, to a multiple of the normal paired with
+//! the direction — at a point of the open polygon; strict clip rows put that
+//! point strictly in front of the previous portal's plane, i.e. strictly
+//! after the previous crossing). Such lines form an open set, and the
+//! decision is exact with no gap:
+//!
+//! * `int C ∩ {q = 0} ≠ ∅` iff `int C ≠ ∅` and `q` takes both strict signs on
+//!   `C`. (⇐: `int C` is open, convex and connected, and `C` is its closure,
+//!   so `q` takes both signs on `int C`. ⇒: at a zero `x ≠ 0` of `q` in
+//!   `int C` the gradient `2Jx` is not zero, so `q` takes both signs on a
+//!   ball around `x` inside `C`.) `int C ≠ ∅` iff no real row is an
+//!   implicit equality: the intersection of all rays' tight sets holds no
+//!   real row (with a lineality line: the pointed part is full-dimensional
+//!   in its hyperplane; the artificial rows are tight everywhere).
+//! * If `C` is full-dimensional and `q > 0` somewhere on `C`, then `q > 0`
+//!   at a ray or inside an edge (likewise for `q < 0`), so the walk of
+//!   case 4 sees both signs whenever they exist. Proof: let `G` be a face of
+//!   `C` of least dimension with a point of `q > 0`, and `W` its span. On
+//!   the relative boundary of `G` `q ≤ 0`, so in a slice `w · x = 1` (`w`
+//!   positive on `C ∖ {0}`) the set `{q > 0}` has a component inside the
+//!   bounded polygon of `G`: bounded, which for a quadratic function needs a
+//!   negative definite quadratic part, `q` on `V = W ∩ ker w`. Then `q|W` is
+//!   non-degenerate of signature `(1, dim G − 1)`, and `V` negative definite
+//!   in a form of signature `(3, 3)` gives `dim G ≤ 4`. `G` is a proper face
+//!   (`C` has dimension 6, or 5 ⊕ `L`), so it is tight on some real row
+//!   `a_t = J Π(e_t)`, the row of a real line (a portal edge, or a clip
+//!   edge); `U = W^⊙` (spanned by the tight rows' lines, holding `L` too
+//!   when there is one) has signature `(2, 4 − dim G)`. For `dim G = 4`, `U`
+//!   is definite and holds the non-zero `Π(e_t)` with `q = 0`: impossible.
+//!   For `dim G = 3` the real points of `W` and of `U` are the two rulings
+//!   of one ruled quadric surface, and the whole conic `W ∩ {q = 0}` lies in
+//!   `G` (`q < 0` on `V ∖ {0}`, so every line of it has a representative in
+//!   the slice, on the boundary of the ellipse `{q > 0}`, which lies in
+//!   `G`). All but at most one of those lines per portal lie outside that
+//!   portal's plane (the lines of a plane span a totally isotropic space,
+//!   and `q|W` has no isotropic plane), and such a real point of `C`
+//!   crosses every portal forward in its closed polygon, tight on `a_t`:
+//!   at a point of the bounded segment `e_t`. But the lines of one ruling
+//!   meet a line of the other at *every* one of its points, the point at
+//!   infinity included. So no such `G` exists.
+//!
+//! So the open decision is: cases 1 and 2 with any implicit equality of a
+//! real row meaning hidden; case 3 (`r ⊙ L ≠ 0` at some ray: visible, the
+//! points `x + tL`, `x` in the relative interior of `C'`, are in `int C`);
+//! case 4 (both signs at rays or inside edges: visible); otherwise hidden
+//! (case 5's zeros at rays and edges are on the boundary of `C`). The
+//! candidate points of a visible decision are roots of `q` on segments
+//! from the rays' mean (an interior point) and so lie in `int C` up to
+//! rounding.
 
 use std::sync::{Arc, OnceLock};
 
 use num_bigint::BigInt;
 use smallvec::SmallVec;
 
+use super::pvs::Lines;
 use super::sight::{jmap, Row};
 use crate::kernel::exact;
 use crate::kernel::filter::{self, Ball};
@@ -582,11 +639,13 @@ impl Cone {
         exact::dot(x, &jmap(y), 6)
     }
 
-    /// Decides whether a genuine line exists (see the module documentation).
-    pub fn decide(&self) -> Decision {
+    /// Decides whether a genuine line exists under the convention `lines`
+    /// (see the module documentation).
+    pub fn decide(&self, lines: Lines) -> Decision {
         if self.empty || self.rays.is_empty() {
             return Decision::Hidden;
         }
+        let open = lines == Lines::Open;
         let ntags = self
             .tags
             .iter()
@@ -618,6 +677,14 @@ impl Cone {
         if !genuine(&implicit) {
             return Decision::Hidden;
         }
+        // Open: any implicit equality (of a real row) leaves `int C` empty.
+        if open
+            && implicit
+                .iter()
+                .any(|&k| self.tags[k as usize] != ARTIFICIAL)
+        {
+            return Decision::Hidden;
+        }
         let units: Vec<[f64; 6]> = self.rays.iter().map(|r| self.unit(r)).collect();
         let mut mean = [0.0; 6];
         for u in &units {
@@ -641,11 +708,23 @@ impl Cone {
                 ) != Sign::Zero
             });
             if any {
-                // x + t L with q = 0: t = −q(x) / (2 x⊙L).
-                let sl = side_approx(&mean, &lapprox);
-                let t = -q_approx(&mean) / (2.0 * sl);
-                let x: [f64; 6] = std::array::from_fn(|k| mean[k] + t * lapprox[k]);
-                return Decision::Visible(vec![x], Vec::new());
+                // x + t L with q = 0: t = −q(x) / (2 x⊙L), for x the mean
+                // and (open lines) as further candidates for thin cones
+                // the points halfway from it to each ray (all in the
+                // relative interior of `C'`).
+                let mut xs = Vec::new();
+                let halfway = units
+                    .iter()
+                    .filter(|_| open)
+                    .map(|u| -> [f64; 6] { std::array::from_fn(|k| 0.5 * (mean[k] + u[k])) });
+                for y in std::iter::once(mean).chain(halfway) {
+                    let sl = side_approx(&y, &lapprox);
+                    let t = -q_approx(&y) / (2.0 * sl);
+                    if t.is_finite() {
+                        xs.push(std::array::from_fn(|k| y[k] + t * lapprox[k]));
+                    }
+                }
+                return Decision::Visible(xs, Vec::new());
             }
         }
         // 4. signs of q at rays and inside edges
@@ -757,7 +836,8 @@ impl Cone {
                 }
             }
         }
-        if zeros.is_empty() {
+        // 5. Open: no sign change on the skeleton, so none on `C`.
+        if open || zeros.is_empty() {
             Decision::Hidden
         } else {
             let (xs, ts): (Vec<[f64; 6]>, Vec<Tight2>) = zeros.into_iter().unzip();

@@ -107,7 +107,8 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
 use super::cone::{Cone, Decision};
-use super::sight::{self, centroid, line_points, passes, Geometry, Row, Step, V3};
+use super::pvs::Lines;
+use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
 use super::window;
 use super::Model;
 use crate::kernel::predicates::orient3d;
@@ -157,6 +158,8 @@ struct Ctx<'a> {
     bounds: Option<&'a Bounds>,
     /// Per directed portal: its plane, for portals with exact `f64` vertices.
     planes: Vec<Option<Plane3>>,
+    /// Which lines count.
+    lines: Lines,
 }
 
 /// A decided extension: the witness line, its exact Plücker vector,
@@ -190,12 +193,13 @@ struct Plane3 {
 }
 
 impl Plane3 {
-    /// Whether every point of `pts` lies strictly behind the plane.
-    fn all_behind(&self, pts: &[[f64; 3]]) -> bool {
+    /// Whether every point of `pts` lies strictly behind the plane
+    /// ([`Lines::Closed`]), or on its closed back side ([`Lines::Open`]).
+    fn all_behind(&self, pts: &[[f64; 3]], lines: Lines) -> bool {
         let [a, b, c] = self.pts;
         pts.iter().all(|&w| {
             let s = orient3d(a, b, c, w);
-            s != Sign::Zero && s != self.front
+            s != self.front && (s != Sign::Zero || lines == Lines::Open)
         })
     }
 }
@@ -226,11 +230,15 @@ fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
 /// later), both with exact `f64` vertices and `b` strictly in front of
 /// `a`'s plane (so the closed polygons are disjoint): planes through an
 /// edge of one and a vertex of the other with `a` on the closed back side
-/// and `b` on the closed front side. A line crossing `a` and then `b` is in
-/// front of each of them (closed) from its crossing of `b` on: its plane
-/// function is `≤ 0` at the first crossing and `≥ 0` at the second, which
-/// comes strictly later because the polygons are disjoint.
-fn separators(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<Plane3> {
+/// and `b` on the closed front side, with a vertex of `b` strictly in
+/// front. A line crossing `a` and then `b` is in front of each of them
+/// (closed) from its crossing of `b` on: its plane function is `≤ 0` at the
+/// first crossing and `≥ 0` at the second, which comes strictly later
+/// because the polygons are disjoint. For [`Lines::Open`] `a` must also
+/// have a vertex strictly behind: then neither polygon lies in the plane,
+/// so their relative interiors lie strictly on the two sides, and a line
+/// through them is *strictly* in front from its crossing of `b` on.
+fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Plane3> {
     let mut out = Vec::new();
     for (edge_of, other) in [(a, b), (b, a)] {
         let m = edge_of.len();
@@ -248,6 +256,7 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<Plane3> {
                     if sa.iter().all(|&s| s != front)
                         && sb.iter().all(|&s| s != back)
                         && sb.contains(&front)
+                        && (lines == Lines::Closed || sa.contains(&back))
                     {
                         out.push(Plane3 {
                             pts: [e0, e1, v],
@@ -350,18 +359,21 @@ impl Ctx<'_> {
     /// `step`: its whole portal lies strictly behind the plane of a portal
     /// crossed before (a forward line is in front of each plane after
     /// crossing it), or behind a separating plane of an earlier portal and
-    /// the last one ([`separators`]).
+    /// the last one ([`separators`]). For [`Lines::Open`], on the closed
+    /// back side (a line through the relative interiors, strictly in order,
+    /// is strictly in front of each plane after crossing it).
     fn hidden(&self, levels: &mut [Level], step: &Step) -> bool {
         let g = &self.geom.portals[step.portal];
+        let lines = self.lines;
         for l in levels.iter() {
             let d = directed(self.model, l.step.portal, l.step.into);
             let behind = match &self.planes[d] {
-                Some(pl) if g.exact_f64 => pl.all_behind(&g.approx),
+                Some(pl) if g.exact_f64 => pl.all_behind(&g.approx, lines),
                 // Polygons without exact `f64` vertices: the same test on
                 // the grid, in big integers.
                 _ => g.verts.iter().all(|w| {
-                    crate::kernel::exact::sign(&(sight::dot3(&l.step.n, w) - &l.step.c))
-                        == Sign::Negative
+                    let s = crate::kernel::exact::sign(&(sight::dot3(&l.step.n, w) - &l.step.c));
+                    s == Sign::Negative || (s == Sign::Zero && lines == Lines::Open)
                 }),
             };
             if behind {
@@ -393,7 +405,7 @@ impl Ctx<'_> {
                         _ => false,
                     };
                     if apart {
-                        seps.extend(separators(&ga.approx, &gb.approx));
+                        seps.extend(separators(&ga.approx, &gb.approx, lines));
                     }
                 }
             }
@@ -404,14 +416,15 @@ impl Ctx<'_> {
             .as_ref()
             .expect("built")
             .iter()
-            .any(|pl| pl.all_behind(pts))
+            .any(|pl| pl.all_behind(pts, lines))
     }
 
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
-        sight::line_through(
+        sight::line_through_in(
             self.geom,
             levels.iter().map(|l| &l.step).chain([step]),
             line,
+            self.lines,
         )
     }
 
@@ -419,7 +432,7 @@ impl Ctx<'_> {
     fn extend(&self, levels: &mut [Level], step: &Step, stats: &mut Stats) -> Option<Extension> {
         let last = levels.last().expect("a sequence has a first portal");
         // 1. the parent's witness
-        if last.exact && passes(&last.pi, step) {
+        if last.exact && passes_in(&last.pi, step, self.lines) {
             stats[0] += 1;
             return Some((last.line, last.pi.clone(), true, None));
         }
@@ -458,7 +471,7 @@ impl Ctx<'_> {
             }
         };
         let first = &levels[0].step;
-        match cone.decide() {
+        match cone.decide(self.lines) {
             Decision::Hidden => {
                 stats[2] += 1;
                 None
@@ -597,7 +610,7 @@ impl Ctx<'_> {
         };
         let mut count = 1u64;
         let (line, pi) = first_line(self.geom, step0);
-        let w_exact = passes(&pi, step0);
+        let w_exact = passes_in(&pi, step0, self.lines);
         let mut path_portals: Vec<usize> = vec![p0];
         note(&mut found, &mut remaining, c1, &path_portals, line, w_exact);
         let mut path_cells: Vec<usize> = vec![a, c1];
@@ -743,8 +756,9 @@ pub(crate) fn run(
     bounds: Option<&Bounds>,
     sources: &[usize],
     progress: Option<&(dyn Fn() + Sync)>,
+    lines: Lines,
 ) -> ExactRun {
-    run_with(model, bounds, sources, progress, Some(WINDOW))
+    run_with(model, bounds, sources, progress, Some(WINDOW), lines)
 }
 
 /// [`run`] with the reuse of finished walks' reach behind `window`
@@ -755,6 +769,7 @@ fn run_with(
     sources: &[usize],
     progress: Option<&(dyn Fn() + Sync)>,
     window: Option<usize>,
+    lines: Lines,
 ) -> ExactRun {
     let geom = Geometry::new(model);
     let planes = (0..geom.steps.len())
@@ -768,6 +783,7 @@ fn run_with(
         geom: &geom,
         bounds,
         planes,
+        lines,
     };
     // The directed portals out of the sources, small bounds first (so that
     // the walks with large ones can prune with finished reach).
@@ -902,15 +918,15 @@ mod tests {
 
     /// Reusing finished walks changes how much is explored, never the
     /// visible sets or the witnesses; more reuse explores no more.
-    fn check_reuse(m: &Model) {
+    fn check_reuse(m: &Model, lines: Lines) {
         let all: Vec<usize> = (0..m.cells).collect();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(2)
             .build()
             .unwrap();
-        let none = pool.install(|| run_with(m, None, &all, None, None));
-        let some = pool.install(|| run_with(m, None, &all, None, Some(WINDOW)));
-        let most = pool.install(|| run_with(m, None, &all, None, Some(0)));
+        let none = pool.install(|| run_with(m, None, &all, None, None, lines));
+        let some = pool.install(|| run_with(m, None, &all, None, Some(WINDOW), lines));
+        let most = pool.install(|| run_with(m, None, &all, None, Some(0), lines));
         for r in [&some, &most] {
             assert_eq!(r.visible, none.visible);
             assert_eq!(r.witnesses, none.witnesses);
@@ -924,7 +940,7 @@ mod tests {
         );
         // Sources in another order and a subset: the same lists.
         let odd: Vec<usize> = all.iter().rev().copied().filter(|c| c % 2 == 1).collect();
-        let part = pool.install(|| run(m, None, &odd, None));
+        let part = pool.install(|| run(m, None, &odd, None, lines));
         for (i, &c) in odd.iter().enumerate() {
             assert_eq!(part.visible[i], none.visible[c]);
             assert_eq!(part.witnesses[i], none.witnesses[c]);
@@ -939,7 +955,8 @@ mod tests {
             seed: 7,
         })
         .unwrap();
-        check_reuse(&b.model);
+        check_reuse(&b.model, Lines::Closed);
+        check_reuse(&b.model, Lines::Open);
     }
 
     #[test]
@@ -952,6 +969,8 @@ mod tests {
             .or_else(|_| std::fs::read_to_string("/work/shared/data/librequake/lqdm13_a3.prt"))
             .expect("the shipped portal file");
         let m = Model::from_prt(&text).unwrap();
-        check_reuse(&sub_model(&m, 40));
+        let sub = sub_model(&m, 40);
+        check_reuse(&sub, Lines::Closed);
+        check_reuse(&sub, Lines::Open);
     }
 }

@@ -167,6 +167,38 @@ pub struct PvsOptions {
     /// For [`PvsMethod::Exact`]: how to prune the walk (the result is the
     /// same either way; only the time differs).
     pub prune: Prune,
+    /// For [`PvsMethod::Exact`]: which sight lines count (the baseline and
+    /// `might` are supersets under both conventions).
+    pub lines: Lines,
+}
+
+/// Which lines the exact PVS counts as sight lines ([`PvsOptions::lines`];
+/// see [`super::exact_pvs`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Lines {
+    /// Lines crossing every portal of a chain, in order, each forward, at a
+    /// point of the *closed* polygon: grazing lines count (three doorways
+    /// that only lines in one plane pass see each other). The default.
+    #[default]
+    Closed,
+    /// Lines crossing the *relative interior* of every portal of a chain,
+    /// strictly in order, each forward. Such lines form an open set, so a
+    /// visible pair always has a full-dimensional family of sight lines;
+    /// pairs seen only along a measure-zero set of lines (through a shared
+    /// edge or vertex, or in one plane) are hidden. A subset of
+    /// [`Lines::Closed`].
+    Open,
+}
+
+impl Lines {
+    /// The convention's name, as written in output files (`"closed"`,
+    /// `"open"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Lines::Closed => "closed",
+            Lines::Open => "open",
+        }
+    }
 }
 
 /// Conservative bounds that prune the exact walk ([`PvsOptions::prune`]).
@@ -189,6 +221,7 @@ impl Default for PvsOptions {
             method: PvsMethod::Baseline,
             threads: None,
             prune: Prune::Might,
+            lines: Lines::Closed,
         }
     }
 }
@@ -298,7 +331,7 @@ pub fn exact_pvs_progress(
                 (Some(b), Some(pvs))
             }
         };
-        let r = super::exact_pvs::run(model, bounds.as_ref(), sources, Some(done));
+        let r = super::exact_pvs::run(model, bounds.as_ref(), sources, Some(done), opts.lines);
         (r, base)
     };
     let (r, base) = match opts.threads {

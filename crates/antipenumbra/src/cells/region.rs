@@ -85,7 +85,7 @@ use rayon::prelude::*;
 
 use super::cone::{Cone, Decision};
 use super::exact_pvs::build_cone;
-use super::pvs::{exact_pvs_of, Prune, PvsMethod, PvsOptions};
+use super::pvs::{exact_pvs_of, Lines, Prune, PvsMethod, PvsOptions};
 use super::sight::{self, centroid, clip_step, line_points, passes, Geometry, Row, Step, V3};
 use super::{Model, Portal};
 use crate::kernel::exact::{self, decompose};
@@ -453,6 +453,7 @@ fn answer_all(model: &Model, queries: &[RegionQuery], prune: Prune) -> (Vec<Regi
                 method: PvsMethod::Exact,
                 threads: None,
                 prune,
+                lines: Lines::Closed,
             };
             let (p, _) = exact_pvs_of(model, &opts, &targets);
             let sets: Vec<Arc<Vec<bool>>> = p
@@ -823,7 +824,7 @@ impl Ctx<'_> {
                 build_cone(&steps, self.geom.grid)?
             }
         };
-        match cone.decide() {
+        match cone.decide(Lines::Closed) {
             Decision::Hidden => None,
             Decision::Visible(points, _) => {
                 let first = &levels[0].step;

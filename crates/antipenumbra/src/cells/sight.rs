@@ -51,6 +51,7 @@ use num_bigint::BigInt;
 use num_traits::{Signed, ToPrimitive, Zero};
 
 use super::clip::fitted_plane;
+use super::pvs::Lines;
 use super::{hull_2d, Model, Portal};
 use crate::kernel::exact::{self, decompose};
 use crate::kernel::Sign;
@@ -696,11 +697,21 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
 /// Whether the line with exact Plücker vector `pi` (real units) crosses
 /// `step`'s plane forward at a point of its closed polygon.
 pub(crate) fn passes(pi: &[BigInt; 6], step: &Step) -> bool {
+    passes_in(pi, step, Lines::Closed)
+}
+
+/// [`passes`] under the convention `lines`: for [`Lines::Open`], at a
+/// point of the open polygon (every row strictly positive; for a clipped
+/// step, strictly in front of the previous portal's plane too).
+pub(crate) fn passes_in(pi: &[BigInt; 6], step: &Step, lines: Lines) -> bool {
     let u = direction(pi);
     if !dot3(&u, &step.n).is_positive() {
         return false;
     }
-    step.rows.iter().all(|r| r.side(pi) != Sign::Negative)
+    match lines {
+        Lines::Closed => step.rows.iter().all(|r| r.side(pi) != Sign::Negative),
+        Lines::Open => step.rows.iter().all(|r| r.side(pi) == Sign::Positive),
+    }
 }
 
 /// A mean point of a polygon (construction).
@@ -721,7 +732,17 @@ pub(crate) fn centroid(pts: &[[f64; 3]]) -> [f64; 3] {
 pub(crate) fn line_through<'s>(
     geom: &Geometry,
     steps: impl IntoIterator<Item = &'s Step>,
+    line: [[f64; 3]; 2],
+) -> Option<[BigInt; 6]> {
+    line_through_in(geom, steps, line, Lines::Closed)
+}
+
+/// [`line_through`] under the convention `lines` ([`passes_in`]).
+pub(crate) fn line_through_in<'s>(
+    geom: &Geometry,
+    steps: impl IntoIterator<Item = &'s Step>,
     [a, b]: [[f64; 3]; 2],
+    lines: Lines,
 ) -> Option<[BigInt; 6]> {
     if a == b || !a.iter().chain(&b).all(|v| v.is_finite()) {
         return None;
@@ -730,7 +751,10 @@ pub(crate) fn line_through<'s>(
     if is_point(&pi) {
         return None;
     }
-    steps.into_iter().all(|s| passes(&pi, s)).then_some(pi)
+    steps
+        .into_iter()
+        .all(|s| passes_in(&pi, s, lines))
+        .then_some(pi)
 }
 
 /// Whether a line's direction `u` (grid) is zero.

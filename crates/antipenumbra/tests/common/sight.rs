@@ -40,6 +40,17 @@ pub fn le(a: &Frac, b: &Frac) -> bool {
 /// the portals of `seq` (convex windings), checking that it crosses each
 /// plane at a point of the closed polygon, in order. Exact.
 pub fn crossings(m: &Model, seq: &[usize], line: [[f64; 3]; 2]) -> Result<Vec<Frac>, String> {
+    crossings_in(m, seq, line, false)
+}
+
+/// [`crossings`], with `open`: at a point of each portal's *relative
+/// interior* (strictly inside every edge), strictly in order.
+pub fn crossings_in(
+    m: &Model,
+    seq: &[usize],
+    line: [[f64; 3]; 2],
+    open: bool,
+) -> Result<Vec<Frac>, String> {
     let [a, b] = line;
     let mut out: Vec<Frac> = Vec::new();
     for &q in seq {
@@ -55,6 +66,9 @@ pub fn crossings(m: &Model, seq: &[usize], line: [[f64; 3]; 2]) -> Result<Vec<Fr
         }
         if !pos && !neg {
             return Err(format!("lies in the plane of portal {q}"));
+        }
+        if open && sides.contains(&Sign::Zero) {
+            return Err(format!("meets the boundary of portal {q}"));
         }
         let mut all: Vec<f64> = Vec::new();
         for p in [a, b, poly[0], poly[1], poly[2]] {
@@ -88,6 +102,11 @@ pub fn crossings(m: &Model, seq: &[usize], line: [[f64; 3]; 2]) -> Result<Vec<Fr
         if let Some(prev) = out.last() {
             if !le(prev, &t) {
                 return Err(format!("reaches portal {q} before the previous one"));
+            }
+            if open && le(&t, prev) {
+                return Err(format!(
+                    "reaches portal {q} where it meets the previous one"
+                ));
             }
         }
         out.push(t);
