@@ -13,6 +13,34 @@
 //! that leaves and enters cells only through portal interiors is such a
 //! line, so every sampled sight line is reported visible.
 //!
+//! # The open convention ([`Lines::Open`])
+//!
+//! With `lines = Open`, `B` is visible from `A` when some line crosses the
+//! *relative interiors* of the portals of such a chain, each forward,
+//! strictly in order (each crossing strictly after the previous one). The
+//! set of such lines is open, so a visible pair always has a
+//! full-dimensional family of sight lines, as a renderer sees: pairs seen
+//! only along lines in one plane (three aligned doorways), through one
+//! point (doorways meeting at a corner) or along a portal's edge are
+//! hidden. It is a subset of the closed PVS; a segment through portal
+//! interiors (the sampled sight lines) is such a line. A fan of portals
+//! around one shared edge, turning by less than half a turn, stays visible:
+//! lines passing near the edge cross the portals in turn; what the open
+//! convention drops are chains that only lines through the edge (or a
+//! point, or in a plane) pass, which no nearby line follows.
+//!
+//! Every step below becomes strict: the rows of a (clipped) portal are
+//! strictly positive on a line through its relative interior; a clip row
+//! strictly positive puts the crossing strictly in front of the previous
+//! portal's plane, i.e. strictly after the previous crossing (for real
+//! portal files the new portal may straddle that plane, and then a
+//! closed line may cross both at one point of the planes' common line;
+//! the open convention does not count it). The decision is the cone's
+//! open decision, exact with no gap ([`super::cone`]). Because the visible
+//! sets are open, every visible pair should get an exact witness (a line
+//! checked with strict inequalities); `AP_EXACT_STATS` counts those that
+//! do not.
+//!
 //! # Ordering
 //!
 //! The Plücker constraints of a portal only say that the line crosses its
@@ -44,7 +72,7 @@
 //! first:
 //!
 //! 1. the parent's witness line, if it also passes the new portal (checked
-//!    exactly: [`super::sight::passes`]);
+//!    exactly: [`super::sight::passes_in`]; strictly for open lines);
 //! 2. exact side tests (`orient3d` on exact `f64` vertices) that prove no
 //!    line passes: the new portal lies strictly behind the plane of a
 //!    portal crossed before, or behind a separating plane of an earlier
@@ -53,10 +81,14 @@
 //!    on the closed front side; used only when the last portal is strictly
 //!    in front of the earlier one's plane, so that the two polygons are
 //!    disjoint and every line crosses the plane forward in between). This
-//!    is Quake's separator test, decided exactly; it needs no cone;
+//!    is Quake's separator test, decided exactly; it needs no cone. For
+//!    open lines: on the closed back side of an earlier portal's plane, or
+//!    of a separating plane that neither polygon lies in (then the
+//!    relative interiors lie strictly on its two sides, and a line through
+//!    them is strictly in front of it after the last portal);
 //! 3. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
-//!    exactly on every portal of the sequence;
+//!    exactly on every portal of the sequence (strictly for open lines);
 //! 4. the cone of the sequence ([`super::cone::Cone`]): the parent's cone
 //!    with the new rows inserted (built from all rows when the parent's
 //!    has a lineality line), then [`super::cone::Cone::decide`]. Every
@@ -95,8 +127,11 @@
 //! position `i` uses exactly the reach of the walks at positions below
 //! `i − WINDOW` (it waits for them), so the sequence counts are the same for
 //! any number of threads. Shards of sources reuse only their own walks and
-//! explore at least as many sequences as one run. Setting the environment
-//! variable `AP_EXACT_STATS` prints how the extensions were decided.
+//! explore at least as many sequences as one run. A run has one
+//! convention, so the reach it reuses is always of that convention; the
+//! baseline's and `might`'s bounds contain the closed reach, hence the open
+//! one, and prune both. Setting the environment variable `AP_EXACT_STATS`
+//! prints how the extensions were decided.
 
 use std::rc::Rc;
 use std::sync::atomic::{AtomicUsize, Ordering};
