@@ -909,6 +909,17 @@ fn run_with(
             (visible, ws)
         })
         .collect();
+    if std::env::var_os("AP_EXACT_STATS").is_some() {
+        let pairs: usize = per.iter().map(|(_, ws)| ws.len()).sum();
+        let inexact: usize = per
+            .iter()
+            .map(|(_, ws)| ws.iter().filter(|w| !w.exact).count())
+            .sum();
+        eprintln!(
+            "exact walk ({} lines): {pairs} visible pairs (sources to other cells), {inexact} without an exact witness",
+            lines.name()
+        );
+    }
     let (visible, witnesses) = per.into_iter().unzip();
     ExactRun {
         visible,
