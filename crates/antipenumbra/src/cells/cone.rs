@@ -41,7 +41,11 @@
 //!    the whole edge), is genuine when its tight set misses a row of every
 //!    portal: visible. If no such zero is genuine, hidden.
 //!
-//! Case 5's last step is where the decision relies on the zeros of a
+//! That `q` is semidefinite on `C` when case 4 finds no sign change is
+//! proved in the next section (the proof needs only that every face of
+//! dimension at most 4 is tight on a real row, which holds for any `C`:
+//! a cone of lower dimension has real implicit equalities). Case 5's last
+//! step is where the decision relies on the zeros of a
 //! semidefinite `q` showing at rays and edges: a genuine zero strictly
 //! inside a face of dimension ≥ 2 whose every ray and edge zero lies in a
 //! portal plane would be missed. We know of no sequence where this happens;
@@ -78,7 +82,9 @@
 //!   negative definite quadratic part, `q` on `V = W ∩ ker w`. Then `q|W` is
 //!   non-degenerate of signature `(1, dim G − 1)`, and `V` negative definite
 //!   in a form of signature `(3, 3)` gives `dim G ≤ 4`. `G` is a proper face
-//!   (`C` has dimension 6, or 5 ⊕ `L`), so it is tight on some real row
+//!   (`C` has dimension 6, or 5 ⊕ `L`; for the closed decision, a `C` of
+//!   lower dimension has real implicit equalities), so it is tight on some
+//!   real row
 //!   `a_t = J Π(e_t)`, the row of a real line (a portal edge, or a clip
 //!   edge); `U = W^⊙` (spanned by the tight rows' lines, holding `L` too
 //!   when there is one) has signature `(2, 4 − dim G)`. For `dim G = 4`, `U`
