@@ -132,11 +132,12 @@ pub struct PvsArgs {
     #[arg(long)]
     pub threads: Option<usize>,
 
-    /// How the exact walk is pruned: `might` (the baseline's cheap
-    /// per-portal supersets, the default), `baseline` (the full baseline
-    /// first, tighter but slow on real portal files) or `none`. The result
-    /// is the same.
-    #[arg(long, value_enum, default_value_t = PruneArg::Might)]
+    /// How the exact walk is pruned: `auto` (the default: the cheap
+    /// per-portal `might` supersets where they hold at most 512 cells,
+    /// elsewhere only the exact reach of finished walks), `might` (every
+    /// `might` set), `baseline` (the full baseline first, tighter but slow
+    /// on real portal files) or `none`. The result is the same.
+    #[arg(long, value_enum, default_value_t = PruneArg::Auto)]
     pub prune: PruneArg,
 
     /// Output file (`-`: standard output).
@@ -153,6 +154,9 @@ pub enum PruneArg {
     Might,
     /// The full baseline.
     Baseline,
+    /// The cheap per-portal supersets where they are small (at most 512
+    /// cells).
+    Auto,
 }
 
 /// Subcommands of `pvs`.
@@ -366,6 +370,7 @@ pub fn pvs(args: PvsArgs) -> anyhow::Result<Vec<u8>> {
             PruneArg::None => Prune::None,
             PruneArg::Might => Prune::Might,
             PruneArg::Baseline => Prune::Baseline,
+            PruneArg::Auto => Prune::Auto,
         },
     };
     let mut doc;

@@ -3,7 +3,7 @@
 //! ```text
 //! antipenumbra region MODEL --from A --cell B --box X0,Y0,Z0,X1,Y1,Z1 [--from-box X0,Y0,Z0,X1,Y1,Z1]
 //! antipenumbra region MODEL --queries QUERIES.json
-//!                     [--prune none|might|baseline] [--threads T] [--format text|json] [-o FILE]
+//!                     [--prune none|auto|might|baseline] [--threads T] [--format text|json] [-o FILE]
 //! ```
 //!
 //! Does cell `A` (or the box `--from-box` in it) see any point of the box
@@ -66,8 +66,8 @@ pub struct RegionArgs {
 
     /// How to bound the walks besides the box itself: `none` (the
     /// default), or first the exact PVS of the target cells, pruned with
-    /// `might` or the full `baseline` (pays for many queries per target
-    /// cell). The answers are the same.
+    /// `auto`, `might` or the full `baseline` (see `pvs --prune`; pays for
+    /// many queries per target cell). The answers are the same.
     #[arg(long, value_enum, default_value_t = PruneArg::None)]
     pub prune: PruneArg,
 
@@ -312,6 +312,7 @@ pub fn run(args: RegionArgs) -> anyhow::Result<Vec<u8>> {
             PruneArg::None => Prune::None,
             PruneArg::Might => Prune::Might,
             PruneArg::Baseline => Prune::Baseline,
+            PruneArg::Auto => Prune::Auto,
         },
     };
     let run = region_visibility(&model, &queries, &opts)

@@ -137,6 +137,43 @@ fn exact_is_inside_the_baseline_without_pruning() {
     assert!(p.totals().pairs < base.totals().pairs);
 }
 
+/// Every `--prune` choice gives the same visible sets and witnesses; the
+/// default is `Auto`.
+fn check_prune_choices(m: &Model, name: &str) {
+    assert_eq!(PvsOptions::default().prune, Prune::Auto);
+    let all: Vec<usize> = (0..m.cells).collect();
+    let none = exact_pvs(m, &exact(2, false));
+    for prune in [Prune::Might, Prune::Baseline, Prune::Auto] {
+        let opts = PvsOptions {
+            prune,
+            ..exact(2, false)
+        };
+        let (p, base) = exact_pvs_of(m, &opts, &all);
+        assert_eq!(p.visible, none.visible, "{name}: {prune:?}");
+        for (a, b) in p.witnesses.iter().zip(&none.witnesses) {
+            assert_eq!(a, b, "{name}: {prune:?} (left), none (right)");
+        }
+        assert_eq!(p.witnesses.len(), none.witnesses.len(), "{name}: {prune:?}");
+        assert_eq!(base.is_some(), prune == Prune::Baseline);
+    }
+}
+
+#[test]
+fn every_prune_choice_gives_the_same_pvs_and_witnesses() {
+    let b = build(150, 2, 8);
+    check_prune_choices(&b.model, "building 150/2/8");
+    // (Around cell 300 of lqdm13_a3.prt the witnesses differ: a known cone
+    // bug, see `cone_of_a_grazing_chain_is_visible` in `exact_pvs.rs`.)
+    for (name, start, cells) in [("lqdm13_a3.prt", 0, 30), ("start.prt", 40, 14)] {
+        let text = data_file(name).unwrap_or_else(|| panic!("cannot find {name}"));
+        let m = Model::from_prt(&text).unwrap();
+        check_prune_choices(
+            &sub_model(&m, start, cells),
+            &format!("{name} around {start}"),
+        );
+    }
+}
+
 #[test]
 fn results_do_not_depend_on_threads_or_runs() {
     let b = build(150, 2, 4);

@@ -140,15 +140,21 @@ pub(crate) struct ExactRun {
     pub sequences: u64,
 }
 
-/// Baseline bounds used for pruning.
+/// Conservative bounds used for pruning (the baseline's, or the cheap
+/// `might` sets).
 pub(crate) struct Bounds {
-    /// Per cell: the baseline PVS (sorted). The walk bounds with `reach`
-    /// alone (tighter: every cell's set is the union of its portals').
-    #[allow(dead_code)]
-    pub pvs: Vec<Vec<usize>>,
     /// Per directed portal (`2 p`: into `cells[1]`; `2 p + 1`: into
-    /// `cells[0]`): the cells the baseline reaches through it, sorted.
-    pub reach: Vec<Vec<u32>>,
+    /// `cells[0]`): a superset of the cells lines through it reach, sorted;
+    /// `None`: no bound (every cell; [`super::pvs::Prune::Auto`] drops the
+    /// bounds too loose to pay).
+    pub reach: Vec<Option<Vec<u32>>>,
+}
+
+impl Bounds {
+    /// The bound of directed portal `d`, if it has one.
+    fn of(&self, d: usize) -> Option<&[u32]> {
+        self.reach[d].as_deref()
+    }
 }
 
 struct Ctx<'a> {
@@ -577,7 +583,7 @@ impl Ctx<'_> {
         let settled = |found: &FxHashMap<u32, Witness>, c: u32| {
             c as usize == a || found.get(&c).is_some_and(|w| w.exact)
         };
-        let root_bound: Option<Rc<[u32]>> = self.bounds.map(|b| Rc::from(&b.reach[d][..]));
+        let root_bound: Option<Rc<[u32]>> = self.bounds.and_then(|b| b.of(d)).map(Rc::from);
         let mut remaining = root_bound
             .as_ref()
             .map(|b| b.iter().filter(|&&c| c as usize != a).count());
@@ -639,7 +645,7 @@ impl Ctx<'_> {
             // The bound of the subtree below `p`: the parent's, cut by what
             // `p` reaches as a source portal (exactly when finished).
             let dn = directed(self.model, p, next);
-            let own: Option<&[u32]> = done(dn).or(self.bounds.map(|b| &b.reach[dn][..]));
+            let own: Option<&[u32]> = done(dn).or(self.bounds.and_then(|b| b.of(dn)));
             let bound: Option<Rc<[u32]>> = match (&parent.bound, own) {
                 (Some(b), Some(o)) => Some(Rc::from(intersect_sorted(b, o))),
                 (Some(b), None) => Some(b.clone()),
@@ -795,7 +801,13 @@ fn run_with(
         }
     }
     let mut order: Vec<usize> = (0..wanted.len()).filter(|&d| wanted[d]).collect();
-    order.sort_by_key(|&d| (bounds.map_or(0, |b| b.reach[d].len()), d));
+    // (Directed portals without a bound go last.)
+    order.sort_by_key(|&d| {
+        (
+            bounds.map_or(0, |b| b.of(d).map_or(usize::MAX, <[u32]>::len)),
+            d,
+        )
+    });
     let mut position = vec![usize::MAX; wanted.len()];
     for (i, &d) in order.iter().enumerate() {
         position[d] = i;
@@ -872,12 +884,12 @@ mod tests {
     use crate::cells::building::{self, BuildingOptions};
     use crate::cells::Portal;
 
-    /// The first `count` cells of `m` in breadth-first order from cell 0,
-    /// and the portals among them, renumbered.
-    fn sub_model(m: &Model, count: usize) -> Model {
+    /// The first `count` cells of `m` in breadth-first order from cell
+    /// `start`, and the portals among them, renumbered.
+    fn sub_model(m: &Model, start: usize, count: usize) -> Model {
         let mut id = vec![usize::MAX; m.cells];
-        let mut queue = vec![0usize];
-        id[0] = 0;
+        let mut queue = vec![start];
+        id[start] = 0;
         let mut head = 0;
         let mut n = 1;
         while head < queue.len() && n < count {
@@ -931,6 +943,155 @@ mod tests {
         }
     }
 
+    /// The exact reach of every directed portal, each walk on its own (no
+    /// bounds, no reuse): the independent truth the bounds must hold.
+    fn exact_reach(m: &Model) -> Vec<Vec<u32>> {
+        let geom = Geometry::new(m);
+        let planes = (0..geom.steps.len())
+            .map(|d| {
+                let s = geom.steps[d].as_ref()?;
+                portal_plane(&geom.portals[d / 2], &s.n)
+            })
+            .collect();
+        let ctx = Ctx {
+            model: m,
+            geom: &geom,
+            bounds: None,
+            planes,
+        };
+        (0..2 * m.portals.len())
+            .map(|d| ctx.portal_walk(d, &|_| None).reach)
+            .collect()
+    }
+
+    /// `inner ⊆ outer`, both sorted.
+    fn contained(inner: &[u32], outer: &[u32]) -> bool {
+        inner.iter().all(|c| outer.binary_search(c).is_ok())
+    }
+
+    /// The capped `might` bounds ([`super::super::pvs::Prune::Auto`]) hold
+    /// the exact reach of every directed portal they bound (and so the
+    /// exact PVS of every cell whose portals are all bounded), no cap gives
+    /// the full `might` sets, and the walk pruned with them finds the same
+    /// visible sets and witnesses as without bounds. (A capped set can be
+    /// larger than the full `might` set: the symmetric tightening has fewer
+    /// bounds to go by.) Returns how many directed portals the smallest cap
+    /// left bounded and unbounded.
+    fn check_capped(m: &Model, caps: &[usize]) -> (usize, usize) {
+        use crate::cells::pvs::{capped_might_bounds, might_bounds};
+        let truth = exact_reach(m);
+        let full = might_bounds(m);
+        let all: Vec<usize> = (0..m.cells).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let plain = pool.install(|| run_with(m, None, &all, None, Some(WINDOW)));
+        // The exact PVS of a cell, from the independent walks.
+        let pvs_of = |a: usize| -> Vec<u32> {
+            let mut v = vec![a as u32];
+            for &(p, o) in m.neighbors(a) {
+                v.extend_from_slice(&truth[directed(m, p, o)]);
+            }
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        for a in 0..m.cells {
+            let v: Vec<u32> = plain.visible[a].iter().map(|&c| c as u32).collect();
+            assert_eq!(
+                v,
+                pvs_of(a),
+                "cell {a}: the walks agree with the per-portal truth"
+            );
+        }
+        let mut counts = (0, 0);
+        for (k, &cap) in caps.iter().enumerate() {
+            let b = capped_might_bounds(m, cap);
+            let mut bounded = 0;
+            for (d, r) in b.reach.iter().enumerate() {
+                let Some(r) = r else { continue };
+                bounded += 1;
+                assert!(r.len() <= cap, "cap {cap}: bound {d} has {} cells", r.len());
+                assert!(
+                    contained(&truth[d], r),
+                    "cap {cap}: directed portal {d} reaches {:?}, bound {:?}",
+                    truth[d],
+                    r
+                );
+            }
+            for a in 0..m.cells {
+                let mut v = vec![a as u32];
+                let mut all_bounded = true;
+                for &(p, o) in m.neighbors(a) {
+                    match b.of(directed(m, p, o)) {
+                        Some(r) => v.extend_from_slice(r),
+                        None => all_bounded = false,
+                    }
+                }
+                if all_bounded {
+                    v.sort_unstable();
+                    v.dedup();
+                    assert!(contained(&pvs_of(a), &v), "cap {cap}: cell {a}");
+                }
+            }
+            if k == 0 {
+                counts = (bounded, b.reach.len() - bounded);
+            }
+            let pruned = pool.install(|| run_with(m, Some(&b), &all, None, Some(WINDOW)));
+            assert_eq!(pruned.visible, plain.visible, "cap {cap}");
+            assert_eq!(pruned.witnesses, plain.witnesses, "cap {cap}");
+        }
+        // Without a cap: the full might sets, which hold the truth too.
+        let b = capped_might_bounds(m, usize::MAX);
+        assert_eq!(b.reach, full.reach);
+        for (d, t) in truth.iter().enumerate() {
+            let f = full.of(d).expect("the full might bounds every portal");
+            assert!(contained(t, f), "might of {d}: {t:?} not in {f:?}");
+        }
+        let pruned = pool.install(|| run_with(m, Some(&full), &all, None, Some(WINDOW)));
+        assert_eq!(pruned.visible, plain.visible, "full might");
+        for (a, b) in pruned.witnesses.iter().zip(&plain.witnesses) {
+            assert_eq!(a, b, "full might (left), none (right)");
+        }
+        counts
+    }
+
+    #[test]
+    fn capped_might_bounds_hold_the_exact_reach_on_a_building() {
+        let b = building::generate(&BuildingOptions {
+            rooms: 120,
+            floors: 2,
+            seed: 3,
+        })
+        .unwrap();
+        let (bounded, unbounded) = check_capped(&b.model, &[24, 60, 200]);
+        // The small cap leaves some portals bounded and drops others.
+        assert!(bounded > 0 && unbounded > 0, "{bounded} / {unbounded}");
+    }
+
+    #[test]
+    fn capped_might_bounds_hold_the_exact_reach_on_portal_file_pieces() {
+        // (Pieces kept small: the unbounded walks on start.prt are slow.)
+        for (name, start, cells) in [("lqdm13_a3.prt", 0, 30), ("start.prt", 40, 14)] {
+            let path = format!(
+                "{}/../../../shared/data/librequake/{name}",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let text = std::fs::read_to_string(path)
+                .or_else(|_| {
+                    std::fs::read_to_string(format!("/work/shared/data/librequake/{name}"))
+                })
+                .expect("the shipped portal file");
+            let m = sub_model(&Model::from_prt(&text).unwrap(), start, cells);
+            let (bounded, unbounded) = check_capped(&m, &[6, 12]);
+            assert!(
+                bounded > 0 && unbounded > 0,
+                "{name}: {bounded} / {unbounded}"
+            );
+        }
+    }
+
     #[test]
     fn reuse_keeps_results_on_a_building() {
         let b = building::generate(&BuildingOptions {
@@ -952,6 +1113,50 @@ mod tests {
             .or_else(|_| std::fs::read_to_string("/work/shared/data/librequake/lqdm13_a3.prt"))
             .expect("the shipped portal file");
         let m = Model::from_prt(&text).unwrap();
-        check_reuse(&sub_model(&m, 40));
+        check_reuse(&sub_model(&m, 0, 40));
+    }
+
+    /// Known bug, not fixed here (`cone.rs` belongs to other work): on this
+    /// piece of `lqdm13_a3.prt` the chain of portals 2, 0, 22 (cells 15 →
+    /// 14 → 2 → 8) is passed by an exact line through a vertex of each
+    /// portal (checked with [`sight::line_through`]; the same line passes
+    /// the longer chain 6, 2, 0, 22, whose cone says visible), but its cone
+    /// decides `Hidden`. The walks from directed portals then miss cell 8
+    /// through that chain (it is found through another one), and a walk
+    /// that reuses their reach finds another first witness than one that
+    /// does not. Run with `cargo test --release -p antipenumbra --lib
+    /// grazing_chain -- --ignored`.
+    #[test]
+    #[ignore = "known bug: Cone::decide says hidden on a chain an exact grazing line passes"]
+    fn cone_of_a_grazing_chain_is_visible() {
+        let path = "/work/shared/data/librequake/lqdm13_a3.prt";
+        let text = std::fs::read_to_string(format!(
+            "{}/../../../shared/data/librequake/lqdm13_a3.prt",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .or_else(|_| std::fs::read_to_string(path))
+        .expect("the shipped portal file");
+        let m = sub_model(&Model::from_prt(&text).unwrap(), 300, 24);
+        let geom = Geometry::new(&m);
+        let line = [[480.0, -288.0, 704.0], [0.0, -160.0, 768.0]];
+        let mut steps: Vec<Step> = Vec::new();
+        for (p, into) in [(2usize, 14usize), (0, 2), (22, 8)] {
+            let base = geom.step(&m, p, into).expect("a step").clone();
+            let st = match steps.last() {
+                None => base,
+                Some(prev) => sight::clip_step(&geom, prev, &base).expect("not clipped away"),
+            };
+            steps.push(st);
+        }
+        let refs: Vec<&Step> = steps.iter().collect();
+        assert!(
+            sight::line_through(&geom, refs.iter().copied(), line).is_some(),
+            "the line passes every portal exactly"
+        );
+        let cone = build_cone(&refs, geom.grid).expect("rank");
+        assert!(
+            matches!(cone.decide(), Decision::Visible(..)),
+            "the cone says hidden"
+        );
     }
 }

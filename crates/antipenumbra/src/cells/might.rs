@@ -469,6 +469,27 @@ pub(crate) fn might_of_portal(
     p: usize,
     scratch: &mut Scratch,
 ) -> ([Vec<u32>; 2], u64) {
+    let ([a, b], passed) = capped_might_of_portal(model, fronts, p, scratch, usize::MAX);
+    (
+        [
+            a.expect("no cap: every flood finishes"),
+            b.expect("no cap: every flood finishes"),
+        ],
+        passed,
+    )
+}
+
+/// [`might_of_portal`], giving up on a flood (`None`: no bound) as soon as
+/// it has reached more than `cap` cells, so that its cost and its size stay
+/// below `cap` (see [`super::pvs::Prune::Auto`]). A flood that finishes is
+/// the same set as without a cap.
+pub(crate) fn capped_might_of_portal(
+    model: &Model,
+    fronts: &[PortalFront],
+    p: usize,
+    scratch: &mut Scratch,
+    cap: usize,
+) -> ([Option<Vec<u32>>; 2], u64) {
     scratch.next_source();
     let cells = model.portals[p].cells;
     let mut passed = 0;
@@ -478,7 +499,7 @@ pub(crate) fn might_of_portal(
         } else {
             (cells[1], cells[0])
         };
-        let (v, n) = flood(model, fronts, p, into_second, from, to, scratch);
+        let (v, n) = flood(model, fronts, p, into_second, from, to, scratch, cap);
         passed += n;
         v
     });
@@ -486,7 +507,9 @@ pub(crate) fn might_of_portal(
 }
 
 /// The two-phase flood of the [module documentation](self) for source
-/// portal `p` entered from `from` into `to`.
+/// portal `p` entered from `from` into `to`; `None` once it reaches more
+/// than `cap` cells.
+#[allow(clippy::too_many_arguments)]
 fn flood(
     model: &Model,
     fronts: &[PortalFront],
@@ -495,7 +518,8 @@ fn flood(
     from: usize,
     to: usize,
     sc: &mut Scratch,
-) -> (Vec<u32>, u64) {
+    cap: usize,
+) -> (Option<Vec<u32>>, u64) {
     sc.visit = sc.visit.wrapping_add(1);
     if sc.visit == 0 {
         sc.seen0.fill(0);
@@ -542,6 +566,9 @@ fn flood(
             passed += 1;
             if fresh {
                 out.push(y as u32);
+                if out.len() > cap {
+                    return (None, passed);
+                }
             }
         }
     }
@@ -556,7 +583,7 @@ fn flood(
     } else {
         out.sort_unstable();
     }
-    (out, passed)
+    (Some(out), passed)
 }
 
 /// Whether a sight line may cross portal `a` and later portal `b`, each
@@ -611,10 +638,24 @@ fn touches(fs: &PortalFront, s_side: i8, ft: &PortalFront, t_side: i8, t_wrt_s: 
 /// forward the other way, in reverse order), so what `a` sees sees `a`.
 /// Returns the number of rounds that changed something.
 pub(crate) fn symmetrize(model: &Model, reach: &mut [Vec<u32>]) -> usize {
+    let mut some: Vec<Option<Vec<u32>>> =
+        reach.iter_mut().map(|r| Some(std::mem::take(r))).collect();
+    let rounds = symmetrize_some(model, &mut some);
+    for (r, s) in reach.iter_mut().zip(some) {
+        *r = s.expect("bounded in, bounded out");
+    }
+    rounds
+}
+
+/// [`symmetrize`] for bounds of which some are missing (`None`: every
+/// cell). A cell with a portal without a bound has no bound `M(c)` and
+/// keeps whatever reaches it; a missing bound stays missing.
+pub(crate) fn symmetrize_some(model: &Model, reach: &mut [Option<Vec<u32>>]) -> usize {
     let from = |d: usize| model.portals[d / 2].cells[d % 2];
     let mut rounds = 0;
     for _ in 0..8 {
-        let bound: Vec<Vec<u32>> = (0..model.cells)
+        // M(c), or `None` when one of `c`'s portals has no bound.
+        let bound: Vec<Option<Vec<u32>>> = (0..model.cells)
             .into_par_iter()
             .map(|c| {
                 let mut v = vec![c as u32];
@@ -624,24 +665,28 @@ pub(crate) fn symmetrize(model: &Model, reach: &mut [Vec<u32>]) -> usize {
                     } else {
                         2 * p + 1
                     };
-                    v.extend_from_slice(&reach[d]);
+                    v.extend_from_slice(reach[d].as_ref()?);
                 }
                 v.sort_unstable();
                 v.dedup();
-                v
+                Some(v)
             })
             .collect();
         // seen_by[a]: the cells whose bound holds `a`, sorted.
         let mut seen_by: Vec<Vec<u32>> = vec![Vec::new(); model.cells];
         for (c, v) in bound.iter().enumerate() {
-            for &a in v {
+            for &a in v.iter().flatten() {
                 seen_by[a as usize].push(c as u32);
             }
         }
+        let unbounded: Vec<bool> = bound.iter().map(Option::is_none).collect();
         let changed: usize = reach
             .par_iter_mut()
             .enumerate()
             .map(|(d, r)| {
+                let Some(r) = r.as_mut() else {
+                    return 0;
+                };
                 let t = &seen_by[from(d)];
                 let before = r.len();
                 let mut j = 0;
@@ -649,7 +694,7 @@ pub(crate) fn symmetrize(model: &Model, reach: &mut [Vec<u32>]) -> usize {
                     while j < t.len() && t[j] < c {
                         j += 1;
                     }
-                    j < t.len() && t[j] == c
+                    unbounded[c as usize] || (j < t.len() && t[j] == c)
                 });
                 before - r.len()
             })

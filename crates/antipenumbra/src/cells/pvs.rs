@@ -181,6 +181,14 @@ pub enum Prune {
     /// cheaper overall, on real portal files its floods can cost more than
     /// the exact walk; its PVS comes back from [`exact_pvs_of`]).
     Baseline,
+    /// The `might` sets where they are small enough to pay (the default):
+    /// the flood of a directed portal that reaches more than 512 cells is
+    /// given up and that portal is bounded only by the exact reach of
+    /// finished walks, as with [`Prune::None`]. On large buildings `might`
+    /// grows with the square of the size while what a room sees does not,
+    /// so the full sets cost more time and memory than they save; on the
+    /// portal files every set stays (the largest has a few hundred cells).
+    Auto,
 }
 
 impl Default for PvsOptions {
@@ -188,7 +196,7 @@ impl Default for PvsOptions {
         PvsOptions {
             method: PvsMethod::Baseline,
             threads: None,
-            prune: Prune::Might,
+            prune: Prune::Auto,
         }
     }
 }
@@ -281,6 +289,7 @@ pub fn exact_pvs_progress(
         let (bounds, base) = match opts.prune {
             Prune::None => (None, None),
             Prune::Might => (Some(might_bounds(model)), None),
+            Prune::Auto => (Some(capped_might_bounds(model, auto_cap())), None),
             Prune::Baseline => {
                 let t = Instant::now();
                 let (visible, sequences, reach) = baseline_inner(model);
@@ -292,8 +301,7 @@ pub fn exact_pvs_progress(
                     witnesses: Vec::new(),
                 };
                 let b = Bounds {
-                    pvs: pvs.visible.clone(),
-                    reach,
+                    reach: reach.into_iter().map(Some).collect(),
                 };
                 (Some(b), Some(pvs))
             }
@@ -419,14 +427,56 @@ fn cell_sets(model: &Model, reach: &[Vec<u32>]) -> Vec<Vec<usize>> {
         .collect()
 }
 
-/// The cheap `might` supersets as pruning bounds: per cell the union over
-/// its portals (and itself), per directed portal its set.
-fn might_bounds(model: &Model) -> Bounds {
+/// The cheap `might` supersets as pruning bounds, per directed portal.
+pub(crate) fn might_bounds(model: &Model) -> Bounds {
     let (reach, _) = might_sets(model);
     Bounds {
-        pvs: cell_sets(model, &reach),
-        reach,
+        reach: reach.into_iter().map(Some).collect(),
     }
+}
+
+/// [`Prune::Auto`]'s limit on a `might` bound: a flood that reaches more
+/// cells is dropped. `AP_MIGHT_CAP=N` overrides it (diagnostics).
+pub(crate) const AUTO_CAP: usize = 512;
+
+fn auto_cap() -> usize {
+    static S: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *S.get_or_init(|| {
+        std::env::var("AP_MIGHT_CAP")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(AUTO_CAP)
+    })
+}
+
+/// The `might` bounds of at most `cap` cells (see [`Prune::Auto`]): every
+/// flood that reaches more is given up (no bound), the others are tightened
+/// by symmetry as far as the missing bounds allow.
+pub(crate) fn capped_might_bounds(model: &Model, cap: usize) -> Bounds {
+    let fronts = might::fronts(model);
+    let per: Vec<([Option<Vec<u32>>; 2], u64)> = (0..model.portals.len())
+        .into_par_iter()
+        .map_init(
+            || might::Scratch::new(model),
+            |sc, p| might::capped_might_of_portal(model, &fronts, p, sc, cap),
+        )
+        .collect();
+    let mut reach = Vec::with_capacity(2 * per.len());
+    for ([a, b], _) in per {
+        reach.push(a);
+        reach.push(b);
+    }
+    might::symmetrize_some(model, &mut reach);
+    if std::env::var_os("AP_EXACT_STATS").is_some() {
+        let kept: Vec<usize> = reach.iter().flatten().map(Vec::len).collect();
+        eprintln!(
+            "auto bounds: cap {cap}; {} of {} directed portals bounded, {} cells in all",
+            kept.len(),
+            reach.len(),
+            kept.iter().sum::<usize>()
+        );
+    }
+    Bounds { reach }
 }
 
 /// The cheap conservative bound `might` as a PVS: every cell sees itself
