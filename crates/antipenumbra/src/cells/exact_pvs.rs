@@ -81,7 +81,8 @@
 //! subtree below portal `e` sees only cells of `R(e)`. The bound below `e`
 //! is the parent's cut by `R(e)` when the walk from `e` has finished, else
 //! by the baseline's cheap superset of it (`might`, with pruning: see
-//! [`super::pvs::Prune`]), else it is the parent's. The walk does not enter
+//! [`super::pvs::Prune`]; with [`super::pvs::Prune::Auto`] a portal whose
+//! `might` flood grew past the cap has none), else it is the parent's. The walk does not enter
 //! a cell outside its bound, does not enter a portal whose bound holds no
 //! cell without an exact witness yet (and whose cell has one), and stops
 //! when its whole root bound has exact witnesses. Every bound contains
@@ -89,7 +90,11 @@
 //! already witnessed, and the walk discovers every cell first at the same
 //! sequence as without any bound: visible sets *and witnesses* do not
 //! depend on the bounds, the schedule, the sources asked for or the
-//! number of threads. Only the count of sequences explored does.
+//! number of threads. Only the count of sequences explored does. (This
+//! relies on every decision being right: a cone that says hidden where a
+//! line passes makes a walk's reach miss a cell, and then the bounds can
+//! change which witness comes first — a known case on a piece of
+//! `lqdm13_a3.prt`, test `cone_of_a_grazing_chain_is_visible`, ignored.)
 //!
 //! Walks with small bounds go first (the baseline's order), and the walk at
 //! position `i` uses exactly the reach of the walks at positions below
