@@ -1129,8 +1129,11 @@ mod tests {
     /// decides `Hidden`. The walks from directed portals then miss cell 8
     /// through that chain (it is found through another one), and a walk
     /// that reuses their reach finds another first witness than one that
-    /// does not. Run with `cargo test --release -p antipenumbra --lib
-    /// grazing_chain -- --ignored`.
+    /// does not. Probably the gap that `cone.rs`'s module documentation
+    /// names in its case 5 (a genuine zero of a semidefinite `q` strictly
+    /// inside a face of dimension ≥ 2; not confirmed). Fails the same way
+    /// with the `arith` branch's cone (f84e01e). Run with `cargo test
+    /// --release -p antipenumbra --lib grazing_chain -- --ignored`.
     #[test]
     #[ignore = "known bug: Cone::decide says hidden on a chain an exact grazing line passes"]
     fn cone_of_a_grazing_chain_is_visible() {
