@@ -56,6 +56,7 @@ use smallvec::SmallVec;
 use super::sight::{jmap, Row};
 use crate::kernel::exact;
 use crate::kernel::filter::{self, Ball};
+use crate::kernel::fixed::{self, Fixed};
 use crate::kernel::Sign;
 use crate::sorted::{intersect_with, is_subset};
 
@@ -73,10 +74,137 @@ struct Ray {
     perm: [f64; 6],
     filter: bool,
     tight: Tight,
-    exact: OnceLock<Arc<[BigInt; 6]>>,
-    /// The exact ray in machine integers, when its rows are small enough
-    /// ([`small_cross`]).
-    small: OnceLock<Option<[i128; 6]>>,
+    /// The exact ray, in fixed width when its rows allow ([`Exact`]).
+    exact: OnceLock<Arc<Exact>>,
+    /// The exact ray as big integers (for `f64` roundings and the rare
+    /// products that need them), converted once.
+    big: OnceLock<Arc<[BigInt; 6]>>,
+}
+
+/// An exact ray vector: in `N` limbs of [`Fixed`] when the rows it comes
+/// from have fixed-width copies ([`Row::ent`]), with the bound `B` of
+/// [`fixed::cross_bits`] (every entry below `2^B`, `B + 1 ≤ 64N`; rows
+/// below `2^384` give `B ≤ 5 · 384 + 7`, at most 31 limbs); else big
+/// integers. Dot products with rows are taken in `N + 7` limbs
+/// (room for any row entry below `2^ENTRY_BITS`).
+#[derive(Debug)]
+enum Exact {
+    F8(u32, [Fixed<8>; 6]),
+    F12(u32, [Fixed<12>; 6]),
+    F16(u32, [Fixed<16>; 6]),
+    F20(u32, [Fixed<20>; 6]),
+    F24(u32, [Fixed<24>; 6]),
+    F28(u32, [Fixed<28>; 6]),
+    F32(u32, [Fixed<32>; 6]),
+    Big([BigInt; 6]),
+}
+
+/// Applies `$body` to the bound and fixed-width vector of an [`Exact`]
+/// (with `$m` the accumulator width `N + 7` as a constant), or `$big` to
+/// the big-integer one.
+macro_rules! on_exact {
+    ($e:expr, ($b:ident, $x:ident, $m:ident) => $body:expr, $g:ident => $big:expr) => {
+        match $e {
+            Exact::F8($b, $x) => {
+                const $m: usize = 15;
+                $body
+            }
+            Exact::F12($b, $x) => {
+                const $m: usize = 19;
+                $body
+            }
+            Exact::F16($b, $x) => {
+                const $m: usize = 23;
+                $body
+            }
+            Exact::F20($b, $x) => {
+                const $m: usize = 27;
+                $body
+            }
+            Exact::F24($b, $x) => {
+                const $m: usize = 31;
+                $body
+            }
+            Exact::F28($b, $x) => {
+                const $m: usize = 35;
+                $body
+            }
+            Exact::F32($b, $x) => {
+                const $m: usize = 39;
+                $body
+            }
+            Exact::Big($g) => $big,
+        }
+    };
+}
+
+impl Exact {
+    /// The cross product of five rows (see [`exact::cross`]), in the
+    /// narrowest width the bound allows.
+    fn cross(rows: &[&Row; 5]) -> Exact {
+        if let (Some(a), Some(b), Some(c), Some(d), Some(e)) = (
+            &rows[0].ent,
+            &rows[1].ent,
+            &rows[2].ent,
+            &rows[3].ent,
+            &rows[4].ent,
+        ) {
+            let ents = [a, b, c, d, e];
+            let bound = fixed::cross_bits(&ents);
+            match fixed::limbs_for(bound + 1) {
+                0..=8 => return Exact::F8(bound, fixed::cross(&ents)),
+                9..=12 => return Exact::F12(bound, fixed::cross(&ents)),
+                13..=16 => return Exact::F16(bound, fixed::cross(&ents)),
+                17..=20 => return Exact::F20(bound, fixed::cross(&ents)),
+                21..=24 => return Exact::F24(bound, fixed::cross(&ents)),
+                25..=28 => return Exact::F28(bound, fixed::cross(&ents)),
+                29..=32 => return Exact::F32(bound, fixed::cross(&ents)),
+                _ => {}
+            }
+        }
+        let refs: [&[BigInt; 6]; 5] = std::array::from_fn(|i| &rows[i].exact);
+        Exact::Big(exact::cross(&refs, 6))
+    }
+
+    fn negated(&self) -> Exact {
+        match self {
+            Exact::F8(b, x) => Exact::F8(*b, x.map(|v| v.neg())),
+            Exact::F12(b, x) => Exact::F12(*b, x.map(|v| v.neg())),
+            Exact::F16(b, x) => Exact::F16(*b, x.map(|v| v.neg())),
+            Exact::F20(b, x) => Exact::F20(*b, x.map(|v| v.neg())),
+            Exact::F24(b, x) => Exact::F24(*b, x.map(|v| v.neg())),
+            Exact::F28(b, x) => Exact::F28(*b, x.map(|v| v.neg())),
+            Exact::F32(b, x) => Exact::F32(*b, x.map(|v| v.neg())),
+            Exact::Big(x) => Exact::Big(x.clone().map(|v| -v)),
+        }
+    }
+
+    fn is_zero(&self) -> bool {
+        on_exact!(self, (_b, x, _M) => x.iter().all(|v| v.is_zero()),
+                  g => g.iter().all(num_traits::Zero::is_zero))
+    }
+
+    /// The exact sign of `row · self`.
+    fn dot_sign(&self, row: &Row) -> Sign {
+        if let Some(a) = &row.ent {
+            // the accumulator leaves room for any row entry
+            if let Some(s) =
+                on_exact!(self, (b, x, M) => fixed::dot_sign::<_, M>(a, x, *b), _g => None)
+            {
+                return s;
+            }
+        }
+        exact::sign(&exact::dot(&row.exact, &self.to_big(), 6))
+    }
+
+    fn to_big(&self) -> [BigInt; 6] {
+        on_exact!(self, (_b, x, _M) => x.map(|v| v.to_bigint()), g => g.clone())
+    }
+
+    /// The exact sign of `self ⊙ o`, `None` for big integers.
+    fn side_sign(&self, o: &Exact) -> Option<Sign> {
+        on_exact!(self, (_b, x, _M) => on_exact!(o, (_c, y, _L) => fixed::side_sign(x, y), _g => None), _g => None)
+    }
 }
 
 /// The cone of a sequence's rows (see the module documentation).
@@ -166,7 +294,7 @@ impl Cone {
             let mut tight: Tight = others.iter().copied().collect();
             tight.sort_unstable();
             let b: [u32; 5] = others.try_into().expect("five");
-            let ray = cone.make_ray(b, &[basis[i]], tight);
+            let ray = cone.make_ray(b, &[basis[i]], tight, None);
             cone.rays.push(ray);
         }
         let mut inserted = vec![false; cone.rows.len()];
@@ -257,11 +385,7 @@ impl Cone {
         let mut chosen: Vec<u32> = Vec::new();
         for i in cands {
             chosen.push(i);
-            let rows: Vec<&[BigInt; 6]> = chosen
-                .iter()
-                .map(|&k| &self.rows[k as usize].exact)
-                .collect();
-            if exact::rank(&rows, 6) < chosen.len() {
+            if !self.exact_independent(&chosen) {
                 chosen.pop();
             }
             if chosen.len() == want {
@@ -280,7 +404,7 @@ impl Cone {
             // det ≠ 0 iff cross of the first five is non-zero and the sixth is
             // not orthogonal to it.
             if !self.cross_nonzero(&rows_[..5]) {
-                return self.exact_rank(rows_) == 6;
+                return self.exact_independent(rows_);
             }
             let b: [u32; 5] = rows_[..5].try_into().expect("five");
             let (c, p, filt) = self.approx_cross(&b);
@@ -290,9 +414,9 @@ impl Cone {
                     return s != Sign::Zero;
                 }
             }
-            return self.exact_rank(rows_) == 6;
+            return self.exact_independent(rows_);
         }
-        self.exact_rank(rows_) == rows_.len()
+        self.exact_independent(rows_)
     }
 
     fn exact_rank(&self, rows_: &[u32]) -> usize {
@@ -303,14 +427,34 @@ impl Cone {
         exact::rank(&rows, 6)
     }
 
+    /// Whether the given rows (at most 6) are linearly independent,
+    /// exactly: in fixed width ([`fixed::independent`]) when every row has
+    /// a fixed-width copy, else by the big-integer rank.
+    fn exact_independent(&self, rows_: &[u32]) -> bool {
+        let ents: Option<SmallVec<[&[fixed::Entry; 6]; 6]>> = rows_
+            .iter()
+            .map(|&k| self.rows[k as usize].ent.as_ref())
+            .collect();
+        if let Some(ind) = ents.and_then(|e| fixed::independent(&e)) {
+            return ind;
+        }
+        self.exact_rank(rows_) == rows_.len()
+    }
+
     fn cross_nonzero(&self, rows_: &[u32]) -> bool {
+        self.cross_check(rows_).0
+    }
+
+    /// Whether the cross product of five rows is non-zero, and the exact
+    /// product when the filter could not tell (for reuse).
+    fn cross_check(&self, rows_: &[u32]) -> (bool, Option<Exact>) {
         let b: [u32; 5] = rows_.try_into().expect("five");
         let (c, p, filt) = self.approx_cross(&b);
         if filt && (0..6).any(|j| c[j].abs() > filter::K * p[j] + filter::TINY) {
-            return true;
+            return (true, None);
         }
         let e = self.raw_exact(&b);
-        e.iter().any(|v| !num_traits::Zero::is_zero(v))
+        (!e.is_zero(), Some(e))
     }
 
     fn approx_cross(&self, b: &[u32; 5]) -> ([f64; 6], [f64; 6], bool) {
@@ -321,30 +465,19 @@ impl Cone {
         (c, p, filt)
     }
 
-    /// [`Self::raw_exact`] in machine integers, when every row has a
-    /// small copy and the minors fit.
-    fn raw_small(&self, b: &[u32; 5]) -> Option<[i128; 6]> {
-        let mut rows = [[0i64; 6]; 5];
-        for (r, &i) in rows.iter_mut().zip(b) {
-            *r = self.rows[i as usize].small?;
-        }
-        small_cross(&rows)
-    }
-
-    fn raw_exact(&self, b: &[u32; 5]) -> [BigInt; 6] {
-        let rows: Vec<&[BigInt; 6]> = b.iter().map(|&i| &self.rows[i as usize].exact).collect();
-        exact::cross(&rows, 6)
+    /// The exact cross product of the rows `b` (not oriented).
+    fn raw_exact(&self, b: &[u32; 5]) -> Exact {
+        Exact::cross(&std::array::from_fn(|i| &*self.rows[b[i] as usize]))
     }
 
     /// The ray with tight rows `basis` (five independent rows), oriented so
     /// that it is positive on the rows `refs` (all strictly positive on the
     /// ray; the first one decided by the filter orients it, else `refs[0]`
     /// exactly).
-    fn make_ray(&self, basis: [u32; 5], refs: &[u32], tight: Tight) -> Ray {
+    fn make_ray(&self, basis: [u32; 5], refs: &[u32], tight: Tight, pre: Option<Exact>) -> Ray {
         let (c, p, filt) = self.approx_cross(&basis);
         let k = &self.rows[refs[0] as usize];
         let mut exact_c = None;
-        let mut small_c = None;
         let s = if filt {
             refs.iter().find_map(|&i| {
                 let k = &self.rows[i as usize];
@@ -358,12 +491,8 @@ impl Cone {
             None
         };
         let s = s.unwrap_or_else(|| {
-            if let (Some(a), Some(x)) = (k.small, self.raw_small(&basis)) {
-                small_c = Some(x);
-                return small_dot_sign(&a, &x);
-            }
-            let e = self.raw_exact(&basis);
-            let s = exact::sign(&exact::dot(&k.exact, &e, 6));
+            let e = pre.unwrap_or_else(|| self.raw_exact(&basis));
+            let s = e.dot_sign(k);
             exact_c = Some(e);
             s
         });
@@ -378,37 +507,41 @@ impl Cone {
             filter: filt && finite,
             tight,
             exact: OnceLock::new(),
-            small: OnceLock::new(),
+            big: OnceLock::new(),
         };
-        if let Some(x) = small_c {
-            let _ = ray.small.set(Some(if negate { x.map(|v| -v) } else { x }));
-        }
-        if let Some(mut e) = exact_c {
-            if negate {
-                e = e.map(|v| -v);
-            }
-            let _ = ray.exact.set(Arc::new(e));
+        if let Some(e) = exact_c {
+            let _ = ray
+                .exact
+                .set(Arc::new(if negate { e.negated() } else { e }));
         }
         ray
     }
 
-    fn ray_small<'a>(&self, r: &'a Ray) -> Option<&'a [i128; 6]> {
-        r.small
-            .get_or_init(|| {
-                let x = self.raw_small(&r.basis)?;
-                Some(if r.negate { x.map(|v| -v) } else { x })
-            })
-            .as_ref()
+    /// The exact ray (computed once).
+    fn ray_exact<'a>(&self, r: &'a Ray) -> &'a Exact {
+        r.exact.get_or_init(|| {
+            let e = self.raw_exact(&r.basis);
+            Arc::new(if r.negate { e.negated() } else { e })
+        })
     }
 
-    fn ray_exact<'a>(&self, r: &'a Ray) -> &'a [BigInt; 6] {
-        r.exact.get_or_init(|| {
-            if let Some(x) = self.ray_small(r) {
-                return Arc::new(x.map(BigInt::from));
+    /// The exact ray as big integers (converted once).
+    fn ray_big<'a>(&self, r: &'a Ray) -> &'a [BigInt; 6] {
+        r.big.get_or_init(|| Arc::new(self.ray_exact(r).to_big()))
+    }
+
+    /// The exact sign of `a ⊙ b` for two rays: the ball filter, else fixed
+    /// width ([`fixed::side_sign`]), else big integers.
+    fn rays_side(&self, a: &Ray, b: &Ray) -> Sign {
+        if let (Some(x), Some(y)) = (self.balls(a), self.balls(b)) {
+            if let Some(s) = ball_side(&x, &y).sign() {
+                return s;
             }
-            let e = self.raw_exact(&r.basis);
-            Arc::new(if r.negate { e.map(|v| -v) } else { e })
-        })
+        }
+        if let Some(s) = self.ray_exact(a).side_sign(self.ray_exact(b)) {
+            return s;
+        }
+        exact::sign(&Self::side_value_exact(self.ray_big(a), self.ray_big(b)))
     }
 
     fn sign(&self, k: u32, r: &Ray) -> Sign {
@@ -418,16 +551,11 @@ impl Cone {
                 return s;
             }
         }
-        if let Some(a) = &row.small {
-            if let Some(x) = self.ray_small(r) {
-                return small_dot_sign(a, x);
-            }
-        }
-        exact::sign(&exact::dot(&row.exact, self.ray_exact(r), 6))
+        self.ray_exact(r).dot_sign(row)
     }
 
     /// A basis of 5 independent rows among `common ∪ {h}`, containing `h`.
-    fn choose_basis(&self, common: &[u32], h: u32) -> [u32; 5] {
+    fn choose_basis(&self, common: &[u32], h: u32) -> ([u32; 5], Option<Exact>) {
         // Numerically guided greedy choice.
         let unit = |i: u32| {
             let a = self.rows[i as usize].approx;
@@ -457,23 +585,28 @@ impl Cone {
                 qs.push(r.map(|v| v / n));
             }
         }
-        if chosen.len() == 5 && self.cross_nonzero(&chosen) {
-            return chosen.try_into().expect("five");
+        if chosen.len() == 5 {
+            if let (true, e) = self.cross_check(&chosen) {
+                return (chosen.try_into().expect("five"), e);
+            }
         }
         // Exact greedy.
         let mut chosen: Vec<u32> = vec![h];
         for &c in common {
             chosen.push(c);
-            if self.exact_rank(&chosen) < chosen.len() {
+            if !self.exact_independent(&chosen) {
                 chosen.pop();
             }
             if chosen.len() == 5 {
                 break;
             }
         }
-        chosen
-            .try_into()
-            .expect("an edge's tight rows and h have rank 5")
+        (
+            chosen
+                .try_into()
+                .expect("an edge's tight rows and h have rank 5"),
+            None,
+        )
     }
 
     /// Inserts row `h`.
@@ -522,10 +655,10 @@ impl Cone {
                     !refs.is_empty(),
                     "adjacent extreme rays have incomparable tight sets"
                 );
-                let basis = self.choose_basis(&common, h);
+                let (basis, pre) = self.choose_basis(&common, h);
                 let mut tight = common;
                 insert_sorted(&mut tight, h);
-                created.push(self.make_ray(basis, &refs, tight));
+                created.push(self.make_ray(basis, &refs, tight, pre));
             }
         }
         let mut kept: Vec<Ray> = Vec::with_capacity(self.rays.len() - neg.len() + created.len());
@@ -565,12 +698,7 @@ impl Cone {
         eb: &dyn Fn() -> [BigInt; 6],
     ) -> Sign {
         if let (Some(x), Some(y)) = (a, b) {
-            let j = jmap(&y);
-            let mut acc = Ball::exact(0.0);
-            for i in 0..6 {
-                acc = acc.plus(x[i].times(j[i]));
-            }
-            if let Some(s) = acc.sign() {
+            if let Some(s) = ball_side(&x, &y).sign() {
                 return s;
             }
         }
@@ -636,7 +764,7 @@ impl Cone {
                 self.side_sign(
                     self.balls(r),
                     Some(lb),
-                    &|| self.ray_exact(r).clone(),
+                    &|| self.ray_big(r).clone(),
                     &|| (**l).clone(),
                 ) != Sign::Zero
             });
@@ -649,16 +777,7 @@ impl Cone {
             }
         }
         // 4. signs of q at rays and inside edges
-        let qs: Vec<Sign> = self
-            .rays
-            .iter()
-            .map(|r| {
-                let b = self.balls(r);
-                self.side_sign(b, b, &|| self.ray_exact(r).clone(), &|| {
-                    self.ray_exact(r).clone()
-                })
-            })
-            .collect();
+        let qs: Vec<Sign> = self.rays.iter().map(|r| self.rays_side(r, r)).collect();
         let posv = (0..qs.len()).find(|&i| qs[i] == Sign::Positive);
         let negv = (0..qs.len()).find(|&i| qs[i] == Sign::Negative);
         if let (Some(p), Some(m)) = (posv, negv) {
@@ -691,12 +810,7 @@ impl Cone {
                     continue;
                 }
                 let (ra, rb) = (&self.rays[a], &self.rays[b]);
-                let bs = self.side_sign(
-                    self.balls(ra),
-                    self.balls(rb),
-                    &|| self.ray_exact(ra).clone(),
-                    &|| self.ray_exact(rb).clone(),
-                );
+                let bs = self.rays_side(ra, rb);
                 let (ua, ub) = (&units[a], &units[b]);
                 let at = |t: f64| -> [f64; 6] { std::array::from_fn(|k| ua[k] + t * ub[k]) };
                 let (qua, qub, sab) = (q_approx(ua), q_approx(ub), side_approx(ua, ub));
@@ -781,7 +895,7 @@ impl Cone {
         let v = if r.filter && n.is_finite() && err <= 1e-12 * n {
             r.approx
         } else {
-            Row::approx_point(self.ray_exact(r))
+            Row::approx_point(self.ray_big(r))
         };
         let n = norm(&v);
         v.map(|x| x / n)
@@ -804,7 +918,7 @@ impl Cone {
                 return s;
             }
         }
-        let (x, y) = (self.ray_exact(a), self.ray_exact(b));
+        let (x, y) = (self.ray_big(a), self.ray_big(b));
         let uw = Self::side_value_exact(x, y);
         let uu = Self::side_value_exact(x, x);
         let ww = Self::side_value_exact(y, y);
@@ -812,84 +926,14 @@ impl Cone {
     }
 }
 
-/// The generalised cross product of five rows (as [`exact::cross`]) in
-/// `i128`, when it provably fits: with `|a_ic| < 2^(b_c)`, every minor on
-/// a set `S` of columns (and every partial sum of its expansion) is below
-/// `|S|! · 2^(Σ_S b_c)`, so below `2^(7 + Σ b_c − min b_c)` for the sets of
-/// at most five columns met here. `None` when that bound exceeds `2^125`.
-fn small_cross(rows: &[[i64; 6]; 5]) -> Option<[i128; 6]> {
-    let bits: [u32; 6] = std::array::from_fn(|c| {
-        rows.iter()
-            .map(|r| 64 - r[c].unsigned_abs().leading_zeros())
-            .max()
-            .unwrap_or(0)
-    });
-    let total: u32 = bits.iter().sum::<u32>() - bits.iter().min().copied().unwrap_or(0);
-    if total + 7 > 125 {
-        return None;
-    }
-    // minors[mask]: the last |mask| rows on the columns of mask.
-    let mut minors = [0i128; 64];
-    for c in 0..6 {
-        minors[1 << c] = rows[4][c] as i128;
-    }
-    for t in 2..=5usize {
-        let r = &rows[5 - t];
-        for mask in 0usize..64 {
-            if mask.count_ones() as usize != t {
-                continue;
-            }
-            let mut acc = 0i128;
-            let mut pos = 0;
-            for c in 0..6 {
-                if mask & (1 << c) == 0 {
-                    continue;
-                }
-                let term = r[c] as i128 * minors[mask & !(1 << c)];
-                if pos % 2 == 0 {
-                    acc += term;
-                } else {
-                    acc -= term;
-                }
-                pos += 1;
-            }
-            minors[mask] = acc;
-        }
-    }
-    Some(std::array::from_fn(|j| {
-        let m = minors[63 & !(1 << j)];
-        if (5 + j) % 2 == 0 {
-            m
-        } else {
-            -m
-        }
-    }))
-}
-
-/// The exact sign of `a · x` for a small row (`|a_i| < 2^40`) and a ray
-/// of [`small_cross`] (`|x_i| < 2^125`): with `x_i = h_i 2^64 + l_i`,
-/// `0 ≤ l_i < 2^64`, both `Σ a_i h_i` and `Σ a_i l_i` fit in `i128`.
-fn small_dot_sign(a: &[i64; 6], x: &[i128; 6]) -> Sign {
-    let mut hi = 0i128;
-    let mut lo = 0i128;
+/// `x ⊙ y` in ball arithmetic (the filter of the side signs).
+fn ball_side(x: &[Ball; 6], y: &[Ball; 6]) -> Ball {
+    let j = jmap(y);
+    let mut acc = Ball::exact(0.0);
     for i in 0..6 {
-        let h = x[i] >> 64;
-        let l = x[i] & ((1i128 << 64) - 1);
-        hi += a[i] as i128 * h;
-        lo += a[i] as i128 * l;
+        acc = acc.plus(x[i].times(j[i]));
     }
-    // a · x = hi 2^64 + lo = (hi + ⌊lo / 2^64⌋) 2^64 + (lo mod 2^64).
-    let hi = hi + (lo >> 64);
-    let lo = lo & ((1i128 << 64) - 1);
-    if hi > 0 {
-        Sign::Positive
-    } else if hi < 0 {
-        Sign::Negative
-    } else if lo > 0 {
-        Sign::Positive
-    } else {
-        Sign::Zero
-    }
+    acc
 }
 
 /// A point where `q` vanishes between `p` (q > 0) and `m` (q < 0), nudged
@@ -981,44 +1025,91 @@ mod tests {
         }
     }
 
-    /// The machine-integer cross product and dot sign agree with the big
-    /// integers wherever the bound lets them answer, with and without
-    /// dependent rows (exact zeros).
-    #[test]
-    fn small_cross_and_dot_agree_with_big_integers() {
-        let mut next = stream(0x9e37_79b9_7f4a_7c15);
-        let mut answered = 0;
-        for case in 0..3000 {
-            let bits = [3u32, 12, 20, 26, 40][case % 5];
-            let mut val = || {
-                let v = (next() >> (64 - bits)) as i64;
-                if next() % 2 == 0 {
-                    -v
-                } else {
-                    v
-                }
-            };
-            let mut rows = [[0i64; 6]; 5];
-            for r in rows.iter_mut() {
-                *r = std::array::from_fn(|_| val());
+    /// A random big-integer row with entries of `bits` bits (or zero).
+    fn row_of(next: &mut impl FnMut() -> u64, bits: u32) -> Row {
+        let e: [BigInt; 6] = std::array::from_fn(|_| {
+            if next() % 5 == 0 {
+                return BigInt::from(0);
             }
-            if case % 7 == 0 {
-                // A dependent row: the cross product vanishes.
-                rows[4] = std::array::from_fn(|c| rows[0][c] - rows[1][c]);
+            let mut v = BigInt::from(1);
+            for _ in 0..bits.saturating_sub(1) {
+                v = (v << 1usize) + BigInt::from(next() % 2);
             }
-            let h: [i64; 6] = std::array::from_fn(|_| val());
-            let big: Vec<[BigInt; 6]> = rows.iter().map(|r| r.map(BigInt::from)).collect();
-            let refs: Vec<&[BigInt; 6]> = big.iter().collect();
-            let want = exact::cross(&refs, 6);
-            if let Some(x) = small_cross(&rows) {
-                answered += 1;
-                assert_eq!(x.map(BigInt::from), want, "case {case}");
-                let d = exact::dot(&h.map(BigInt::from), &want, 6);
-                assert_eq!(small_dot_sign(&h, &x), exact::sign(&d), "case {case}");
+            if next() % 2 == 0 {
+                -v
             } else {
-                assert!(bits >= 26, "case {case}: {bits}-bit rows fit");
+                v
+            }
+        });
+        Row::of_real(e)
+    }
+
+    /// The cone's exact rays, in whatever width [`Exact::cross`] picks,
+    /// agree with the big integers: the vector, its negation, dot signs
+    /// against rows on both sides of the fixed-width cut (`2^384`), and side
+    /// signs; with dependent rows (exact zeros) and row sizes across every
+    /// width and past them (big-integer fallback).
+    #[test]
+    fn fixed_width_rays_agree_with_big_integers() {
+        let mut next = stream(0x9e37_79b9_7f4a_7c15);
+        let mut kinds = [0usize; 8];
+        for case in 0..900 {
+            let bits = [3u32, 25, 64, 100, 130, 190, 250, 300, 340, 384, 385][case % 11];
+            let mut rows: Vec<Row> = (0..5)
+                .map(|k| {
+                    let b = if k == case % 5 || case % 2 == 0 {
+                        bits
+                    } else {
+                        1 + (next() % bits as u64) as u32
+                    };
+                    row_of(&mut next, b)
+                })
+                .collect();
+            if case % 6 == 0 {
+                // a dependent row: the product vanishes
+                let e = std::array::from_fn(|c| &rows[0].exact[c] - &rows[1].exact[c]);
+                rows[4] = Row::of_real(e);
+            }
+            let refs: [&Row; 5] = std::array::from_fn(|i| &rows[i]);
+            let big_refs: Vec<&[BigInt; 6]> = rows.iter().map(|r| &r.exact).collect();
+            let want = exact::cross(&big_refs, 6);
+            let e = Exact::cross(&refs);
+            kinds[match &e {
+                Exact::F8(..) => 0,
+                Exact::F12(..) => 1,
+                Exact::F16(..) => 2,
+                Exact::F20(..) => 3,
+                Exact::F24(..) => 4,
+                Exact::F28(..) => 5,
+                Exact::F32(..) => 6,
+                Exact::Big(_) => 7,
+            }] += 1;
+            assert_eq!(e.to_big(), want, "case {case}");
+            assert_eq!(e.is_zero(), want.iter().all(num_traits::Zero::is_zero));
+            let neg = e.negated();
+            assert_eq!(neg.to_big(), want.clone().map(|v| -v));
+            for hb in [1u32, 30, 100, 200, 384, 385] {
+                let h = row_of(&mut next, hb);
+                let d = exact::dot(&h.exact, &want, 6);
+                assert_eq!(e.dot_sign(&h), exact::sign(&d), "case {case}, {hb} bits");
+                assert_eq!(neg.dot_sign(&h), exact::sign(&-d));
+                // a row tight on the ray: an exact zero
+                let t = &rows[case % 5];
+                assert_eq!(e.dot_sign(t), Sign::Zero, "case {case}");
+            }
+            // side signs against a second ray
+            let other: Vec<Row> = (0..5).map(|_| row_of(&mut next, bits.min(384))).collect();
+            let oref: [&Row; 5] = std::array::from_fn(|i| &other[i]);
+            let f = Exact::cross(&oref);
+            let fb = f.to_big();
+            for (u, v, ub, vb) in [(&e, &f, &want, &fb), (&e, &e, &want, &want)] {
+                let sb = exact::sign(&Cone::side_value_exact(ub, vb));
+                match u.side_sign(v) {
+                    Some(s) => assert_eq!(s, sb, "case {case}"),
+                    None => assert!(matches!((u, v), (Exact::Big(_), _) | (_, Exact::Big(_)))),
+                }
             }
         }
-        assert!(answered >= 1800, "{answered}");
+        assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
     }
 }

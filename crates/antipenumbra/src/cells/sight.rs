@@ -42,8 +42,8 @@
 //! are in *real units* ([`real_units`]): the Plücker vector of the real
 //! line, scaled to integers and stripped of common powers of two, so rows
 //! of edges with short coordinates stay short whatever the grid exponent
-//! (the grid is for points and planes). Rows below `2^40` also carry an
-//! `i64` copy for the cone's machine-integer exact path.
+//! (the grid is for points and planes). Rows below `2^384` also carry a
+//! fixed-width copy for the cone's exact path ([`crate::kernel::fixed`]).
 
 use std::sync::Arc;
 
@@ -53,6 +53,7 @@ use num_traits::{Signed, ToPrimitive, Zero};
 use super::clip::fitted_plane;
 use super::{hull_2d, Model, Portal};
 use crate::kernel::exact::{self, decompose};
+use crate::kernel::fixed::Entry;
 use crate::kernel::Sign;
 
 /// An exact vector of three big integers.
@@ -68,9 +69,9 @@ pub(crate) struct Row {
     /// Whether `approx`/`mag` may be used by the filters (no entry too small
     /// after scaling).
     pub filter: bool,
-    /// `exact` in machine integers when every entry is below `2^40` in
-    /// magnitude (the cone's fast exact path).
-    pub small: Option<[i64; 6]>,
+    /// `exact` as fixed-width entries when every entry is below
+    /// `2^ENTRY_BITS` in magnitude (the cone's fixed-width exact path).
+    pub ent: Option<[Entry; 6]>,
 }
 
 /// `2^k` as an `f64` (0 or infinity out of range).
@@ -149,14 +150,12 @@ fn reduce2(x: [BigInt; 6]) -> [BigInt; 6] {
     }
 }
 
-/// The entries as `i64` when each is below `2^40` in magnitude.
-fn small_entries(x: &[BigInt; 6]) -> Option<[i64; 6]> {
-    let mut out = [0i64; 6];
+/// The entries as fixed-width [`Entry`]s when each is below
+/// `2^ENTRY_BITS` in magnitude.
+fn entries(x: &[BigInt; 6]) -> Option<[Entry; 6]> {
+    let mut out = [Entry::default(); 6];
     for (o, v) in out.iter_mut().zip(x) {
-        if v.bits() > 40 {
-            return None;
-        }
-        *o = v.to_i64()?;
+        *o = Entry::of(v)?;
     }
     Some(out)
 }
@@ -175,7 +174,7 @@ impl Row {
     }
 
     /// A row in real units.
-    fn of_real(exact: [BigInt; 6]) -> Row {
+    pub(crate) fn of_real(exact: [BigInt; 6]) -> Row {
         let top = (0..6)
             .filter(|&i| !exact[i].is_zero())
             .map(|i| exact[i].bits() as i64)
@@ -188,13 +187,13 @@ impl Row {
             .iter()
             .zip(&approx)
             .all(|(e, a)| e.is_zero() || (a.abs() >= pow2(-200) && a.is_finite()));
-        let small = small_entries(&exact);
+        let ent = entries(&exact);
         Row {
             exact,
             approx,
             mag,
             filter,
-            small,
+            ent,
         }
     }
 
@@ -216,7 +215,7 @@ impl Row {
             approx: self.approx.map(|v| -v),
             mag: self.mag,
             filter: self.filter,
-            small: self.small.map(|v| v.map(|x| -x)),
+            ent: self.ent.map(|v| v.map(|x| x.negated())),
         }
     }
 

@@ -9,12 +9,16 @@
 //! * [`small`]: the same exact computations in checked fixed-width integers
 //!   (`i128`, sums of products in 256 bits), tried first; on overflow the
 //!   caller falls back to [`exact`].
+//! * [`fixed`]: wrapping multi-limb integers on the stack (`N` × 64 bits),
+//!   for exact computations whose size a bound proves beforehand (the
+//!   cells' cone); when no width is enough the caller uses [`exact`].
 //!
 //! Every decision the algorithms take goes through a function here that returns
 //! a [`predicates::Sign`]; a filter either decides for certain or declines, and a
 //! declined case is recomputed exactly.
 pub mod exact;
 pub mod filter;
+pub mod fixed;
 pub mod predicates;
 pub mod small;
 

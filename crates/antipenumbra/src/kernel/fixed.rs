@@ -1,0 +1,812 @@
+//! Fixed-width two's-complement integers on the stack, for exact
+//! computations whose magnitude a bound proves in advance.
+//!
+//! [`Fixed<N>`] holds an integer in `N` 64-bit limbs (two's complement,
+//! little-endian). The arithmetic here *wraps*: an operation "in `n`
+//! limbs" computes the exact result modulo `2^(64n)` and sign-extends it
+//! to all `N` limbs. Wrapping addition, subtraction and multiplication are
+//! ring operations on `Z / 2^(64n)`, so an expression evaluated with them
+//! yields the exact result's residue, and when a bound shows that the
+//! exact result lies in `(−2^(64n−1), 2^(64n−1))` the residue read as two's
+//! complement *is* the exact result, whatever intermediate sums
+//! overflowed. The callers prove such bounds before choosing widths
+//! ([`cross_bits`], [`cross`], [`dot_sign`], [`side_sign`]) and fall back
+//! to big integers ([`super::exact`]) when no width here is enough. No
+//! heap allocation happens on these paths.
+//!
+//! Multipliers are [`Entry`]s: sign and magnitude in at most
+//! [`ENTRY_LIMBS`] limbs (rows of the cells' cone).
+
+use num_bigint::{BigInt, Sign as BigSign};
+
+use super::predicates::Sign;
+
+/// The most limbs of an [`Entry`].
+pub const ENTRY_LIMBS: usize = 6;
+/// [`Entry`] magnitudes are below `2^ENTRY_BITS`.
+pub const ENTRY_BITS: u32 = 64 * ENTRY_LIMBS as u32;
+
+/// An integer below `2^ENTRY_BITS` in magnitude, as sign and magnitude.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Entry {
+    /// Whether the value is negative.
+    pub neg: bool,
+    /// The number of limbs in use (0 for zero).
+    pub len: u8,
+    /// The magnitude's bit length (0 for zero).
+    pub bits: u16,
+    /// The magnitude, little-endian.
+    pub mag: [u64; ENTRY_LIMBS],
+}
+
+impl Entry {
+    /// `x` as an entry, `None` when `|x| ≥ 2^ENTRY_BITS`.
+    pub fn of(x: &BigInt) -> Option<Entry> {
+        if x.bits() > ENTRY_BITS as u64 {
+            return None;
+        }
+        let digits = x.magnitude().to_u64_digits();
+        let mut mag = [0u64; ENTRY_LIMBS];
+        mag[..digits.len()].copy_from_slice(&digits);
+        Some(Entry {
+            neg: x.sign() == BigSign::Minus,
+            len: digits.len() as u8,
+            bits: x.bits() as u16,
+            mag,
+        })
+    }
+
+    /// The negated entry.
+    pub fn negated(&self) -> Entry {
+        Entry {
+            neg: !self.neg && self.len > 0,
+            ..*self
+        }
+    }
+
+    /// Whether the entry is zero.
+    #[inline]
+    pub fn is_zero(&self) -> bool {
+        self.len == 0
+    }
+}
+
+/// An integer modulo `2^(64N)`, read as two's complement (see the module
+/// documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Fixed<const N: usize>(pub [u64; N]);
+
+impl<const N: usize> Default for Fixed<N> {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+/// `ceil(bits / 64)`, at least 1.
+#[inline]
+pub fn limbs_for(bits: u32) -> usize {
+    (bits.div_ceil(64) as usize).max(1)
+}
+
+impl<const N: usize> Fixed<N> {
+    /// Zero.
+    pub const ZERO: Self = Fixed([0; N]);
+
+    /// `x`, sign-extended (`N ≥ 2`).
+    pub fn from_i128(x: i128) -> Self {
+        let fill = if x < 0 { u64::MAX } else { 0 };
+        let mut l = [fill; N];
+        l[0] = x as u64;
+        if N > 1 {
+            l[1] = (x >> 64) as u64;
+        }
+        Fixed(l)
+    }
+
+    /// An entry's value (`N ≥ ENTRY_LIMBS + 1`).
+    #[inline]
+    pub fn from_entry(e: &Entry) -> Self {
+        let mut l = [0u64; N];
+        l[..ENTRY_LIMBS].copy_from_slice(&e.mag);
+        let p = Fixed(l);
+        if e.neg {
+            p.neg()
+        } else {
+            p
+        }
+    }
+
+    /// Whether the value is zero.
+    #[inline]
+    pub fn is_zero(&self) -> bool {
+        self.0.iter().all(|&x| x == 0)
+    }
+
+    /// The same value in `M ≥ N` limbs (sign-extended).
+    #[inline]
+    pub fn widen<const M: usize>(&self) -> Fixed<M> {
+        let fill = if self.is_negative() { u64::MAX } else { 0 };
+        let mut l = [fill; M];
+        l[..N].copy_from_slice(&self.0);
+        Fixed(l)
+    }
+
+    /// Whether the top bit is set.
+    #[inline]
+    pub fn is_negative(&self) -> bool {
+        (self.0[N - 1] >> 63) == 1
+    }
+
+    /// The sign of the two's-complement value.
+    #[inline]
+    pub fn sign(&self) -> Sign {
+        if self.is_negative() {
+            Sign::Negative
+        } else if self.is_zero() {
+            Sign::Zero
+        } else {
+            Sign::Positive
+        }
+    }
+
+    /// Copies the sign of limb `n − 1` into limbs `n..N`.
+    #[inline]
+    fn sign_extend(&mut self, n: usize) {
+        let fill = if (self.0[n - 1] >> 63) == 1 {
+            u64::MAX
+        } else {
+            0
+        };
+        for l in &mut self.0[n..] {
+            *l = fill;
+        }
+    }
+
+    /// `self + o` in `n` limbs (sign-extended).
+    #[inline]
+    pub fn add_n(&self, o: &Self, n: usize) -> Self {
+        let mut out = *self;
+        let mut carry = false;
+        for i in 0..n {
+            let (s, c1) = self.0[i].overflowing_add(o.0[i]);
+            let (s, c2) = s.overflowing_add(carry as u64);
+            out.0[i] = s;
+            carry = c1 | c2;
+        }
+        out.sign_extend(n);
+        out
+    }
+
+    /// `self − o` in `n` limbs (sign-extended).
+    #[inline]
+    pub fn sub_n(&self, o: &Self, n: usize) -> Self {
+        let mut out = *self;
+        let mut borrow = false;
+        for i in 0..n {
+            let (s, b1) = self.0[i].overflowing_sub(o.0[i]);
+            let (s, b2) = s.overflowing_sub(borrow as u64);
+            out.0[i] = s;
+            borrow = b1 | b2;
+        }
+        out.sign_extend(n);
+        out
+    }
+
+    /// `self + o` (all limbs).
+    pub fn add(&self, o: &Self) -> Self {
+        self.add_n(o, N)
+    }
+
+    /// `self − o` (all limbs).
+    pub fn sub(&self, o: &Self) -> Self {
+        self.sub_n(o, N)
+    }
+
+    /// `−self` (all limbs).
+    pub fn neg(&self) -> Self {
+        Self::ZERO.sub_n(self, N)
+    }
+
+    /// `self · e` in `n` limbs (sign-extended). `self` must be
+    /// sign-extended to at least `n` limbs (every value made here is).
+    #[inline]
+    pub fn mul_entry(&self, e: &Entry, n: usize) -> Self {
+        let mut out = Self::ZERO;
+        mac(&mut out.0[..n], &self.0[..n], e, false);
+        out.sign_extend(n);
+        out
+    }
+
+    /// `self · a` (all limbs).
+    pub fn mul_i128(&self, a: i128) -> Self {
+        let m = a.unsigned_abs();
+        let mut mag = [0u64; ENTRY_LIMBS];
+        mag[0] = m as u64;
+        mag[1] = (m >> 64) as u64;
+        let len = if mag[1] != 0 { 2 } else { (mag[0] != 0) as u8 };
+        let e = Entry {
+            neg: a < 0,
+            len,
+            bits: (128 - m.leading_zeros()) as u16,
+            mag,
+        };
+        self.mul_entry(&e, N)
+    }
+
+    /// The magnitude's limbs and whether the value is negative.
+    #[inline]
+    pub fn magnitude(&self) -> ([u64; N], bool) {
+        if self.is_negative() {
+            (self.neg().0, true)
+        } else {
+            (self.0, false)
+        }
+    }
+
+    /// The number of bits of the magnitude (0 for zero).
+    pub fn bits(&self) -> u32 {
+        let (m, _) = self.magnitude();
+        match m.iter().rposition(|&v| v != 0) {
+            Some(p) => 64 * p as u32 + (64 - m[p].leading_zeros()),
+            None => 0,
+        }
+    }
+
+    /// The value as a big integer.
+    pub fn to_bigint(&self) -> BigInt {
+        let (m, neg) = self.magnitude();
+        let mut digits: Vec<u32> = Vec::with_capacity(2 * N);
+        for v in m {
+            digits.push(v as u32);
+            digits.push((v >> 32) as u32);
+        }
+        let s = if neg { BigSign::Minus } else { BigSign::Plus };
+        BigInt::from_slice(s, &digits)
+    }
+}
+
+/// `acc + x · e` (or `acc − x · e` when `subtract`) modulo `2^(64 n)`,
+/// `n = acc.len() ≤ x.len()`, for `x` in two's complement, sign-extended
+/// to at least `n` limbs. The limbs of `acc` above `n` are left alone.
+#[inline(always)]
+fn mac(acc: &mut [u64], x: &[u64], e: &Entry, subtract: bool) {
+    let n = acc.len();
+    let x = &x[..n];
+    let k = (e.len as usize).min(n);
+    if e.neg != subtract {
+        for j in 0..k {
+            let b = e.mag[j] as u128;
+            let mut carry: u128 = 0;
+            for i in 0..n - j {
+                // carry < 2^64 + 1 and x·b ≤ (2^64 − 1)²: no overflow
+                let p = x[i] as u128 * b + carry;
+                let (d, bw) = acc[i + j].overflowing_sub(p as u64);
+                acc[i + j] = d;
+                carry = (p >> 64) + bw as u128;
+            }
+        }
+    } else {
+        for j in 0..k {
+            let b = e.mag[j] as u128;
+            let mut carry: u128 = 0;
+            for i in 0..n - j {
+                // at most (2^64 − 1)² + 2 (2^64 − 1) = 2^128 − 1
+                let t = x[i] as u128 * b + acc[i + j] as u128 + carry;
+                acc[i + j] = t as u64;
+                carry = t >> 64;
+            }
+        }
+    }
+}
+
+/// `⌈log2 t!⌉` for `t ≤ 6`.
+const LOG_FACT: [u32; 7] = [0, 0, 1, 3, 5, 7, 10];
+
+/// The column bounds of five rows: `b_c` with every `|a_ic| < 2^(b_c)`.
+fn column_bits(rows: &[&[Entry; 6]; 5]) -> [u32; 6] {
+    std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0))
+}
+
+/// A bound `B` on the generalised cross product of five rows (as
+/// [`super::exact::cross`], `d = 6`): every entry is below `2^B` in
+/// magnitude. With `|a_ic| < 2^(b_c)` for column `c`, an entry is a 5×5
+/// minor on five columns `S`, whose Laplace expansion has `5!` terms each
+/// below `Π_S 2^(b_c)`; so `B = 7 + Σ_c b_c − min_c b_c` (`5! < 2^7`).
+pub fn cross_bits(rows: &[&[Entry; 6]; 5]) -> u32 {
+    let bits = column_bits(rows);
+    bits.iter().sum::<u32>() - bits.iter().min().copied().unwrap_or(0) + LOG_FACT[5]
+}
+
+/// The mask lists of the Laplace expansion: subsets of the six columns by
+/// size.
+const fn masks_of_size(t: u32) -> [u8; 20] {
+    let mut out = [0u8; 20];
+    let mut n = 0;
+    let mut m = 0u32;
+    while m < 64 {
+        if m.count_ones() == t {
+            out[n] = m as u8;
+            n += 1;
+        }
+        m += 1;
+    }
+    out
+}
+
+const MASKS: [[u8; 20]; 7] = [
+    masks_of_size(0),
+    masks_of_size(1),
+    masks_of_size(2),
+    masks_of_size(3),
+    masks_of_size(4),
+    masks_of_size(5),
+    masks_of_size(6),
+];
+const COUNTS: [usize; 7] = [1, 6, 15, 20, 15, 6, 1];
+
+/// `⌈log2 t!⌉` bits plus the `t` largest column bounds, plus the sign
+/// bit: the limbs a `t`-row minor of rows with column bounds `bits`
+/// needs (capped at `N`).
+fn level_width<const N: usize>(sorted: &[u32; 6], t: usize) -> usize {
+    limbs_for(LOG_FACT[t] + sorted[..t].iter().sum::<u32>() + 1).min(N)
+}
+
+/// The minors of the last `|mask|` rows on the columns of `mask`, for every
+/// mask with at most `rows.len() ≤ 6` columns, each computed in the limbs
+/// its bound needs ([`level_width`]). Needs `N ≥ ENTRY_LIMBS + 1` and
+/// `N` at least the width of the largest level.
+fn minors<const N: usize>(rows: &[&[Entry; 6]], minors: &mut [Fixed<N>; 64]) {
+    let k = rows.len();
+    let mut sorted: [u32; 6] =
+        std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
+    sorted.sort_unstable_by(|a, b| b.cmp(a));
+    debug_assert!(N > ENTRY_LIMBS);
+    debug_assert!(
+        limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>() + 1) <= N,
+        "too narrow"
+    );
+    for c in 0..6 {
+        minors[1 << c] = Fixed::from_entry(&rows[k - 1][c]);
+    }
+    for t in 2..=k {
+        let r = rows[k - t];
+        let n = level_width::<N>(&sorted, t);
+        for &mask in &MASKS[t][..COUNTS[t]] {
+            let mask = mask as usize;
+            let mut acc = Fixed::<N>::ZERO;
+            let mut pos = 0;
+            for c in 0..6 {
+                if mask & (1 << c) == 0 {
+                    continue;
+                }
+                if !r[c].is_zero() {
+                    let sub = &minors[mask & !(1 << c)];
+                    mac(&mut acc.0[..n], &sub.0, &r[c], pos % 2 == 1);
+                }
+                pos += 1;
+            }
+            acc.sign_extend(n);
+            minors[mask] = acc;
+        }
+    }
+}
+
+/// The generalised cross product of five rows in `N` limbs: the vector `c`
+/// with `h · c = det[rows; h]` for every `h`, the same expansion as
+/// [`super::exact::cross`]. Needs `N ≥ ENTRY_LIMBS + 1` and
+/// `cross_bits(rows) + 1 ≤ 64N`. The minors of `t` rows are computed in
+/// the limbs their bound needs (`⌈log2 t!⌉` plus the `t` largest column
+/// bounds, plus the sign bit), so small minors cost little.
+pub fn cross<const N: usize>(rows: &[&[Entry; 6]; 5]) -> [Fixed<N>; 6] {
+    debug_assert!(N > ENTRY_LIMBS && cross_bits(rows) < 64 * N as u32);
+    let mut m = [Fixed::<N>::ZERO; 64];
+    minors(rows, &mut m);
+    std::array::from_fn(|j| {
+        let v = m[63 & !(1 << j)];
+        if (5 + j) % 2 == 0 {
+            v
+        } else {
+            v.neg()
+        }
+    })
+}
+
+/// Whether `k ≤ 6` rows are linearly independent (some `k × k` minor is
+/// non-zero), exactly: `None` when the minors need more than 40 limbs
+/// (rows of entries up to `2^ENTRY_BITS` need at most 37).
+pub fn independent(rows: &[&[Entry; 6]]) -> Option<bool> {
+    let k = rows.len();
+    if k == 0 {
+        return Some(true);
+    }
+    if k > 6 {
+        return Some(false);
+    }
+    let mut sorted: [u32; 6] =
+        std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
+    sorted.sort_unstable_by(|a, b| b.cmp(a));
+    let need = limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>() + 1);
+    fn any_top<const N: usize>(rows: &[&[Entry; 6]]) -> bool {
+        let mut m = [Fixed::<N>::ZERO; 64];
+        minors(rows, &mut m);
+        let t = rows.len() as u32;
+        (1usize..64)
+            .filter(|x| x.count_ones() == t)
+            .any(|x| !m[x].is_zero())
+    }
+    Some(match need {
+        0..=8 => any_top::<8>(rows),
+        9..=16 => any_top::<16>(rows),
+        17..=24 => any_top::<24>(rows),
+        25..=40 => any_top::<40>(rows),
+        _ => return None,
+    })
+}
+
+/// The sign of `a · x` for a row `a` and a vector `x` whose entries are
+/// below `2^b`: computed in `⌈(b + A + 4) / 64⌉` limbs of an `M`-limb
+/// accumulator for the row's largest entry `2^A` (six terms: 3 more bits,
+/// and the sign bit). `None` when that exceeds `M`.
+pub fn dot_sign<const N: usize, const M: usize>(
+    a: &[Entry; 6],
+    x: &[Fixed<N>; 6],
+    b: u32,
+) -> Option<Sign> {
+    let top = a.iter().map(|e| e.bits as u32).max().unwrap_or(0);
+    let n = limbs_for(b + top + 4);
+    if n > M {
+        return None;
+    }
+    let mut acc = Fixed::<M>::ZERO;
+    for i in 0..6 {
+        if !a[i].is_zero() {
+            if n <= N {
+                mac(&mut acc.0[..n], &x[i].0, &a[i], false);
+            } else {
+                let w: Fixed<M> = x[i].widen();
+                mac(&mut acc.0[..n], &w.0, &a[i], false);
+            }
+        }
+    }
+    acc.sign_extend(n);
+    Some(acc.sign())
+}
+
+/// A magnitude in at most `L` limbs, with the number of limbs in use.
+#[derive(Clone, Copy)]
+struct Mag<const L: usize> {
+    neg: bool,
+    len: usize,
+    limbs: [u64; L],
+}
+
+fn mag_of<const N: usize, const L: usize>(x: &Fixed<N>) -> Mag<L> {
+    let (m, neg) = x.magnitude();
+    let len = m.iter().rposition(|&v| v != 0).map_or(0, |p| p + 1);
+    let mut limbs = [0u64; L];
+    limbs[..len].copy_from_slice(&m[..len]);
+    Mag { neg, len, limbs }
+}
+
+/// The limbs of the side products: entries of up to 40 limbs, products of
+/// up to 80 (and the sum's carry).
+const SIDE_IN: usize = 40;
+const SIDE_OUT: usize = 2 * SIDE_IN + 1;
+
+/// The exact sign of `x ⊙ y = Σ_i x_i (J y)_i` (the permuted inner product
+/// of Plücker vectors, `J = (4, 5, 3, 2, 0, 1)`), for entries of at most
+/// 40 limbs: each product has at most `b_x + b_y` bits for the entries'
+/// largest bit lengths, the sum of six at most 3 more, computed in
+/// `⌈(b_x + b_y + 4) / 64⌉ ≤ 81` limbs. `None` when an entry is longer.
+pub fn side_sign<const A: usize, const B: usize>(
+    x: &[Fixed<A>; 6],
+    y: &[Fixed<B>; 6],
+) -> Option<Sign> {
+    const J: [usize; 6] = [4, 5, 3, 2, 0, 1];
+    let bx = x.iter().map(|v| v.bits()).max().unwrap_or(0);
+    let by = y.iter().map(|v| v.bits()).max().unwrap_or(0);
+    if limbs_for(bx) > SIDE_IN || limbs_for(by) > SIDE_IN {
+        return None;
+    }
+    let n = limbs_for(bx + by + 4);
+    let mut acc = Fixed::<SIDE_OUT>::ZERO;
+    for i in 0..6 {
+        let (a, b) = (&x[i], &y[J[i]]);
+        if a.is_zero() || b.is_zero() {
+            continue;
+        }
+        let ma: Mag<SIDE_IN> = mag_of(a);
+        let mb: Mag<SIDE_IN> = mag_of(b);
+        let mut p = Fixed::<SIDE_OUT>::ZERO;
+        for j in 0..mb.len {
+            let bj = mb.limbs[j] as u128;
+            let mut carry: u128 = 0;
+            for k in 0..ma.len {
+                let t = ma.limbs[k] as u128 * bj + p.0[k + j] as u128 + carry;
+                p.0[k + j] = t as u64;
+                carry = t >> 64;
+            }
+            p.0[ma.len + j] = carry as u64;
+        }
+        acc = if ma.neg != mb.neg {
+            acc.sub_n(&p, n)
+        } else {
+            acc.add_n(&p, n)
+        };
+    }
+    Some(acc.sign())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::exact;
+
+    fn stream(mut s: u64) -> impl FnMut() -> u64 {
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        }
+    }
+
+    /// A value of exactly `bits` bits (or zero), of either sign; every
+    /// fourth one all ones (carries through every limb).
+    fn value(next: &mut impl FnMut() -> u64, bits: u32) -> BigInt {
+        if bits == 0 {
+            return BigInt::from(0);
+        }
+        let ones = next() % 4 == 0;
+        let mut v = BigInt::from(1);
+        for _ in 1..bits {
+            let bit = if ones { 1 } else { next() % 2 };
+            v = (v << 1usize) + BigInt::from(bit);
+        }
+        if next() % 2 == 0 {
+            -v
+        } else {
+            v
+        }
+    }
+
+    fn jmap(x: &[BigInt; 6]) -> [BigInt; 6] {
+        [
+            x[4].clone(),
+            x[5].clone(),
+            x[3].clone(),
+            x[2].clone(),
+            x[0].clone(),
+            x[1].clone(),
+        ]
+    }
+
+    #[test]
+    fn ring_operations_agree_with_big_integers() {
+        let mut next = stream(0x2545_f491_4f6c_dd1d);
+        let modulus = BigInt::from(1) << 512usize;
+        let wrap = |v: BigInt| {
+            // the two's-complement reading of v mod 2^512
+            let r = ((v % &modulus) + &modulus) % &modulus;
+            if r >= (&modulus >> 1usize) {
+                r - &modulus
+            } else {
+                r
+            }
+        };
+        for case in 0..3000 {
+            let bits: [u32; 3] = std::array::from_fn(|_| (next() % 385) as u32);
+            let v: [BigInt; 3] = std::array::from_fn(|i| value(&mut next, bits[i]));
+            let e: [Entry; 3] = std::array::from_fn(|i| Entry::of(&v[i]).expect("fits"));
+            for i in 0..3 {
+                assert_eq!(e[i].bits as u64, v[i].bits());
+                assert_eq!(Fixed::<8>::from_entry(&e[i]).to_bigint(), v[i]);
+            }
+            let a = Fixed::<8>::from_entry(&e[0]);
+            // a·b has up to 768 bits: in 8 limbs it wraps
+            let ab = a.mul_entry(&e[1], 8);
+            assert_eq!(ab.to_bigint(), wrap(&v[0] * &v[1]), "case {case}");
+            let w = Fixed::<16>::from_entry(&e[0]);
+            let abw = w.mul_entry(&e[1], 16);
+            assert_eq!(abw.to_bigint(), &v[0] * &v[1], "case {case}");
+            // in fewer limbs: the residue, sign-extended
+            let n = limbs_for(bits[0] + bits[1] + 1);
+            let abn = w.mul_entry(&e[1], n);
+            assert_eq!(abn.to_bigint(), &v[0] * &v[1], "case {case}: {n} limbs");
+            let abc = abw.mul_entry(&e[2], 16);
+            let m16 = BigInt::from(1) << 1024usize;
+            let exact3 = &v[0] * &v[1] * &v[2];
+            let r = ((&exact3 % &m16) + &m16) % &m16;
+            let r = if r >= (&m16 >> 1usize) { r - &m16 } else { r };
+            assert_eq!(abc.to_bigint(), r, "case {case}");
+            let s = abw.add(&Fixed::from_entry(&e[2]));
+            assert_eq!(s.to_bigint(), &v[0] * &v[1] + &v[2]);
+            let d = Fixed::<16>::from_entry(&e[2]).sub(&abw);
+            assert_eq!(d.to_bigint(), &v[2] - &v[0] * &v[1]);
+            assert_eq!(abw.neg().to_bigint(), -(&v[0] * &v[1]));
+            assert_eq!(abw.sign(), exact::sign(&(&v[0] * &v[1])));
+            assert_eq!(abw.bits() as u64, (&v[0] * &v[1]).bits(), "case {case}");
+            assert_eq!(e[1].negated().neg, v[1] > BigInt::from(0));
+        }
+        for x in [i128::MAX, i128::MIN + 1, -1, 1, 0, i128::MIN] {
+            let f = Fixed::<8>::from_i128(x);
+            assert_eq!(f.to_bigint(), BigInt::from(x));
+            for y in [i128::MAX, i128::MIN + 1, -1, i128::MIN] {
+                assert_eq!(
+                    f.mul_i128(y).to_bigint(),
+                    BigInt::from(x) * BigInt::from(y),
+                    "{x} {y}"
+                );
+            }
+        }
+        assert!(Entry::of(&(BigInt::from(1) << 384usize)).is_none());
+        assert!(Entry::of(&((BigInt::from(1) << 384usize) - 1)).is_some());
+    }
+
+    /// Cross products, dot signs and side signs in fixed width agree with
+    /// the big integers for rows up to the widths' bounds: maximal entries
+    /// (all ones) with random signs, dependent rows (exact zeros), zero
+    /// columns, and random sizes; the bound [`cross_bits`] holds.
+    #[test]
+    fn cross_dot_and_side_agree_with_big_integers_near_the_bounds() {
+        let mut next = stream(0x9e37_79b9_7f4a_7c15);
+        let mut checked = [0usize; 3];
+        for case in 0..900 {
+            let top = [20u32, 64, 65, 127, 128, 200, 300, 384][case % 8];
+            let mut rows: Vec<[BigInt; 6]> = (0..5)
+                .map(|_| {
+                    std::array::from_fn(|_| {
+                        let b = match case % 3 {
+                            0 => top,
+                            1 => (next() % top as u64) as u32 + 1,
+                            _ => {
+                                if next() % 3 == 0 {
+                                    0
+                                } else {
+                                    top
+                                }
+                            }
+                        };
+                        value(&mut next, b)
+                    })
+                })
+                .collect();
+            if case % 7 == 0 {
+                // a dependent row: every 5×5 minor vanishes
+                let (a, b) = (rows[0].clone(), rows[1].clone());
+                rows[4] = std::array::from_fn(|c| (&a[c] >> 1usize) - (&b[c] >> 1usize));
+                rows[0] = std::array::from_fn(|c| &rows[4][c] * 2 + &b[c]);
+                if rows[0].iter().chain(&rows[4]).any(|v| v.bits() > 384) {
+                    continue;
+                }
+            }
+            let refs: Vec<&[BigInt; 6]> = rows.iter().collect();
+            let want = exact::cross(&refs, 6);
+            let ents: Vec<[Entry; 6]> = rows
+                .iter()
+                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
+                .collect();
+            let er: [&[Entry; 6]; 5] = std::array::from_fn(|i| &ents[i]);
+            let bound = cross_bits(&er);
+            for w in &want {
+                assert!(w.bits() <= bound as u64, "case {case}: bound {bound}");
+            }
+            let h: [BigInt; 6] = std::array::from_fn(|_| value(&mut next, top));
+            let he: [Entry; 6] = std::array::from_fn(|c| Entry::of(&h[c]).expect("fits"));
+            let dot = exact::dot(&h, &want, 6);
+            let side = exact::dot(&want, &jmap(&want), 6);
+            macro_rules! check {
+                ($n:literal, $k:literal) => {
+                    if bound < 64 * $n {
+                        let x = cross::<$n>(&er);
+                        for j in 0..6 {
+                            assert_eq!(x[j].to_bigint(), want[j], "case {case} N {}", $n);
+                        }
+                        match dot_sign::<$n, { $n + 7 }>(&he, &x, bound) {
+                            Some(s) => assert_eq!(s, exact::sign(&dot), "case {case}"),
+                            None => assert!(
+                                limbs_for(bound + top + 4) > $n + 7,
+                                "case {case}: declined"
+                            ),
+                        }
+                        match dot_sign::<$n, $n>(&he, &x, bound) {
+                            Some(s) => assert_eq!(s, exact::sign(&dot), "case {case}"),
+                            None => assert!(limbs_for(bound + top + 4) > $n),
+                        }
+                        let s = side_sign(&x, &x).expect("fits");
+                        assert_eq!(s, exact::sign(&side), "case {case}");
+                        checked[$k] += 1;
+                    }
+                };
+            }
+            check!(8, 0);
+            check!(20, 1);
+            check!(40, 2);
+        }
+        assert!(checked.iter().all(|&c| c > 100), "{checked:?}");
+    }
+
+    /// The independence test agrees with the big integers' rank, for one to
+    /// six rows, with and without dependent rows, up to the widest entries.
+    #[test]
+    fn independence_agrees_with_big_integer_rank() {
+        let mut next = stream(0xdead_beef_1234_5677);
+        let mut dependent = 0;
+        for case in 0..1200 {
+            let k = 1 + case % 6;
+            let top = [1u32, 30, 64, 200, 384][case % 5];
+            let mut rows: Vec<[BigInt; 6]> = (0..k)
+                .map(|_| {
+                    std::array::from_fn(|_| {
+                        let b = if next() % 4 == 0 { 0 } else { top };
+                        value(&mut next, b)
+                    })
+                })
+                .collect();
+            if k >= 2 && case % 3 == 0 {
+                // row k−1 a combination of two others (halved to stay in range)
+                let (i, j) = ((next() % (k as u64 - 1)) as usize, 0);
+                let r: [BigInt; 6] =
+                    std::array::from_fn(|c| (&rows[i][c] >> 1usize) - (&rows[j][c] >> 1usize));
+                let r2: [BigInt; 6] = std::array::from_fn(|c| &r[c] * 2 + &rows[j][c]);
+                rows[i] = r2;
+                rows[k - 1] = r;
+                if rows.iter().flatten().any(|v| v.bits() > 384) {
+                    continue;
+                }
+            }
+            let refs: Vec<&[BigInt; 6]> = rows.iter().collect();
+            let want = exact::rank(&refs, 6) == k;
+            if !want {
+                dependent += 1;
+            }
+            let ents: Vec<[Entry; 6]> = rows
+                .iter()
+                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
+                .collect();
+            let er: Vec<&[Entry; 6]> = ents.iter().collect();
+            assert_eq!(independent(&er), Some(want), "case {case}, {k} rows");
+        }
+        assert!(dependent > 200, "{dependent}");
+    }
+
+    /// Side signs with cancellation: `x ⊙ y` exactly zero and ±1 for large
+    /// entries (the sign decided by the lowest limb).
+    #[test]
+    fn side_signs_of_cancelling_products() {
+        let mut next = stream(77);
+        for case in 0..300 {
+            let bits = [60u32, 64, 200, 640, 1000][case % 5];
+            let x: [BigInt; 6] = std::array::from_fn(|_| value(&mut next, bits));
+            let mut y: [BigInt; 6] = std::array::from_fn(|_| value(&mut next, bits));
+            // make x ⊙ y = t for t in {−1, 0, 1}: x0 y4 + ... ; adjust y4
+            // (paired with x0) when x0 = ±1 is arranged.
+            let mut x = x;
+            x[0] = BigInt::from(1);
+            y[4] = BigInt::from(0);
+            let rest = exact::dot(&x, &jmap(&y), 6);
+            let t = (case % 3) as i64 - 1;
+            y[4] = BigInt::from(t) - rest;
+            assert_eq!(exact::dot(&x, &jmap(&y), 6), BigInt::from(t));
+            let fx: [Fixed<40>; 6] = std::array::from_fn(|i| big_to_fixed(&x[i]));
+            let fy: [Fixed<40>; 6] = std::array::from_fn(|i| big_to_fixed(&y[i]));
+            assert_eq!(
+                side_sign(&fx, &fy),
+                Some(exact::sign(&BigInt::from(t))),
+                "case {case}"
+            );
+        }
+    }
+
+    fn big_to_fixed<const N: usize>(x: &BigInt) -> Fixed<N> {
+        let d = x.magnitude().to_u64_digits();
+        let mut l = [0u64; N];
+        l[..d.len()].copy_from_slice(&d);
+        let f = Fixed(l);
+        if x.sign() == BigSign::Minus {
+            f.neg()
+        } else {
+            f
+        }
+    }
+}
