@@ -63,6 +63,11 @@ use crate::sorted::{intersect_with, is_subset};
 /// A sorted set of row indices.
 type Tight = SmallVec<[u32; 12]>;
 
+/// Words of the tight sets' bit sets in [`Cone::insert`]'s adjacency test
+/// (cones with more rows use the sorted sets).
+const BITS_WORDS: usize = 4;
+type Bits = [u64; BITS_WORDS];
+
 /// The tag of the artificial rows.
 pub(crate) const ARTIFICIAL: u16 = u16::MAX;
 
@@ -382,6 +387,9 @@ impl Cone {
             return Some(g);
         }
         // Exact greedy.
+        if let Some(k) = self.greedy_fixed(cands.clone(), 0, want) {
+            return (k.len() == want).then_some(k);
+        }
         let mut chosen: Vec<u32> = Vec::new();
         for i in cands {
             chosen.push(i);
@@ -393,6 +401,24 @@ impl Cone {
             }
         }
         None
+    }
+
+    /// The exact greedy choice of independent rows among `cands` (the first
+    /// `forced` kept untested) in fixed width ([`fixed::greedy_independent`]),
+    /// when every candidate has a fixed-width copy.
+    fn greedy_fixed(
+        &self,
+        cands: impl Iterator<Item = u32>,
+        forced: usize,
+        want: usize,
+    ) -> Option<Vec<u32>> {
+        let ids: SmallVec<[u32; 16]> = cands.collect();
+        let ents: Option<SmallVec<[&[fixed::Entry; 6]; 16]>> = ids
+            .iter()
+            .map(|&k| self.rows[k as usize].ent.as_ref())
+            .collect();
+        let kept = fixed::greedy_independent(&ents?, forced, want)?;
+        Some(kept.into_iter().map(|i| ids[i]).collect())
     }
 
     /// Whether the given rows (at most 6) are linearly independent, exactly.
@@ -591,6 +617,13 @@ impl Cone {
             }
         }
         // Exact greedy.
+        if let Some(k) = self.greedy_fixed(std::iter::once(h).chain(common.iter().copied()), 1, 5) {
+            return (
+                k.try_into()
+                    .expect("an edge's tight rows and h have rank 5"),
+                None,
+            );
+        }
         let mut chosen: Vec<u32> = vec![h];
         for &c in common {
             chosen.push(c);
@@ -627,19 +660,47 @@ impl Cone {
             .filter(|&i| signs[i] == Sign::Negative)
             .collect();
         let mut created = Vec::new();
+        // The tight sets as bit sets (when the rows fit), for the
+        // combinatorial adjacency test.
+        let bitsets: Option<Vec<Bits>> = (self.rows.len() <= 64 * BITS_WORDS).then(|| {
+            self.rays
+                .iter()
+                .map(|r| {
+                    let mut b = [0u64; BITS_WORDS];
+                    for &t in &r.tight {
+                        b[t as usize / 64] |= 1 << (t % 64);
+                    }
+                    b
+                })
+                .collect()
+        });
         for &p in &pos {
             for &m in &neg {
-                let common = intersect(&self.rays[p].tight, &self.rays[m].tight);
-                if common.len() < 4 {
-                    continue;
+                if let Some(bs) = &bitsets {
+                    let c: Bits = std::array::from_fn(|w| bs[p][w] & bs[m][w]);
+                    if c.iter().map(|w| w.count_ones()).sum::<u32>() < 4 {
+                        continue;
+                    }
+                    let blocked = bs.iter().enumerate().any(|(i, r)| {
+                        i != p && i != m && (0..BITS_WORDS).all(|w| c[w] & !r[w] == 0)
+                    });
+                    if blocked {
+                        continue;
+                    }
                 }
-                let blocked = self
-                    .rays
-                    .iter()
-                    .enumerate()
-                    .any(|(i, r)| i != p && i != m && is_subset(&common, &r.tight));
-                if blocked {
-                    continue;
+                let common = intersect(&self.rays[p].tight, &self.rays[m].tight);
+                if bitsets.is_none() {
+                    if common.len() < 4 {
+                        continue;
+                    }
+                    let blocked = self
+                        .rays
+                        .iter()
+                        .enumerate()
+                        .any(|(i, r)| i != p && i != m && is_subset(&common, &r.tight));
+                    if blocked {
+                        continue;
+                    }
                 }
                 // Rows tight on exactly one of the two rays are strictly
                 // positive on the new one (`α p + β m`, `α, β > 0`).

@@ -373,22 +373,34 @@ fn minors<const N: usize>(rows: &[&[Entry; 6]], minors: &mut [Fixed<N>; 64]) {
         let n = level_width::<N>(&sorted, t);
         for &mask in &MASKS[t][..COUNTS[t]] {
             let mask = mask as usize;
-            let mut acc = Fixed::<N>::ZERO;
-            let mut pos = 0;
-            for c in 0..6 {
-                if mask & (1 << c) == 0 {
-                    continue;
-                }
-                if !r[c].is_zero() {
-                    let sub = &minors[mask & !(1 << c)];
-                    mac(&mut acc.0[..n], &sub.0, &r[c], pos % 2 == 1);
-                }
-                pos += 1;
-            }
-            acc.sign_extend(n);
-            minors[mask] = acc;
+            minors[mask] = level_minor(r, minors, mask, n);
         }
     }
+}
+
+/// The minor on the columns of `mask` of row `r` over the rows whose
+/// minors are `minors` (Laplace expansion along `r`), in `n` limbs.
+#[inline(always)]
+fn level_minor<const N: usize>(
+    r: &[Entry; 6],
+    minors: &[Fixed<N>; 64],
+    mask: usize,
+    n: usize,
+) -> Fixed<N> {
+    let mut acc = Fixed::<N>::ZERO;
+    let mut pos = 0;
+    for c in 0..6 {
+        if mask & (1 << c) == 0 {
+            continue;
+        }
+        if !r[c].is_zero() {
+            let sub = &minors[mask & !(1 << c)];
+            mac(&mut acc.0[..n], &sub.0, &r[c], pos % 2 == 1);
+        }
+        pos += 1;
+    }
+    acc.sign_extend(n);
+    acc
 }
 
 /// The generalised cross product of five rows in `N` limbs: the vector `c`
@@ -429,10 +441,10 @@ pub fn independent(rows: &[&[Entry; 6]]) -> Option<bool> {
     fn any_top<const N: usize>(rows: &[&[Entry; 6]]) -> bool {
         let mut m = [Fixed::<N>::ZERO; 64];
         minors(rows, &mut m);
-        let t = rows.len() as u32;
-        (1usize..64)
-            .filter(|x| x.count_ones() == t)
-            .any(|x| !m[x].is_zero())
+        let t = rows.len();
+        MASKS[t][..COUNTS[t]]
+            .iter()
+            .any(|&x| !m[x as usize].is_zero())
     }
     Some(match need {
         0..=8 => any_top::<8>(rows),
@@ -441,6 +453,66 @@ pub fn independent(rows: &[&[Entry; 6]]) -> Option<bool> {
         25..=40 => any_top::<40>(rows),
         _ => return None,
     })
+}
+
+/// Greedy selection of linearly independent rows, exactly: walks `rows`
+/// in order and keeps each row that is independent of those kept before
+/// (the first `forced` rows are kept untested), until `want ≤ 6` are kept.
+/// Returns the kept indices. Incremental: the minors of the kept rows are
+/// kept, and testing a row costs one Laplace level (the new row against the
+/// kept rows' minors). `None` when the minors need more than 40 limbs
+/// (never for entries below `2^ENTRY_BITS`: at most 37).
+pub fn greedy_independent(rows: &[&[Entry; 6]], forced: usize, want: usize) -> Option<Vec<usize>> {
+    let want = want.min(6);
+    let mut top: [u32; 6] =
+        std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
+    top.sort_unstable_by(|a, b| b.cmp(a));
+    let need = limbs_for(LOG_FACT[want] + top[..want].iter().sum::<u32>() + 1);
+    Some(match need {
+        0..=8 => greedy::<8>(rows, forced, want),
+        9..=16 => greedy::<16>(rows, forced, want),
+        17..=24 => greedy::<24>(rows, forced, want),
+        25..=32 => greedy::<32>(rows, forced, want),
+        33..=40 => greedy::<40>(rows, forced, want),
+        _ => return None,
+    })
+}
+
+fn greedy<const N: usize>(rows: &[&[Entry; 6]], forced: usize, want: usize) -> Vec<usize> {
+    let mut minors = [Fixed::<N>::ZERO; 64];
+    let mut kept: Vec<usize> = Vec::with_capacity(want);
+    let mut bits = [0u32; 6];
+    for (idx, r) in rows.iter().enumerate() {
+        if kept.len() == want {
+            break;
+        }
+        let t = kept.len() + 1;
+        let nb: [u32; 6] = std::array::from_fn(|c| bits[c].max(r[c].bits as u32));
+        let mut nonzero = false;
+        if t == 1 {
+            for c in 0..6 {
+                minors[1 << c] = Fixed::from_entry(&r[c]);
+                nonzero |= !r[c].is_zero();
+            }
+        } else {
+            let mut sorted = nb;
+            sorted.sort_unstable_by(|a, b| b.cmp(a));
+            let n = level_width::<N>(&sorted, t);
+            // level t is written in place: it is read only once a row of
+            // level t is kept
+            for &mask in &MASKS[t][..COUNTS[t]] {
+                let mask = mask as usize;
+                let m = level_minor(r, &minors, mask, n);
+                nonzero |= !m.is_zero();
+                minors[mask] = m;
+            }
+        }
+        if idx < forced || nonzero {
+            kept.push(idx);
+            bits = nb;
+        }
+    }
+    kept
 }
 
 /// The sign of `a · x` for a row `a` and a vector `x` whose entries are
@@ -768,6 +840,52 @@ mod tests {
             assert_eq!(independent(&er), Some(want), "case {case}, {k} rows");
         }
         assert!(dependent > 200, "{dependent}");
+    }
+
+    /// The incremental greedy keeps the rows the big-integer greedy keeps.
+    #[test]
+    fn greedy_agrees_with_big_integer_greedy() {
+        let mut next = stream(0x1234_5678_9abc_def1);
+        for case in 0..400 {
+            let top = [2u32, 40, 150, 384][case % 4];
+            let m = 3 + case % 9;
+            let mut rows: Vec<[BigInt; 6]> = (0..m)
+                .map(|_| {
+                    std::array::from_fn(|_| {
+                        let b = if next() % 3 == 0 { 0 } else { top };
+                        value(&mut next, b)
+                    })
+                })
+                .collect();
+            // repeated and combined rows
+            if m > 4 {
+                rows[2] = rows[0].clone();
+                rows[4] =
+                    std::array::from_fn(|c| (&rows[1][c] >> 2usize) - (&rows[3][c] >> 2usize));
+            }
+            let (forced, want) = ((case % 2), 5 + case % 2);
+            let mut chosen: Vec<usize> = Vec::new();
+            for i in 0..m {
+                if chosen.len() == want {
+                    break;
+                }
+                chosen.push(i);
+                let refs: Vec<&[BigInt; 6]> = chosen.iter().map(|&k| &rows[k]).collect();
+                if i >= forced && exact::rank(&refs, 6) < chosen.len() {
+                    chosen.pop();
+                }
+            }
+            let ents: Vec<[Entry; 6]> = rows
+                .iter()
+                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
+                .collect();
+            let er: Vec<&[Entry; 6]> = ents.iter().collect();
+            assert_eq!(
+                greedy_independent(&er, forced, want),
+                Some(chosen),
+                "case {case}"
+            );
+        }
     }
 
     /// Side signs with cancellation: `x ⊙ y` exactly zero and ±1 for large
