@@ -171,6 +171,20 @@ impl Exact {
         Exact::Big(exact::cross(&refs, 6))
     }
 
+    /// A cross product given in 32 limbs, with its bound `B`, in the width
+    /// [`Exact::cross`] would pick.
+    fn of_wide(bound: u32, x: &[Fixed<32>; 6]) -> Exact {
+        match fixed::limbs_for(bound + 1) {
+            0..=8 => Exact::F8(bound, x.map(|v| v.resize())),
+            9..=12 => Exact::F12(bound, x.map(|v| v.resize())),
+            13..=16 => Exact::F16(bound, x.map(|v| v.resize())),
+            17..=20 => Exact::F20(bound, x.map(|v| v.resize())),
+            21..=24 => Exact::F24(bound, x.map(|v| v.resize())),
+            25..=28 => Exact::F28(bound, x.map(|v| v.resize())),
+            _ => Exact::F32(bound, *x),
+        }
+    }
+
     fn negated(&self) -> Exact {
         match self {
             Exact::F8(b, x) => Exact::F8(*b, x.map(|v| v.neg())),
@@ -387,7 +401,7 @@ impl Cone {
             return Some(g);
         }
         // Exact greedy.
-        if let Some(k) = self.greedy_fixed(cands.clone(), 0, want) {
+        if let Some((k, _)) = self.greedy_fixed(cands.clone(), 0, want) {
             return (k.len() == want).then_some(k);
         }
         let mut chosen: Vec<u32> = Vec::new();
@@ -411,14 +425,18 @@ impl Cone {
         cands: impl Iterator<Item = u32>,
         forced: usize,
         want: usize,
-    ) -> Option<Vec<u32>> {
+    ) -> Option<(Vec<u32>, Option<Exact>)> {
         let ids: SmallVec<[u32; 16]> = cands.collect();
-        let ents: Option<SmallVec<[&[fixed::Entry; 6]; 16]>> = ids
+        let ents: SmallVec<[&[fixed::Entry; 6]; 16]> = ids
             .iter()
             .map(|&k| self.rows[k as usize].ent.as_ref())
-            .collect();
-        let kept = fixed::greedy_independent(&ents?, forced, want)?;
-        Some(kept.into_iter().map(|i| ids[i]).collect())
+            .collect::<Option<_>>()?;
+        let (kept, cross) = fixed::greedy_independent(&ents, forced, want)?;
+        let exact = cross.map(|x| {
+            let basis: [&[fixed::Entry; 6]; 5] = std::array::from_fn(|i| ents[kept[i]]);
+            Exact::of_wide(fixed::cross_bits(&basis), &x)
+        });
+        Some((kept.into_iter().map(|i| ids[i]).collect(), exact))
     }
 
     /// Whether the given rows (at most 6) are linearly independent, exactly.
@@ -503,7 +521,8 @@ impl Cone {
     fn make_ray(&self, basis: [u32; 5], refs: &[u32], tight: Tight, pre: Option<Exact>) -> Ray {
         let (c, p, filt) = self.approx_cross(&basis);
         let k = &self.rows[refs[0] as usize];
-        let mut exact_c = None;
+        // an exact product already computed is kept whoever orients the ray
+        let mut exact_c = pre;
         let s = if filt {
             refs.iter().find_map(|&i| {
                 let k = &self.rows[i as usize];
@@ -517,7 +536,7 @@ impl Cone {
             None
         };
         let s = s.unwrap_or_else(|| {
-            let e = pre.unwrap_or_else(|| self.raw_exact(&basis));
+            let e = exact_c.take().unwrap_or_else(|| self.raw_exact(&basis));
             let s = e.dot_sign(k);
             exact_c = Some(e);
             s
@@ -617,11 +636,13 @@ impl Cone {
             }
         }
         // Exact greedy.
-        if let Some(k) = self.greedy_fixed(std::iter::once(h).chain(common.iter().copied()), 1, 5) {
+        if let Some((k, e)) =
+            self.greedy_fixed(std::iter::once(h).chain(common.iter().copied()), 1, 5)
+        {
             return (
                 k.try_into()
                     .expect("an edge's tight rows and h have rank 5"),
-                None,
+                e,
             );
         }
         let mut chosen: Vec<u32> = vec![h];

@@ -122,6 +122,17 @@ impl<const N: usize> Fixed<N> {
         self.0.iter().all(|&x| x == 0)
     }
 
+    /// The same value in `M` limbs: sign-extended when `M ≥ N`, else the
+    /// low limbs (the same value when it fits in `M` limbs).
+    #[inline]
+    pub fn resize<const M: usize>(&self) -> Fixed<M> {
+        let fill = if self.is_negative() { u64::MAX } else { 0 };
+        let mut l = [fill; M];
+        let k = N.min(M);
+        l[..k].copy_from_slice(&self.0[..k]);
+        Fixed(l)
+    }
+
     /// The same value in `M ≥ N` limbs (sign-extended).
     #[inline]
     pub fn widen<const M: usize>(&self) -> Fixed<M> {
@@ -462,7 +473,16 @@ pub fn independent(rows: &[&[Entry; 6]]) -> Option<bool> {
 /// kept, and testing a row costs one Laplace level (the new row against the
 /// kept rows' minors). `None` when the minors need more than 40 limbs
 /// (never for entries below `2^ENTRY_BITS`: at most 37).
-pub fn greedy_independent(rows: &[&[Entry; 6]], forced: usize, want: usize) -> Option<Vec<usize>> {
+///
+/// When five rows are wanted and kept, also their cross product
+/// ([`cross`] of the kept rows in order, in 32 limbs): the kept rows'
+/// top-level minors are those of the rows in reverse order, and reversing
+/// five rows is an even permutation.
+pub fn greedy_independent(
+    rows: &[&[Entry; 6]],
+    forced: usize,
+    want: usize,
+) -> Option<(Vec<usize>, Option<[Fixed<32>; 6]>)> {
     let want = want.min(6);
     let mut top: [u32; 6] =
         std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
@@ -478,7 +498,11 @@ pub fn greedy_independent(rows: &[&[Entry; 6]], forced: usize, want: usize) -> O
     })
 }
 
-fn greedy<const N: usize>(rows: &[&[Entry; 6]], forced: usize, want: usize) -> Vec<usize> {
+fn greedy<const N: usize>(
+    rows: &[&[Entry; 6]],
+    forced: usize,
+    want: usize,
+) -> (Vec<usize>, Option<[Fixed<32>; 6]>) {
     let mut minors = [Fixed::<N>::ZERO; 64];
     let mut kept: Vec<usize> = Vec::with_capacity(want);
     let mut bits = [0u32; 6];
@@ -512,7 +536,17 @@ fn greedy<const N: usize>(rows: &[&[Entry; 6]], forced: usize, want: usize) -> V
             bits = nb;
         }
     }
-    kept
+    let cross = (want == 5 && kept.len() == 5 && N <= 32).then(|| {
+        std::array::from_fn(|j| {
+            let v = minors[63 & !(1 << j)].resize::<32>();
+            if (5 + j) % 2 == 0 {
+                v
+            } else {
+                v.neg()
+            }
+        })
+    });
+    (kept, cross)
 }
 
 /// The sign of `a · x` for a row `a` and a vector `x` whose entries are
@@ -846,6 +880,7 @@ mod tests {
     #[test]
     fn greedy_agrees_with_big_integer_greedy() {
         let mut next = stream(0x1234_5678_9abc_def1);
+        let mut crosses = 0;
         for case in 0..400 {
             let top = [2u32, 40, 150, 384][case % 4];
             let m = 3 + case % 9;
@@ -880,12 +915,21 @@ mod tests {
                 .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
                 .collect();
             let er: Vec<&[Entry; 6]> = ents.iter().collect();
-            assert_eq!(
-                greedy_independent(&er, forced, want),
-                Some(chosen),
-                "case {case}"
-            );
+            let (kept, cross) = greedy_independent(&er, forced, want).expect("fits");
+            assert_eq!(kept, chosen, "case {case}");
+            match cross {
+                Some(x) => {
+                    let refs: Vec<&[BigInt; 6]> = kept.iter().map(|&k| &rows[k]).collect();
+                    let want = exact::cross(&refs, 6);
+                    for j in 0..6 {
+                        assert_eq!(x[j].to_bigint(), want[j], "case {case}");
+                    }
+                    crosses += 1;
+                }
+                None => assert!(want != 5 || kept.len() < 5),
+            }
         }
+        assert!(crosses > 50, "{crosses}");
     }
 
     /// Side signs with cancellation: `x ⊙ y` exactly zero and ±1 for large
