@@ -94,6 +94,8 @@ struct Ray {
 /// (room for any row entry below `2^ENTRY_BITS`).
 #[derive(Debug)]
 enum Exact {
+    F4(u32, [Fixed<4>; 6]),
+    F6(u32, [Fixed<6>; 6]),
     F8(u32, [Fixed<8>; 6]),
     F12(u32, [Fixed<12>; 6]),
     F16(u32, [Fixed<16>; 6]),
@@ -110,6 +112,14 @@ enum Exact {
 macro_rules! on_exact {
     ($e:expr, ($b:ident, $x:ident, $m:ident) => $body:expr, $g:ident => $big:expr) => {
         match $e {
+            Exact::F4($b, $x) => {
+                const $m: usize = 11;
+                $body
+            }
+            Exact::F6($b, $x) => {
+                const $m: usize = 13;
+                $body
+            }
             Exact::F8($b, $x) => {
                 const $m: usize = 15;
                 $body
@@ -157,7 +167,9 @@ impl Exact {
             let ents = [a, b, c, d, e];
             let bound = fixed::cross_bits(&ents);
             match fixed::limbs_for(bound + 1) {
-                0..=8 => return Exact::F8(bound, fixed::cross(&ents)),
+                0..=4 => return Exact::F4(bound, fixed::cross(&ents)),
+                5..=6 => return Exact::F6(bound, fixed::cross(&ents)),
+                7..=8 => return Exact::F8(bound, fixed::cross(&ents)),
                 9..=12 => return Exact::F12(bound, fixed::cross(&ents)),
                 13..=16 => return Exact::F16(bound, fixed::cross(&ents)),
                 17..=20 => return Exact::F20(bound, fixed::cross(&ents)),
@@ -175,7 +187,9 @@ impl Exact {
     /// [`Exact::cross`] would pick.
     fn of_wide(bound: u32, x: &[Fixed<32>; 6]) -> Exact {
         match fixed::limbs_for(bound + 1) {
-            0..=8 => Exact::F8(bound, x.map(|v| v.resize())),
+            0..=4 => Exact::F4(bound, x.map(|v| v.resize())),
+            5..=6 => Exact::F6(bound, x.map(|v| v.resize())),
+            7..=8 => Exact::F8(bound, x.map(|v| v.resize())),
             9..=12 => Exact::F12(bound, x.map(|v| v.resize())),
             13..=16 => Exact::F16(bound, x.map(|v| v.resize())),
             17..=20 => Exact::F20(bound, x.map(|v| v.resize())),
@@ -187,6 +201,8 @@ impl Exact {
 
     fn negated(&self) -> Exact {
         match self {
+            Exact::F4(b, x) => Exact::F4(*b, x.map(|v| v.neg())),
+            Exact::F6(b, x) => Exact::F6(*b, x.map(|v| v.neg())),
             Exact::F8(b, x) => Exact::F8(*b, x.map(|v| v.neg())),
             Exact::F12(b, x) => Exact::F12(*b, x.map(|v| v.neg())),
             Exact::F16(b, x) => Exact::F16(*b, x.map(|v| v.neg())),
@@ -1134,9 +1150,9 @@ mod tests {
     #[test]
     fn fixed_width_rays_agree_with_big_integers() {
         let mut next = stream(0x9e37_79b9_7f4a_7c15);
-        let mut kinds = [0usize; 8];
+        let mut kinds = [0usize; 10];
         for case in 0..900 {
-            let bits = [3u32, 25, 64, 100, 130, 190, 250, 300, 340, 384, 385][case % 11];
+            let bits = [3u32, 25, 40, 64, 100, 130, 190, 250, 300, 340, 384, 385][case % 12];
             let mut rows: Vec<Row> = (0..5)
                 .map(|k| {
                     let b = if k == case % 5 || case % 2 == 0 {
@@ -1157,14 +1173,16 @@ mod tests {
             let want = exact::cross(&big_refs, 6);
             let e = Exact::cross(&refs);
             kinds[match &e {
-                Exact::F8(..) => 0,
-                Exact::F12(..) => 1,
-                Exact::F16(..) => 2,
-                Exact::F20(..) => 3,
-                Exact::F24(..) => 4,
-                Exact::F28(..) => 5,
-                Exact::F32(..) => 6,
-                Exact::Big(_) => 7,
+                Exact::F4(..) => 0,
+                Exact::F6(..) => 1,
+                Exact::F8(..) => 2,
+                Exact::F12(..) => 3,
+                Exact::F16(..) => 4,
+                Exact::F20(..) => 5,
+                Exact::F24(..) => 6,
+                Exact::F28(..) => 7,
+                Exact::F32(..) => 8,
+                Exact::Big(_) => 9,
             }] += 1;
             assert_eq!(e.to_big(), want, "case {case}");
             assert_eq!(e.is_zero(), want.iter().all(num_traits::Zero::is_zero));

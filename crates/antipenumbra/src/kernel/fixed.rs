@@ -103,11 +103,13 @@ impl<const N: usize> Fixed<N> {
         Fixed(l)
     }
 
-    /// An entry's value (`N ≥ ENTRY_LIMBS + 1`).
+    /// An entry's value (`N` limbs must hold it with its sign bit).
     #[inline]
     pub fn from_entry(e: &Entry) -> Self {
+        debug_assert!((e.bits as usize) < 64 * N);
         let mut l = [0u64; N];
-        l[..ENTRY_LIMBS].copy_from_slice(&e.mag);
+        let k = (e.len as usize).min(N);
+        l[..k].copy_from_slice(&e.mag[..k]);
         let p = Fixed(l);
         if e.neg {
             p.neg()
@@ -364,14 +366,13 @@ fn level_width<const N: usize>(sorted: &[u32; 6], t: usize) -> usize {
 
 /// The minors of the last `|mask|` rows on the columns of `mask`, for every
 /// mask with at most `rows.len() ≤ 6` columns, each computed in the limbs
-/// its bound needs ([`level_width`]). Needs `N ≥ ENTRY_LIMBS + 1` and
-/// `N` at least the width of the largest level.
+/// its bound needs ([`level_width`]). Needs `N` at least the width of the
+/// largest level.
 fn minors<const N: usize>(rows: &[&[Entry; 6]], minors: &mut [Fixed<N>; 64]) {
     let k = rows.len();
     let mut sorted: [u32; 6] =
         std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
     sorted.sort_unstable_by(|a, b| b.cmp(a));
-    debug_assert!(N > ENTRY_LIMBS);
     debug_assert!(
         limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>() + 1) <= N,
         "too narrow"
@@ -416,12 +417,11 @@ fn level_minor<const N: usize>(
 
 /// The generalised cross product of five rows in `N` limbs: the vector `c`
 /// with `h · c = det[rows; h]` for every `h`, the same expansion as
-/// [`super::exact::cross`]. Needs `N ≥ ENTRY_LIMBS + 1` and
-/// `cross_bits(rows) + 1 ≤ 64N`. The minors of `t` rows are computed in
+/// [`super::exact::cross`]. Needs `cross_bits(rows) + 1 ≤ 64N`. The minors of `t` rows are computed in
 /// the limbs their bound needs (`⌈log2 t!⌉` plus the `t` largest column
 /// bounds, plus the sign bit), so small minors cost little.
 pub fn cross<const N: usize>(rows: &[&[Entry; 6]; 5]) -> [Fixed<N>; 6] {
-    debug_assert!(N > ENTRY_LIMBS && cross_bits(rows) < 64 * N as u32);
+    debug_assert!(cross_bits(rows) < 64 * N as u32);
     let mut m = [Fixed::<N>::ZERO; 64];
     minors(rows, &mut m);
     std::array::from_fn(|j| {
@@ -458,7 +458,8 @@ pub fn independent(rows: &[&[Entry; 6]]) -> Option<bool> {
             .any(|&x| !m[x as usize].is_zero())
     }
     Some(match need {
-        0..=8 => any_top::<8>(rows),
+        0..=4 => any_top::<4>(rows),
+        5..=8 => any_top::<8>(rows),
         9..=16 => any_top::<16>(rows),
         17..=24 => any_top::<24>(rows),
         25..=40 => any_top::<40>(rows),
@@ -489,7 +490,8 @@ pub fn greedy_independent(
     top.sort_unstable_by(|a, b| b.cmp(a));
     let need = limbs_for(LOG_FACT[want] + top[..want].iter().sum::<u32>() + 1);
     Some(match need {
-        0..=8 => greedy::<8>(rows, forced, want),
+        0..=4 => greedy::<4>(rows, forced, want),
+        5..=8 => greedy::<8>(rows, forced, want),
         9..=16 => greedy::<16>(rows, forced, want),
         17..=24 => greedy::<24>(rows, forced, want),
         25..=32 => greedy::<32>(rows, forced, want),
