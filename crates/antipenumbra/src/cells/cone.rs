@@ -6,7 +6,10 @@
 //! portals ([`super::sight`]): extreme rays with exact tight sets, built by
 //! inserting rows one at a time into a simplicial start cone, with the
 //! combinatorial adjacency test. Every sign is exact: `f64` filters
-//! ([`crate::kernel::filter`]) with a big-integer fallback. Rows may be any
+//! ([`crate::kernel::filter`]) with an exact fallback in stack-allocated
+//! fixed-width integers ([`crate::kernel::fixed`], widths chosen from bit
+//! bounds of the rows), and big integers for rows of `2^384` or more. Each
+//! ray's exact vector is computed at most once and shared by clones. Rows may be any
 //! exact big-integer vectors (edges from points, or lines where two planes
 //! meet), so clipped portals need no rounded vertices. Clones share rows.
 //!

@@ -53,7 +53,7 @@ use num_traits::{Signed, ToPrimitive, Zero};
 use super::clip::fitted_plane;
 use super::{hull_2d, Model, Portal};
 use crate::kernel::exact::{self, decompose};
-use crate::kernel::fixed::Entry;
+use crate::kernel::fixed::{self, Entry};
 use crate::kernel::Sign;
 
 /// An exact vector of three big integers.
@@ -152,7 +152,7 @@ fn reduce2(x: [BigInt; 6]) -> [BigInt; 6] {
 
 /// The entries as fixed-width [`Entry`]s when each is below
 /// `2^ENTRY_BITS` in magnitude.
-fn entries(x: &[BigInt; 6]) -> Option<[Entry; 6]> {
+pub(crate) fn entries(x: &[BigInt; 6]) -> Option<[Entry; 6]> {
     let mut out = [Entry::default(); 6];
     for (o, v) in out.iter_mut().zip(x) {
         *o = Entry::of(v)?;
@@ -222,6 +222,15 @@ impl Row {
     /// The exact sign of `x · row` for a Plücker vector `x` (Π order).
     pub fn side(&self, x: &[BigInt; 6]) -> Sign {
         exact::sign(&exact::dot(&self.exact, x, 6))
+    }
+
+    /// [`Row::side`], in fixed width when both the row and `x` have
+    /// fixed-width copies (`xe`: [`entries`] of `x`).
+    pub fn side_with(&self, x: &[BigInt; 6], xe: Option<&[Entry; 6]>) -> Sign {
+        if let (Some(a), Some(b)) = (&self.ent, xe) {
+            return fixed::dot_entries_sign(a, b);
+        }
+        self.side(x)
     }
 }
 
@@ -695,11 +704,19 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
 /// Whether the line with exact Plücker vector `pi` (real units) crosses
 /// `step`'s plane forward at a point of its closed polygon.
 pub(crate) fn passes(pi: &[BigInt; 6], step: &Step) -> bool {
+    passes_with(pi, entries(pi).as_ref(), step)
+}
+
+/// [`passes`] with the fixed-width copy `pe` of `pi` ([`entries`]) for
+/// the row signs.
+fn passes_with(pi: &[BigInt; 6], pe: Option<&[Entry; 6]>, step: &Step) -> bool {
     let u = direction(pi);
     if !dot3(&u, &step.n).is_positive() {
         return false;
     }
-    step.rows.iter().all(|r| r.side(pi) != Sign::Negative)
+    step.rows
+        .iter()
+        .all(|r| r.side_with(pi, pe) != Sign::Negative)
 }
 
 /// A mean point of a polygon (construction).
@@ -729,7 +746,11 @@ pub(crate) fn line_through<'s>(
     if is_point(&pi) {
         return None;
     }
-    steps.into_iter().all(|s| passes(&pi, s)).then_some(pi)
+    let pe = entries(&pi);
+    steps
+        .into_iter()
+        .all(|s| passes_with(&pi, pe.as_ref(), s))
+        .then_some(pi)
 }
 
 /// Whether a line's direction `u` (grid) is zero.

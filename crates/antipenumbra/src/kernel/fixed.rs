@@ -580,6 +580,24 @@ pub fn dot_sign<const N: usize, const M: usize>(
     Some(acc.sign())
 }
 
+/// The exact sign of `a · b` for two vectors of entries: each product is
+/// below `2^(A + B)` for the largest bit lengths `A`, `B`, the sum of six
+/// below `2^(A + B + 3)`; computed in `⌈(A + B + 4) / 64⌉ ≤ 13` limbs.
+pub fn dot_entries_sign(a: &[Entry; 6], b: &[Entry; 6]) -> Sign {
+    let ta = a.iter().map(|e| e.bits as u32).max().unwrap_or(0);
+    let tb = b.iter().map(|e| e.bits as u32).max().unwrap_or(0);
+    let n = limbs_for(ta + tb + 4);
+    let mut acc = Fixed::<13>::ZERO;
+    for i in 0..6 {
+        if !a[i].is_zero() && !b[i].is_zero() {
+            let x = Fixed::<13>::from_entry(&b[i]);
+            mac(&mut acc.0[..n], &x.0, &a[i], false);
+        }
+    }
+    acc.sign_extend(n);
+    acc.sign()
+}
+
 /// A magnitude in at most `L` limbs, with the number of limbs in use.
 #[derive(Clone, Copy)]
 struct Mag<const L: usize> {
@@ -832,6 +850,140 @@ mod tests {
             check!(40, 2);
         }
         assert!(checked.iter().all(|&c| c > 100), "{checked:?}");
+    }
+
+    /// Values at the edge of each width: a two-row minor `2xy` with
+    /// `|x| < 2^bx`, `|y| < 2^by` and `bx + by + 2` one more than a multiple
+    /// of 64 (so the sign bit, or the `⌈log2 2!⌉` bit, needs the next
+    /// limb), a dot product of six equal-signed terms near `6 · 2^(A+B)`
+    /// with `A + B + 4 = 64m + 1`, and the same for side products. A width
+    /// one bit short would wrap and flip a sign or a value here.
+    #[test]
+    fn widths_hold_values_at_their_bounds() {
+        let ones = |b: u32| -> BigInt { (BigInt::from(1) << b as usize) - 1 };
+        for (bx, by) in [(64u32, 63u32), (63, 64), (127, 128), (100, 91), (200, 247)] {
+            let (x, y) = (ones(bx), ones(by));
+            let z = BigInt::from(0);
+            let one = BigInt::from(1);
+            for flip in [false, true] {
+                let sx = if flip { -x.clone() } else { x.clone() };
+                let rows: Vec<[BigInt; 6]> = vec![
+                    [
+                        z.clone(),
+                        z.clone(),
+                        one.clone(),
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                    ],
+                    [
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                        one.clone(),
+                        z.clone(),
+                        z.clone(),
+                    ],
+                    [
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                        one.clone(),
+                        z.clone(),
+                    ],
+                    [
+                        sx.clone(),
+                        y.clone(),
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                    ],
+                    [
+                        -sx.clone(),
+                        y.clone(),
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                        z.clone(),
+                    ],
+                ];
+                let refs: Vec<&[BigInt; 6]> = rows.iter().collect();
+                let want = exact::cross(&refs, 6);
+                assert_eq!(want[5].bits(), (bx + by + 1) as u64);
+                let ents: Vec<[Entry; 6]> = rows
+                    .iter()
+                    .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
+                    .collect();
+                let er: [&[Entry; 6]; 5] = std::array::from_fn(|i| &ents[i]);
+                let got = cross::<16>(&er);
+                for j in 0..6 {
+                    assert_eq!(got[j].to_bigint(), want[j], "{bx} {by} {flip}");
+                }
+            }
+        }
+        for (a, b) in [(64u32, 61u32), (61, 64), (120, 133), (255, 258), (1, 124)] {
+            let av = ones(a);
+            let xv = ones(b);
+            for neg in [false, true] {
+                let e = Entry::of(&if neg { -av.clone() } else { av.clone() }).expect("fits");
+                let row = [e; 6];
+                let x: [Fixed<16>; 6] = std::array::from_fn(|_| big_to_fixed(&xv));
+                let want = if neg { Sign::Negative } else { Sign::Positive };
+                assert_eq!(dot_sign::<16, 16>(&row, &x, b), Some(want), "{a} {b}");
+                // an accumulator one limb short of the need is refused
+                let need = limbs_for(a + b + 4);
+                if need == 3 {
+                    assert_eq!(dot_sign::<2, 2>(&row, &x.map(|v| v.resize()), b), None);
+                }
+                // side products: six equal-signed terms
+                let y: [Fixed<16>; 6] = std::array::from_fn(|_| {
+                    let v: Fixed<16> = big_to_fixed(&av);
+                    if neg {
+                        v.neg()
+                    } else {
+                        v
+                    }
+                });
+                assert_eq!(side_sign(&x, &y), Some(want), "{a} {b}");
+            }
+        }
+    }
+
+    /// Dot signs of two entry vectors agree with the big integers, up to
+    /// the widest entries, with exact zeros.
+    #[test]
+    fn entry_dot_signs_agree_with_big_integers() {
+        let mut next = stream(0x0bad_cafe_f00d_0001);
+        let mut zeros = 0;
+        for case in 0..2000 {
+            let (ta, tb) = (
+                [1u32, 60, 64, 200, 384][case % 5],
+                [1u32, 63, 128, 384][case % 4],
+            );
+            let a: [BigInt; 6] = std::array::from_fn(|_| value(&mut next, ta));
+            let mut b: [BigInt; 6] = std::array::from_fn(|_| value(&mut next, tb));
+            if case % 3 == 0 {
+                // b ⟂ a: b = (a1, −a0, 0, ...) scaled
+                b = std::array::from_fn(|i| match i {
+                    0 => a[1].clone(),
+                    1 => -a[0].clone(),
+                    _ => BigInt::from(0),
+                });
+            }
+            let want = exact::sign(&exact::dot(&a, &b, 6));
+            if want == Sign::Zero {
+                zeros += 1;
+            }
+            let ea: [Entry; 6] = std::array::from_fn(|i| Entry::of(&a[i]).expect("fits"));
+            let Some(eb) = b.iter().map(Entry::of).collect::<Option<Vec<_>>>() else {
+                continue;
+            };
+            let eb: [Entry; 6] = eb.try_into().expect("six");
+            assert_eq!(dot_entries_sign(&ea, &eb), want, "case {case}");
+        }
+        assert!(zeros > 500, "{zeros}");
     }
 
     /// The independence test agrees with the big integers' rank, for one to
