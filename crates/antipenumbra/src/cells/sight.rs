@@ -42,8 +42,8 @@
 //! are in *real units* ([`real_units`]): the Plücker vector of the real
 //! line, scaled to integers and stripped of common powers of two, so rows
 //! of edges with short coordinates stay short whatever the grid exponent
-//! (the grid is for points and planes). Rows below `2^40` also carry an
-//! `i64` copy for the cone's machine-integer exact path.
+//! (the grid is for points and planes). Rows below `2^384` also carry a
+//! fixed-width copy for the cone's exact path ([`crate::kernel::fixed`]).
 
 use std::sync::Arc;
 
@@ -54,6 +54,7 @@ use super::clip::fitted_plane;
 use super::pvs::Lines;
 use super::{hull_2d, Model, Portal};
 use crate::kernel::exact::{self, decompose};
+use crate::kernel::fixed::{self, Entry};
 use crate::kernel::Sign;
 
 /// An exact vector of three big integers.
@@ -69,9 +70,9 @@ pub(crate) struct Row {
     /// Whether `approx`/`mag` may be used by the filters (no entry too small
     /// after scaling).
     pub filter: bool,
-    /// `exact` in machine integers when every entry is below `2^40` in
-    /// magnitude (the cone's fast exact path).
-    pub small: Option<[i64; 6]>,
+    /// `exact` as fixed-width entries when every entry is below
+    /// `2^ENTRY_BITS` in magnitude (the cone's fixed-width exact path).
+    pub ent: Option<[Entry; 6]>,
 }
 
 /// `2^k` as an `f64` (0 or infinity out of range).
@@ -150,14 +151,12 @@ fn reduce2(x: [BigInt; 6]) -> [BigInt; 6] {
     }
 }
 
-/// The entries as `i64` when each is below `2^40` in magnitude.
-fn small_entries(x: &[BigInt; 6]) -> Option<[i64; 6]> {
-    let mut out = [0i64; 6];
+/// The entries as fixed-width [`Entry`]s when each is below
+/// `2^ENTRY_BITS` in magnitude.
+pub(crate) fn entries(x: &[BigInt; 6]) -> Option<[Entry; 6]> {
+    let mut out = [Entry::default(); 6];
     for (o, v) in out.iter_mut().zip(x) {
-        if v.bits() > 40 {
-            return None;
-        }
-        *o = v.to_i64()?;
+        *o = Entry::of(v)?;
     }
     Some(out)
 }
@@ -176,7 +175,7 @@ impl Row {
     }
 
     /// A row in real units.
-    fn of_real(exact: [BigInt; 6]) -> Row {
+    pub(crate) fn of_real(exact: [BigInt; 6]) -> Row {
         let top = (0..6)
             .filter(|&i| !exact[i].is_zero())
             .map(|i| exact[i].bits() as i64)
@@ -189,13 +188,13 @@ impl Row {
             .iter()
             .zip(&approx)
             .all(|(e, a)| e.is_zero() || (a.abs() >= pow2(-200) && a.is_finite()));
-        let small = small_entries(&exact);
+        let ent = entries(&exact);
         Row {
             exact,
             approx,
             mag,
             filter,
-            small,
+            ent,
         }
     }
 
@@ -217,13 +216,22 @@ impl Row {
             approx: self.approx.map(|v| -v),
             mag: self.mag,
             filter: self.filter,
-            small: self.small.map(|v| v.map(|x| -x)),
+            ent: self.ent.map(|v| v.map(|x| x.negated())),
         }
     }
 
     /// The exact sign of `x · row` for a Plücker vector `x` (Π order).
     pub fn side(&self, x: &[BigInt; 6]) -> Sign {
         exact::sign(&exact::dot(&self.exact, x, 6))
+    }
+
+    /// [`Row::side`], in fixed width when both the row and `x` have
+    /// fixed-width copies (`xe`: [`entries`] of `x`).
+    pub fn side_with(&self, x: &[BigInt; 6], xe: Option<&[Entry; 6]>) -> Sign {
+        if let (Some(a), Some(b)) = (&self.ent, xe) {
+            return fixed::dot_entries_sign(a, b);
+        }
+        self.side(x)
     }
 }
 
@@ -704,13 +712,25 @@ pub(crate) fn passes(pi: &[BigInt; 6], step: &Step) -> bool {
 /// point of the open polygon (every row strictly positive; for a clipped
 /// step, strictly in front of the previous portal's plane too).
 pub(crate) fn passes_in(pi: &[BigInt; 6], step: &Step, lines: Lines) -> bool {
+    passes_with(pi, entries(pi).as_ref(), step, lines)
+}
+
+/// [`passes_in`] with the fixed-width copy `pe` of `pi` ([`entries`]) for
+/// the row signs.
+fn passes_with(pi: &[BigInt; 6], pe: Option<&[Entry; 6]>, step: &Step, lines: Lines) -> bool {
     let u = direction(pi);
     if !dot3(&u, &step.n).is_positive() {
         return false;
     }
     match lines {
-        Lines::Closed => step.rows.iter().all(|r| r.side(pi) != Sign::Negative),
-        Lines::Open => step.rows.iter().all(|r| r.side(pi) == Sign::Positive),
+        Lines::Closed => step
+            .rows
+            .iter()
+            .all(|r| r.side_with(pi, pe) != Sign::Negative),
+        Lines::Open => step
+            .rows
+            .iter()
+            .all(|r| r.side_with(pi, pe) == Sign::Positive),
     }
 }
 
@@ -751,9 +771,10 @@ pub(crate) fn line_through_in<'s>(
     if is_point(&pi) {
         return None;
     }
+    let pe = entries(&pi);
     steps
         .into_iter()
-        .all(|s| passes_in(&pi, s, lines))
+        .all(|s| passes_with(&pi, pe.as_ref(), s, lines))
         .then_some(pi)
 }
 
