@@ -39,18 +39,28 @@
 //! 5. Otherwise `q ≥ 0` (or `≤ 0`) on `C` and real lines are zeros of `q`:
 //!    a ray with `q = 0`, or an edge touching the quadric (a double root or
 //!    the whole edge), is genuine when its tight set misses a row of every
-//!    portal: visible. If no such zero is genuine, hidden.
+//!    portal: visible. Failing that, a set `S` of rays with `q = 0` and
+//!    pairwise `r ⊙ s = 0` (a face part spanning a totally isotropic space,
+//!    all on the quadric) whose common tight set is genuine: `Σ_S r` is a
+//!    genuine real line, visible. If no such zero is found, hidden.
 //!
 //! That `q` is semidefinite on `C` when case 4 finds no sign change is
 //! proved in the next section (the proof needs only that every face of
 //! dimension at most 4 is tight on a real row, which holds for any `C`:
 //! a cone of lower dimension has real implicit equalities). Case 5's last
-//! step is where the decision relies on the zeros of a
-//! semidefinite `q` showing at rays and edges: a genuine zero strictly
-//! inside a face of dimension ≥ 2 whose every ray and edge zero lies in a
-//! portal plane would be missed. We know of no sequence where this happens;
-//! the conservativeness tests would show it as a sampled sight line
-//! reported hidden.
+//! step is where the decision relies on the zeros of a semidefinite `q`
+//! showing at rays, edges or totally isotropic ray sets. A genuine zero
+//! `x` strictly inside a face `F` has `x ⊙ y = 0` for every `y` in the span
+//! of `F` (for `q ≤ 0`: `q(x + t y) = 2 t x ⊙ y + t² q(y) ≤ 0` for small `t`
+//! of both signs), i.e. `G λ = 0` for `x = Σ λ_i r_i`, `λ > 0`, with the
+//! Gram matrix `G_ij = r_i ⊙ r_j` of `F`'s rays. The search above covers
+//! `G = 0`; a face with `G ≠ 0` but such a `λ` (a zero in the radical of
+//! `q` on the span, strictly inside, with every ray, edge and isotropic
+//! ray set in a portal plane) would still be missed. We know of no
+//! sequence where this happens. A case with `G = 0` did happen (a 3-ray
+//! face spanning a totally isotropic space, on a piece of `lqdm13_a3.prt`: test
+//! `cone_of_a_grazing_chain_is_visible` in `exact_pvs.rs`), and said
+//! hidden before the isotropic search.
 //!
 //! # The open convention ([`Lines::Open`])
 //!
@@ -843,7 +853,16 @@ impl Cone {
             }
         }
         // 5. Open: no sign change on the skeleton, so none on `C`.
-        if open || zeros.is_empty() {
+        if open {
+            return Decision::Hidden;
+        }
+        if zeros.is_empty() {
+            // A genuine zero strictly inside a totally isotropic face.
+            if let Some(z) = self.isotropic_zero(&qs, &units, &genuine) {
+                zeros.push(z);
+            }
+        }
+        if zeros.is_empty() {
             Decision::Hidden
         } else {
             let (xs, ts): (Vec<[f64; 6]>, Vec<Tight2>) = zeros.into_iter().unzip();
@@ -871,6 +890,77 @@ impl Cone {
         };
         let n = norm(&v);
         v.map(|x| x / n)
+    }
+
+    /// Case 5's search for a genuine zero of `q` strictly inside a face of
+    /// `C` whose rays span a totally isotropic space (see the module
+    /// documentation): a set `S` of rays with `q = 0` and pairwise
+    /// `r ⊙ s = 0` whose common tight set is genuine. Then `x = Σ_S r` has
+    /// `q(x) = Σ 2 r ⊙ s = 0`, is not zero (`C` is pointed), and is tight on
+    /// exactly the rows tight on every ray of `S` (every row is `≥ 0` on
+    /// every ray): a genuine real line. Common tight sets shrink as `S`
+    /// grows and genuineness only needs them small, so the maximal such
+    /// sets (maximal cliques of the orthogonality graph on the zero rays,
+    /// Bron–Kerbosch with pivoting) are the ones to test. Returns the
+    /// point (approximate) and its tight set.
+    fn isotropic_zero(
+        &self,
+        qs: &[Sign],
+        units: &[[f64; 6]],
+        genuine: &dyn Fn(&[u32]) -> bool,
+    ) -> Option<([f64; 6], Tight2)> {
+        let z: Vec<usize> = (0..qs.len()).filter(|&i| qs[i] == Sign::Zero).collect();
+        if z.len() < 3 {
+            // Rays and edges were tested already.
+            return None;
+        }
+        let n = z.len();
+        let mut adj = vec![vec![false; n]; n];
+        for a in 0..n {
+            for b in a + 1..n {
+                let (ra, rb) = (&self.rays[z[a]], &self.rays[z[b]]);
+                let s = self.side_sign(
+                    self.balls(ra),
+                    self.balls(rb),
+                    &|| self.ray_exact(ra).clone(),
+                    &|| self.ray_exact(rb).clone(),
+                );
+                adj[a][b] = s == Sign::Zero;
+                adj[b][a] = adj[a][b];
+            }
+        }
+        let mut found: Option<Vec<usize>> = None;
+        bron_kerbosch(
+            &adj,
+            &mut Vec::new(),
+            (0..n).collect(),
+            Vec::new(),
+            &mut |clique| {
+                if clique.len() < 3 {
+                    return false;
+                }
+                let mut t = self.rays[z[clique[0]]].tight.clone();
+                for &c in &clique[1..] {
+                    t = intersect(&t, &self.rays[z[c]].tight);
+                }
+                if genuine(&t) {
+                    found = Some(clique.to_vec());
+                    true
+                } else {
+                    false
+                }
+            },
+        );
+        let clique = found?;
+        let mut x = [0.0; 6];
+        let mut t = self.rays[z[clique[0]]].tight.clone();
+        for &c in &clique {
+            for k in 0..6 {
+                x[k] += units[z[c]][k];
+            }
+            t = intersect(&t, &self.rays[z[c]].tight);
+        }
+        Some((x, t.to_vec()))
     }
 
     fn disc_sign(&self, a: &Ray, b: &Ray) -> Sign {
@@ -976,6 +1066,41 @@ fn small_dot_sign(a: &[i64; 6], x: &[i128; 6]) -> Sign {
     } else {
         Sign::Zero
     }
+}
+
+/// Bron–Kerbosch with pivoting over the graph `adj`: calls `visit` on
+/// every maximal clique until it returns true (then returns true).
+fn bron_kerbosch(
+    adj: &[Vec<bool>],
+    r: &mut Vec<usize>,
+    p: Vec<usize>,
+    x: Vec<usize>,
+    visit: &mut dyn FnMut(&[usize]) -> bool,
+) -> bool {
+    if p.is_empty() && x.is_empty() {
+        return visit(r);
+    }
+    let pivot = p
+        .iter()
+        .chain(&x)
+        .copied()
+        .max_by_key(|&u| p.iter().filter(|&&v| adj[u][v]).count())
+        .expect("p or x is not empty");
+    let mut p = p;
+    let mut x = x;
+    let cands: Vec<usize> = p.iter().copied().filter(|&v| !adj[pivot][v]).collect();
+    for v in cands {
+        let np: Vec<usize> = p.iter().copied().filter(|&w| adj[v][w]).collect();
+        let nx: Vec<usize> = x.iter().copied().filter(|&w| adj[v][w]).collect();
+        r.push(v);
+        if bron_kerbosch(adj, r, np, nx, visit) {
+            return true;
+        }
+        r.pop();
+        p.retain(|&w| w != v);
+        x.push(v);
+    }
+    false
 }
 
 /// A point where `q` vanishes between `p` (q > 0) and `m` (q < 0), nudged

@@ -125,8 +125,9 @@
 //! number of threads. Only the count of sequences explored does. (This
 //! relies on every decision being right: a cone that says hidden where a
 //! line passes makes a walk's reach miss a cell, and then the bounds can
-//! change which witness comes first — a known case on a piece of
-//! `lqdm13_a3.prt`, test `cone_of_a_grazing_chain_is_visible`, ignored.)
+//! change which witness comes first — as a case on a piece of
+//! `lqdm13_a3.prt` did before [`Cone::decide`] searched totally isotropic
+//! faces: test `cone_of_a_grazing_chain_is_visible`.)
 //!
 //! Walks with small bounds go first (the baseline's order), and the walk at
 //! position `i` uses exactly the reach of the walks at positions below
@@ -1189,21 +1190,20 @@ mod tests {
         check_reuse(&sub, Lines::Open);
     }
 
-    /// Known bug, not fixed here (`cone.rs` belongs to other work): on this
-    /// piece of `lqdm13_a3.prt` the chain of portals 2, 0, 22 (cells 15 →
-    /// 14 → 2 → 8) is passed by an exact line through a vertex of each
-    /// portal (checked with [`sight::line_through`]; the same line passes
-    /// the longer chain 6, 2, 0, 22, whose cone says visible), but its cone
-    /// decides `Hidden`. The walks from directed portals then miss cell 8
-    /// through that chain (it is found through another one), and a walk
-    /// that reuses their reach finds another first witness than one that
-    /// does not. Probably the gap that `cone.rs`'s module documentation
-    /// names in its case 5 (a genuine zero of a semidefinite `q` strictly
-    /// inside a face of dimension ≥ 2; not confirmed). Fails the same way
-    /// with the `arith` branch's cone (f84e01e). Run with `cargo test
-    /// --release -p antipenumbra --lib grazing_chain -- --ignored`.
+    /// Regression: on this piece of `lqdm13_a3.prt` the chain of portals
+    /// 2, 0, 22 (cells 15 → 14 → 2 → 8) is passed by an exact line through
+    /// a vertex of each portal, `x = (−2400, 11520, 15, −3392, −2, 4)`
+    /// (checked with [`sight::line_through`]). Its cone has 11 rows
+    /// (portals of 4, 3, 4 rows) and 5 rays; `q ≤ 0` on it (one ray with
+    /// `q < 0`, four with `q = 0`). `x` is tight on rows 0, 1, 5, 6, 8, 9:
+    /// it lies strictly inside the 3-dimensional face spanned by rays 0, 1,
+    /// 4, whose Gram matrix `r_i ⊙ r_j` is zero (a totally isotropic
+    /// face: all of it is on the quadric). Each of those rays lies in one
+    /// portal's plane, and so does each of the face's edges, so case 5
+    /// found no genuine zero at rays or edges and said `Hidden`: the gap its
+    /// documentation named. Fixed by [`Cone::decide`]'s search of totally
+    /// isotropic faces.
     #[test]
-    #[ignore = "known bug: Cone::decide says hidden on a chain an exact grazing line passes"]
     fn cone_of_a_grazing_chain_is_visible() {
         let path = "/work/shared/data/librequake/lqdm13_a3.prt";
         let text = std::fs::read_to_string(format!(
@@ -1234,5 +1234,132 @@ mod tests {
             matches!(cone.decide(Lines::Closed), Decision::Visible(..)),
             "the cone says hidden"
         );
+    }
+
+    /// Every portal chain of up to `depth` portals from every directed
+    /// portal of `m` (no cell twice), clipped as the walk clips them: calls
+    /// `f` on each chain's steps.
+    fn each_chain(m: &Model, geom: &Geometry, depth: usize, f: &mut dyn FnMut(&[Step])) {
+        fn go(
+            m: &Model,
+            geom: &Geometry,
+            depth: usize,
+            seen: &mut Vec<usize>,
+            steps: &mut Vec<Step>,
+            f: &mut dyn FnMut(&[Step]),
+        ) {
+            f(steps);
+            if steps.len() == depth {
+                return;
+            }
+            let at = *seen.last().expect("a cell");
+            for &(p, o) in m.neighbors(at) {
+                if seen.contains(&o) {
+                    continue;
+                }
+                let Some(base) = geom.step(m, p, o) else {
+                    continue;
+                };
+                let st = match steps.last() {
+                    None => base.clone(),
+                    Some(prev) => match sight::clip_step(geom, prev, base) {
+                        Some(s) => s,
+                        None => continue,
+                    },
+                };
+                steps.push(st);
+                seen.push(o);
+                go(m, geom, depth, seen, steps, f);
+                seen.pop();
+                steps.pop();
+            }
+        }
+        for c in 0..m.cells {
+            go(m, geom, depth, &mut vec![c], &mut Vec::new(), f);
+        }
+    }
+
+    /// Independent check of [`Cone::decide`]'s visible side: on every
+    /// short chain of some models, every line through two vertices of the
+    /// chain's portals (clipped or not) that passes the chain exactly
+    /// ([`sight::line_through`]) means the cone must say visible. Such
+    /// grazing lines are where the decision's zeros lie on faces of the
+    /// cone. (It does not include the grazing-chain regression's line,
+    /// which passes through no two of the vertices tried; that chain is
+    /// tested on its own below.)
+    fn check_vertex_lines(m: &Model, depth: usize) -> (usize, usize) {
+        let geom = Geometry::new(m);
+        let (mut chains, mut passed) = (0usize, 0usize);
+        each_chain(m, &geom, depth, &mut |steps| {
+            if steps.len() < 2 {
+                return;
+            }
+            let refs: Vec<&Step> = steps.iter().collect();
+            let Some(cone) = build_cone(&refs, geom.grid) else {
+                return;
+            };
+            chains += 1;
+            // The clipped polygons' vertices and the portals' own.
+            let verts: Vec<[f64; 3]> = steps
+                .iter()
+                .flat_map(|s| s.verts.iter().chain(&m.portals[s.portal].polygon).copied())
+                .collect();
+            let mut line = None;
+            'outer: for (i, a) in verts.iter().enumerate() {
+                for b in &verts[i + 1..] {
+                    for l in [[*a, *b], [*b, *a]] {
+                        if sight::line_through(&geom, refs.iter().copied(), l).is_some() {
+                            line = Some(l);
+                            break 'outer;
+                        }
+                    }
+                }
+            }
+            if let Some(l) = line {
+                passed += 1;
+                let portals: Vec<usize> = steps.iter().map(|s| s.portal).collect();
+                assert!(
+                    matches!(cone.decide(Lines::Closed), Decision::Visible(..)),
+                    "chain {portals:?}: the line {l:?} passes it, the cone says hidden"
+                );
+            }
+        });
+        (chains, passed)
+    }
+
+    #[test]
+    fn cones_of_chains_with_vertex_lines_are_visible() {
+        let mut total = (0, 0);
+        let mut add = |r: (usize, usize)| {
+            total.0 += r.0;
+            total.1 += r.1;
+        };
+        // (file, BFS start, cells, chain length): the second piece holds
+        // the grazing-chain regression's chain.
+        for (name, start, count, depth) in [
+            ("lqdm13_a3.prt", 0, 16, 4),
+            ("lqdm13_a3.prt", 300, 24, 3),
+            ("start.prt", 0, 16, 4),
+            ("start.prt", 150, 16, 4),
+        ] {
+            let path = format!("/work/shared/data/librequake/{name}");
+            let text = std::fs::read_to_string(format!(
+                "{}/../../../shared/data/librequake/{name}",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .or_else(|_| std::fs::read_to_string(&path))
+            .expect("the shipped portal file");
+            let m = Model::from_prt(&text).unwrap();
+            add(check_vertex_lines(&sub_model(&m, start, count), depth));
+        }
+        let b = building::generate(&BuildingOptions {
+            rooms: 24,
+            floors: 2,
+            seed: 3,
+        })
+        .unwrap();
+        add(check_vertex_lines(&b.model, 4));
+        eprintln!("chains {} with vertex lines {}", total.0, total.1);
+        assert!(total.1 >= 100, "{total:?}");
     }
 }
