@@ -17,6 +17,7 @@ use antipenumbra::cells::pvs::{
 };
 use antipenumbra::cells::{Model, Portal};
 use common::sight::crossings_in;
+use common::sub_model;
 
 fn opts(lines: Lines, threads: usize, prune: bool) -> PvsOptions {
     PvsOptions {
@@ -148,31 +149,6 @@ fn data_file(name: &str) -> Option<String> {
     ]
     .iter()
     .find_map(|p| std::fs::read_to_string(p).ok())
-}
-
-/// The first `cells` cells in breadth-first order from `start` and the
-/// portals among them, renumbered: a small real sub-model.
-fn sub_model(m: &Model, start: usize, cells: usize) -> Model {
-    let mut index = vec![usize::MAX; m.cells];
-    let mut order = vec![start];
-    index[start] = 0;
-    let mut i = 0;
-    while i < order.len() && order.len() < cells {
-        for &(_, o) in m.neighbors(order[i]) {
-            if index[o] == usize::MAX && order.len() < cells {
-                index[o] = order.len();
-                order.push(o);
-            }
-        }
-        i += 1;
-    }
-    let portals = m
-        .portals
-        .iter()
-        .filter(|p| p.cells.iter().all(|&c| index[c] != usize::MAX))
-        .map(|p| Portal::new([index[p.cells[0]], index[p.cells[1]]], p.polygon.clone()))
-        .collect();
-    Model::new(order.len(), portals, None).unwrap()
 }
 
 #[test]

@@ -12,6 +12,7 @@ use antipenumbra::cells::pvs::{
 use antipenumbra::cells::{Model, Portal};
 use antipenumbra::generate::SplitMix64;
 use common::sight::crossings;
+use common::sub_model;
 
 fn build(rooms: usize, floors: usize, seed: u64) -> Building {
     building::generate(&BuildingOptions {
@@ -672,31 +673,6 @@ fn might_keeps_grazing_and_corner_lines() {
     let (mi, base, ex) = check_chain(&m, "wedges");
     let _ = (&base, &ex);
     assert!(mi.sees(0, 3), "{:?}", mi.visible);
-}
-
-/// The cells within `depth` portals of `start` and the portals among them,
-/// renumbered: a small real sub-model.
-fn sub_model(m: &Model, start: usize, cells: usize) -> Model {
-    let mut index = vec![usize::MAX; m.cells];
-    let mut order = vec![start];
-    index[start] = 0;
-    let mut i = 0;
-    while i < order.len() && order.len() < cells {
-        for &(_, o) in m.neighbors(order[i]) {
-            if index[o] == usize::MAX && order.len() < cells {
-                index[o] = order.len();
-                order.push(o);
-            }
-        }
-        i += 1;
-    }
-    let portals = m
-        .portals
-        .iter()
-        .filter(|p| p.cells.iter().all(|&c| index[c] != usize::MAX))
-        .map(|p| Portal::new([index[p.cells[0]], index[p.cells[1]]], p.polygon.clone()))
-        .collect();
-    Model::new(order.len(), portals, None).unwrap()
 }
 
 #[test]

@@ -209,6 +209,30 @@ struct Ctx<'a> {
     lines: Lines,
 }
 
+impl<'a> Ctx<'a> {
+    /// The walk's context: the portal planes of `geom`'s directed portals.
+    fn new(
+        model: &'a Model,
+        geom: &'a Geometry,
+        bounds: Option<&'a Bounds>,
+        lines: Lines,
+    ) -> Ctx<'a> {
+        let planes = (0..geom.steps.len())
+            .map(|d| {
+                let s = geom.steps[d].as_ref()?;
+                portal_plane(&geom.portals[d / 2], &s.n)
+            })
+            .collect();
+        Ctx {
+            model,
+            geom,
+            bounds,
+            planes,
+            lines,
+        }
+    }
+}
+
 /// A decided extension: the witness line, its exact Plücker vector,
 /// whether it was checked exactly, and the cone when one was built.
 type Extension = ([[f64; 3]; 2], [BigInt; 6], bool, Option<Cone>);
@@ -819,19 +843,7 @@ fn run_with(
     lines: Lines,
 ) -> ExactRun {
     let geom = Geometry::new(model);
-    let planes = (0..geom.steps.len())
-        .map(|d| {
-            let s = geom.steps[d].as_ref()?;
-            portal_plane(&geom.portals[d / 2], &s.n)
-        })
-        .collect();
-    let ctx = Ctx {
-        model,
-        geom: &geom,
-        bounds,
-        planes,
-        lines,
-    };
+    let ctx = Ctx::new(model, &geom, bounds, lines);
     // The directed portals out of the sources, small bounds first (so that
     // the walks with large ones can prune with finished reach).
     let mut wanted = vec![false; 2 * model.portals.len()];
@@ -1015,19 +1027,7 @@ mod tests {
     /// bounds, no reuse): the independent truth the bounds must hold.
     fn exact_reach(m: &Model) -> Vec<Vec<u32>> {
         let geom = Geometry::new(m);
-        let planes = (0..geom.steps.len())
-            .map(|d| {
-                let s = geom.steps[d].as_ref()?;
-                portal_plane(&geom.portals[d / 2], &s.n)
-            })
-            .collect();
-        let ctx = Ctx {
-            model: m,
-            geom: &geom,
-            bounds: None,
-            planes,
-            lines: Lines::Closed,
-        };
+        let ctx = Ctx::new(m, &geom, None, Lines::Closed);
         (0..2 * m.portals.len())
             .map(|d| ctx.portal_walk(d, &|_| None).reach)
             .collect()

@@ -2,6 +2,7 @@
 //! Not every test file uses every helper.
 #![allow(dead_code)]
 
+use antipenumbra::cells::{Model, Portal};
 use antipenumbra::Scene;
 
 pub mod sight;
@@ -50,4 +51,29 @@ pub fn unit(a: [f64; 3]) -> [f64; 3] {
 pub fn example(name: &str) -> Scene {
     let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
     Scene::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The first `cells` cells of `m` in breadth-first order from `start` and
+/// the portals among them, renumbered: a small real sub-model.
+pub fn sub_model(m: &Model, start: usize, cells: usize) -> Model {
+    let mut index = vec![usize::MAX; m.cells];
+    let mut order = vec![start];
+    index[start] = 0;
+    let mut i = 0;
+    while i < order.len() && order.len() < cells {
+        for &(_, o) in m.neighbors(order[i]) {
+            if index[o] == usize::MAX && order.len() < cells {
+                index[o] = order.len();
+                order.push(o);
+            }
+        }
+        i += 1;
+    }
+    let portals = m
+        .portals
+        .iter()
+        .filter(|p| p.cells.iter().all(|&c| index[c] != usize::MAX))
+        .map(|p| Portal::new([index[p.cells[0]], index[p.cells[1]]], p.polygon.clone()))
+        .collect();
+    Model::new(order.len(), portals, None).unwrap()
 }
