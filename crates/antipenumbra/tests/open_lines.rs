@@ -17,7 +17,7 @@ use antipenumbra::cells::pvs::{
 };
 use antipenumbra::cells::{Model, Portal};
 use common::sight::crossings_in;
-use common::sub_model;
+use common::{data_file, orient_toward, sub_model};
 
 fn opts(lines: Lines, threads: usize, prune: bool) -> PvsOptions {
     PvsOptions {
@@ -138,19 +138,6 @@ fn open_nests_in_closed_and_the_baseline_on_buildings() {
     }
 }
 
-fn data_file(name: &str) -> Option<String> {
-    let dir = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/librequake"
-    );
-    [
-        format!("{dir}/{name}"),
-        format!("/work/shared/data/librequake/{name}"),
-    ]
-    .iter()
-    .find_map(|p| std::fs::read_to_string(p).ok())
-}
-
 #[test]
 fn open_nests_in_closed_and_the_baseline_on_portal_file_pieces() {
     let mut totals = [0usize; 3];
@@ -227,19 +214,7 @@ fn fan(angles: &[f64], shape: Option<&[bool]>) -> Model {
             };
             // Into cell i: towards smaller angles, (sin t, −cos t, 0), the
             // opposite of the Newell normal.
-            let (a, b, q) = (poly[0], poly[1], poly[2]);
-            let u = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-            let v = [q[0] - b[0], q[1] - b[1], q[2] - b[2]];
-            let n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
-            let poly = if n[0] * s - n[1] * c > 0.0 {
-                poly
-            } else {
-                poly.into_iter().rev().collect()
-            };
+            let poly = orient_toward(poly, [s, -c, 0.0]);
             Portal::new([i, i + 1], poly)
         })
         .collect();

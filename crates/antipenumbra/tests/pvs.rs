@@ -12,7 +12,7 @@ use antipenumbra::cells::pvs::{
 use antipenumbra::cells::{Model, Portal};
 use antipenumbra::generate::SplitMix64;
 use common::sight::crossings;
-use common::sub_model;
+use common::{data_file, orient_toward, sub_model};
 
 fn build(rooms: usize, floors: usize, seed: u64) -> Building {
     building::generate(&BuildingOptions {
@@ -401,19 +401,6 @@ fn coplanar_doors_of_one_wall_do_not_see_through_each_other() {
 // BENCHMARKS.md): a few cheap source cells, witnesses checked exactly where
 // every portal of the sequence is an exactly planar convex winding.
 
-fn data_file(name: &str) -> Option<String> {
-    let dir = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/librequake"
-    );
-    [
-        format!("{dir}/{name}"),
-        format!("/work/shared/data/librequake/{name}"),
-    ]
-    .iter()
-    .find_map(|p| std::fs::read_to_string(p).ok())
-}
-
 #[test]
 fn exact_pvs_runs_on_the_shipped_portal_files() {
     for (name, sources) in [("start.prt", vec![0usize]), ("lqdm13_a3.prt", vec![0, 7])] {
@@ -715,19 +702,7 @@ fn fan(angles: &[f64], edge: bool) -> Model {
                 vec![[0.0, 0.0, 0.0], [c, s, -1.0], [c, s, 1.0]]
             };
             // Into cell i: towards smaller angles, (sin t, −cos t, 0).
-            let (a, b, q) = (poly[0], poly[1], poly[2]);
-            let u = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-            let v = [q[0] - b[0], q[1] - b[1], q[2] - b[2]];
-            let n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
-            let poly = if n[0] * s - n[1] * c > 0.0 {
-                poly
-            } else {
-                poly.into_iter().rev().collect()
-            };
+            let poly = orient_toward(poly, [s, -c, 0.0]);
             Portal::new([i, i + 1], poly)
         })
         .collect();

@@ -13,6 +13,7 @@ use antipenumbra::cells::region::{
 };
 use antipenumbra::cells::{Model, Portal};
 use antipenumbra::generate::SplitMix64;
+use common::data_file;
 use common::sight::{crossings, ints, le, Frac};
 use num_traits::{Signed, Zero};
 
@@ -662,19 +663,6 @@ fn hidden_boxes_in_visible_cells_are_never_hit_by_sampled_segments() {
 
 // ---------------------------------------------------------------------------
 // A shipped Quake portal file (windings not all exactly planar and convex).
-
-fn data_file(name: &str) -> Option<String> {
-    let dir = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/librequake"
-    );
-    [
-        format!("{dir}/{name}"),
-        format!("/work/shared/data/librequake/{name}"),
-    ]
-    .iter()
-    .find_map(|p| std::fs::read_to_string(p).ok())
-}
 
 #[test]
 fn boxes_on_exact_pvs_witness_lines_of_a_portal_file_are_visible() {

@@ -77,3 +77,36 @@ pub fn sub_model(m: &Model, start: usize, cells: usize) -> Model {
         .collect();
     Model::new(order.len(), portals, None).unwrap()
 }
+
+/// The text of a shipped Quake portal file (`shared/data/librequake`), if
+/// it can be found.
+pub fn data_file(name: &str) -> Option<String> {
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/librequake"
+    );
+    [
+        format!("{dir}/{name}"),
+        format!("/work/shared/data/librequake/{name}"),
+    ]
+    .iter()
+    .find_map(|p| std::fs::read_to_string(p).ok())
+}
+
+/// `poly` or its reverse, whichever has the normal `(p0 − p1) × (p2 − p1)`
+/// pointing along `dir` (a portal's winding, normal into the second cell).
+pub fn orient_toward(poly: Vec<[f64; 3]>, dir: [f64; 3]) -> Vec<[f64; 3]> {
+    let (a, b, q) = (poly[0], poly[1], poly[2]);
+    let u = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let v = [q[0] - b[0], q[1] - b[1], q[2] - b[2]];
+    let n = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    if n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2] > 0.0 {
+        poly
+    } else {
+        poly.into_iter().rev().collect()
+    }
+}
