@@ -129,6 +129,17 @@
 //! `lqdm13_a3.prt` did before [`Cone::decide`] searched totally isotropic
 //! faces: test `cone_of_a_grazing_chain_is_visible`.)
 //!
+//! A finished walk also keeps its *pair reach*: for each portal `e` entered
+//! first, a superset of the cells that lines through `d` and then `e` reach
+//! (the cells found below `e`, and the bounds of subtrees below `e` skipped
+//! as settled; none for a subtree the walk left unfinished). A sequence
+//! `…, e, f, …` passes `e` then `f`, so a walk that meets `f` after `e`
+//! enters the next cell only if the finished walk of `e` lists it for `f`,
+//! and cuts the bound below `f` by that list. On `start.prt` this removes
+//! a quarter of the sequences with the same output (test
+//! `pair_reach_bounds_hold_the_exact_pair_reach` checks the lists against
+//! walks on their own).
+//!
 //! Walks with small bounds go first (the baseline's order), and the walk at
 //! position `i` uses exactly the reach of the walks at positions below
 //! `i − WINDOW` (it waits for them), so the sequence counts are the same for
@@ -407,6 +418,23 @@ struct PortalRun {
     /// A witness for each of them, by cell.
     witnesses: Vec<Witness>,
     sequences: u64,
+    /// Per directed portal `e` entered first from the cell behind this
+    /// one, sorted by `e`: a superset of the cells that lines through
+    /// this portal and then `e` reach (the cells found in the subtree
+    /// below `e`, and the bounds of its subtrees skipped because all their
+    /// cells were settled). Missing for subtrees the walk left unfinished.
+    pairs: Vec<(u32, Vec<u32>)>,
+}
+
+impl PortalRun {
+    /// The pair reach through this portal and then directed portal `e`,
+    /// when the walk finished that subtree.
+    fn pair(&self, e: usize) -> Option<&[u32]> {
+        self.pairs
+            .binary_search_by_key(&(e as u32), |(k, _)| *k)
+            .ok()
+            .map(|i| self.pairs[i].1.as_slice())
+    }
 }
 
 /// How extensions were decided: by the parent's witness, a cheap
@@ -414,9 +442,22 @@ struct PortalRun {
 /// without an exact witness, and by side tests (hidden).
 type Stats = [u64; 6];
 
-/// The exact reach of finished directed portals (`None`: not available to
-/// this walk).
-type Done<'a> = dyn Fn(usize) -> Option<&'a [u32]> + 'a;
+/// The walks of finished directed portals (`None`: not available to this
+/// walk).
+type Done<'a> = dyn Fn(usize) -> Option<&'a PortalRun> + 'a;
+
+/// The members of a bit set, ascending.
+fn bits_to_sorted(bits: &[u64]) -> Vec<u32> {
+    let mut out = Vec::new();
+    for (i, &w) in bits.iter().enumerate() {
+        let mut w = w;
+        while w != 0 {
+            out.push((64 * i) as u32 + w.trailing_zeros());
+            w &= w - 1;
+        }
+    }
+    out
+}
 
 /// `a ∩ b` of sorted lists.
 fn intersect_sorted(a: &[u32], b: &[u32]) -> Vec<u32> {
@@ -651,6 +692,7 @@ impl Ctx<'_> {
             witnesses: Vec::new(),
             sequences: 0,
             stats: [0; 6],
+            pairs: Vec::new(),
         };
         let Some(step0) = self.geom.steps[d].as_ref() else {
             return out;
@@ -694,6 +736,13 @@ impl Ctx<'_> {
             bound: root_bound,
             seps: None,
         }];
+        // The pair reach of the first portals entered (see
+        // [`PortalRun::pairs`]): the child of the root being explored, with
+        // the cells of its subtree so far as a bit set.
+        let words = self.model.cells.div_ceil(64);
+        let mut pairs: Vec<(u32, Vec<u32>)> = Vec::new();
+        let mut child: Option<(u32, Vec<u64>)> = None;
+        let add = |acc: &mut Vec<u64>, c: u32| acc[c as usize / 64] |= 1u64 << (c % 64);
         // Explicit stack of neighbour cursors.
         let mut cursor: Vec<usize> = vec![0];
         while let Some(top) = cursor.last_mut() {
@@ -707,45 +756,103 @@ impl Ctx<'_> {
                 levels.pop();
                 path_cells.pop();
                 path_portals.pop();
+                if levels.len() == 1 {
+                    let (e, acc) = child.take().expect("a child of the root");
+                    pairs.push((e, bits_to_sorted(&acc)));
+                }
                 continue;
             }
             let (p, next) = nb[*top];
             *top += 1;
+            let at_root = levels.len() == 1;
+            let dn = directed(self.model, p, next);
+            // No line through the root portal and then `p`.
+            let none_here = |pairs: &mut Vec<(u32, Vec<u32>)>| {
+                if at_root {
+                    pairs.push((dn as u32, Vec::new()));
+                }
+            };
             if path_cells.contains(&next) {
+                none_here(&mut pairs);
                 continue;
             }
             let parent = levels.last().expect("level");
             if let Some(b) = &parent.bound {
                 if b.binary_search(&(next as u32)).is_err() {
+                    none_here(&mut pairs);
+                    continue;
+                }
+            }
+            // What lines through the parent's portal and then `p` reach, from
+            // the finished walk of the parent's portal.
+            let pair: Option<&[u32]> = if at_root {
+                None
+            } else {
+                let de = directed(self.model, parent.step.portal, parent.step.into);
+                done(de).and_then(|r| r.pair(dn))
+            };
+            if let Some(pb) = pair {
+                if pb.binary_search(&(next as u32)).is_err() {
                     continue;
                 }
             }
             // The bound of the subtree below `p`: the parent's, cut by what
-            // `p` reaches as a source portal (exactly when finished).
-            let dn = directed(self.model, p, next);
-            let own: Option<&[u32]> = done(dn).or(self.bounds.and_then(|b| b.of(dn)));
-            let bound: Option<Rc<[u32]>> = match (&parent.bound, own) {
+            // `p` reaches as a source portal (exactly when finished) and by
+            // the pair reach.
+            let own: Option<&[u32]> = done(dn)
+                .map(|r| r.reach.as_slice())
+                .or(self.bounds.and_then(|b| b.of(dn)));
+            let mut bound: Option<Rc<[u32]>> = match (&parent.bound, own) {
                 (Some(b), Some(o)) => Some(Rc::from(intersect_sorted(b, o))),
                 (Some(b), None) => Some(b.clone()),
                 (None, Some(o)) => Some(Rc::from(o)),
                 (None, None) => None,
             };
+            if let Some(pb) = pair {
+                bound = Some(match &bound {
+                    Some(b) => Rc::from(intersect_sorted(b, pb)),
+                    None => Rc::from(pb),
+                });
+            }
             if let Some(b) = &bound {
                 if settled(&found, next as u32) && b.iter().all(|&c| settled(&found, c)) {
+                    // Skipped: everything the subtree may reach counts for
+                    // the pair reach.
+                    if at_root {
+                        let mut all: Vec<u32> = b.to_vec();
+                        if let Err(i) = all.binary_search(&(next as u32)) {
+                            all.insert(i, next as u32);
+                        }
+                        pairs.push((dn as u32, all));
+                    } else if let Some((_, acc)) = child.as_mut() {
+                        add(acc, next as u32);
+                        for &c in b.iter() {
+                            add(acc, c);
+                        }
+                    }
                     continue;
                 }
             }
             let Some(base) = self.geom.step(self.model, p, next) else {
+                none_here(&mut pairs);
                 continue;
             };
             let Some(step) = sight::clip_step(self.geom, &parent.step, base) else {
+                none_here(&mut pairs);
                 continue;
             };
             count += 1;
             let Some((line, pi, exact, cone)) = self.extend(&mut levels, &step, &mut out.stats)
             else {
+                none_here(&mut pairs);
                 continue;
             };
+            if at_root {
+                child = Some((dn as u32, vec![0u64; words]));
+            }
+            if let Some((_, acc)) = child.as_mut() {
+                add(acc, next as u32);
+            }
             path_portals.push(p);
             note(&mut found, &mut remaining, next, &path_portals, line, exact);
             path_cells.push(next);
@@ -760,6 +867,8 @@ impl Ctx<'_> {
             });
             cursor.push(0);
         }
+        pairs.sort_unstable_by_key(|(e, _)| *e);
+        out.pairs = pairs;
         let mut ws: Vec<Witness> = found.into_values().collect();
         ws.sort_by_key(|w| w.to);
         out.reach = ws.iter().map(|w| w.to as u32).collect();
@@ -885,9 +994,7 @@ fn run_with(
         order.len(),
         window,
         |i, finished: &window::Finished<'_, PortalRun>| {
-            let done = |e: usize| -> Option<&[u32]> {
-                finished.get(position[e]).map(|r| r.reach.as_slice())
-            };
+            let done = |e: usize| -> Option<&PortalRun> { finished.get(position[e]) };
             let d = order[i];
             let r = ctx.portal_walk(d, &done);
             let from = model.portals[d / 2].cells[d % 2];
@@ -1020,6 +1127,93 @@ mod tests {
         for (i, &c) in odd.iter().enumerate() {
             assert_eq!(part.visible[i], none.visible[c]);
             assert_eq!(part.witnesses[i], none.witnesses[c]);
+        }
+    }
+
+    /// The pair reach ([`PortalRun::pairs`]) of walks that reuse finished
+    /// walks (their reach and their own pair reach) holds the exact pair
+    /// reach of walks on their own, and the reuse changes neither reach nor
+    /// witnesses. The walks on their own split their reach exactly: the
+    /// cell behind the portal and the union of their pair reach. Walks run
+    /// in increasing and then decreasing portal order, so that each finds
+    /// the other's finished walks. Returns the sequences explored on their
+    /// own and with reuse.
+    fn check_pairs(m: &Model, lines: Lines) -> (u64, u64) {
+        let geom = Geometry::new(m);
+        let ctx = Ctx::new(m, &geom, None, lines);
+        let n = 2 * m.portals.len();
+        let truth: Vec<PortalRun> = (0..n).map(|d| ctx.portal_walk(d, &|_| None)).collect();
+        for (d, t) in truth.iter().enumerate() {
+            let into = m.portals[d / 2].cells[1 - d % 2] as u32;
+            let mut union: Vec<u32> = t.pairs.iter().flat_map(|(_, c)| c.clone()).collect();
+            if !t.reach.is_empty() {
+                union.push(into);
+            }
+            union.sort_unstable();
+            union.dedup();
+            assert_eq!(union, t.reach, "portal {d}: reach is the pairs' union");
+            for (e, _) in &t.pairs {
+                let (p, to) = (
+                    *e as usize / 2,
+                    m.portals[*e as usize / 2].cells[1 - *e as usize % 2],
+                );
+                assert!(
+                    m.neighbors(into as usize).contains(&(p, to)),
+                    "portal {d}: pair {e} leaves the cell entered"
+                );
+            }
+        }
+        let mut reused: Vec<Option<PortalRun>> = (0..n).map(|_| None).collect();
+        let mut sequences = (0, 0);
+        for d in (0..n).chain((0..n).rev()) {
+            let r = {
+                let done = |e: usize| reused[e].as_ref();
+                ctx.portal_walk(d, &done)
+            };
+            let t = &truth[d];
+            assert_eq!(r.reach, t.reach, "portal {d}");
+            assert_eq!(r.witnesses, t.witnesses, "portal {d}");
+            for (e, cells) in &t.pairs {
+                if let Some(b) = r.pair(*e as usize) {
+                    assert!(
+                        contained(cells, b),
+                        "portal {d} then {e}: reach {cells:?}, bound {b:?}"
+                    );
+                }
+            }
+            sequences.0 += t.sequences;
+            sequences.1 += r.sequences;
+            reused[d] = Some(r);
+        }
+        sequences.0 /= 2;
+        sequences.1 /= 2;
+        sequences
+    }
+
+    #[test]
+    fn pair_reach_bounds_hold_the_exact_pair_reach() {
+        let b = building::generate(&BuildingOptions {
+            rooms: 60,
+            floors: 2,
+            seed: 11,
+        })
+        .unwrap();
+        let (own, reuse) = check_pairs(&b.model, Lines::Closed);
+        assert!(reuse < own, "reuse prunes something: {reuse} vs {own}");
+        check_pairs(&b.model, Lines::Open);
+        for (name, start, cells) in [("lqdm13_a3.prt", 0, 30), ("start.prt", 40, 14)] {
+            let path = format!(
+                "{}/../../../shared/data/librequake/{name}",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let text = std::fs::read_to_string(path)
+                .or_else(|_| {
+                    std::fs::read_to_string(format!("/work/shared/data/librequake/{name}"))
+                })
+                .expect("the shipped portal file");
+            let m = sub_model(&Model::from_prt(&text).unwrap(), start, cells);
+            let (own, reuse) = check_pairs(&m, Lines::Closed);
+            assert!(reuse <= own, "{name}: {reuse} vs {own}");
         }
     }
 
