@@ -85,7 +85,11 @@
 //!    open lines: on the closed back side of an earlier portal's plane, or
 //!    of a separating plane that neither polygon lies in (then the
 //!    relative interiors lie strictly on its two sides, and a line through
-//!    them is strictly in front of it after the last portal);
+//!    them is strictly in front of it after the last portal). The
+//!    separating planes of a directed portal and a later portal depend on
+//!    nothing else, so all walks share them through a cache in the run's
+//!    context (capped at `SEP_CACHE_ITEMS` entries and planes; past it
+//!    they are computed again);
 //! 3. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
 //!    exactly on every portal of the sequence (strictly for open lines);
@@ -152,7 +156,7 @@
 
 use std::rc::Rc;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use num_bigint::BigInt;
 use rayon::prelude::*;
@@ -218,7 +222,18 @@ struct Ctx<'a> {
     planes: Vec<Option<Plane3>>,
     /// Which lines count.
     lines: Lines,
+    /// Per directed portal `a`, the separating planes of `a` and each
+    /// portal `b` met after it (`None`: they do not apply), shared by all
+    /// walks: see [`Ctx::separators_of`].
+    seps: Vec<Mutex<FxHashMap<u32, Option<Arc<[Plane3]>>>>>,
+    /// Entries plus planes held in `seps`, to cap its memory.
+    sep_items: AtomicUsize,
 }
+
+/// The separator cache holds at most this many entries plus planes (under
+/// 80 bytes each, so at most about 80 MB); past it, separating planes are
+/// computed again when needed.
+const SEP_CACHE_ITEMS: usize = 1 << 20;
 
 impl<'a> Ctx<'a> {
     /// The walk's context: the portal planes of `geom`'s directed portals.
@@ -240,7 +255,39 @@ impl<'a> Ctx<'a> {
             bounds,
             planes,
             lines,
+            seps: (0..geom.steps.len()).map(|_| Mutex::default()).collect(),
+            sep_items: AtomicUsize::new(0),
         }
+    }
+
+    /// The separating planes of directed portal `a` (crossed first) and
+    /// portal `b` (crossed later), when both have exact `f64` vertices and
+    /// `b` lies strictly in front of `a`'s plane ([`separators`]); cached.
+    fn separators_of(&self, a: usize, b: usize) -> Option<Arc<[Plane3]>> {
+        if let Some(hit) = self.seps[a].lock().expect("no panics").get(&(b as u32)) {
+            return hit.clone();
+        }
+        let (ga, gb) = (&self.geom.portals[a / 2], &self.geom.portals[b]);
+        let apart = match &self.planes[a] {
+            Some(pl) if ga.exact_f64 && gb.exact_f64 => {
+                let [p, q, r] = pl.pts;
+                gb.approx.iter().all(|&w| orient3d(p, q, r, w) == pl.front)
+            }
+            _ => false,
+        };
+        let planes: Option<Arc<[Plane3]>> = apart
+            .then(|| separators(&ga.approx, &gb.approx, self.lines))
+            .filter(|v| !v.is_empty())
+            .map(Arc::from);
+        let n = 1 + planes.as_ref().map_or(0, |v| v.len());
+        if self.sep_items.load(Ordering::Relaxed) + n <= SEP_CACHE_ITEMS {
+            self.sep_items.fetch_add(n, Ordering::Relaxed);
+            self.seps[a]
+                .lock()
+                .expect("no panics")
+                .insert(b as u32, planes.clone());
+        }
+        planes
     }
 }
 
@@ -263,7 +310,7 @@ struct Level {
     bound: Option<Rc<[u32]>>,
     /// The separating planes of each earlier portal and this one, built on
     /// demand (see [`separators`]; none for pairs where they do not apply).
-    seps: Option<Vec<Plane3>>,
+    seps: Option<Vec<Arc<[Plane3]>>>,
 }
 
 /// A plane through three exact `f64` points with the sign that its front
@@ -321,25 +368,41 @@ fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
 /// so their relative interiors lie strictly on the two sides, and a line
 /// through them is *strictly* in front from its crossing of `b` on.
 fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Plane3> {
+    // Which signs `orient3d(e0, e1, v, ·)` takes on `poly`: (some
+    // positive, some negative), stopping once both occur.
+    let signs = |e0, e1, v, poly: &[[f64; 3]]| {
+        let (mut pos, mut neg) = (false, false);
+        for &w in poly {
+            match orient3d(e0, e1, v, w) {
+                Sign::Positive => pos = true,
+                Sign::Negative => neg = true,
+                Sign::Zero => {}
+            }
+            if pos && neg {
+                break;
+            }
+        }
+        (pos, neg)
+    };
     let mut out = Vec::new();
     for (edge_of, other) in [(a, b), (b, a)] {
         let m = edge_of.len();
         for i in 0..m {
             let (e0, e1) = (edge_of[i], edge_of[(i + 1) % m]);
             for &v in other {
-                let sa: Vec<Sign> = a.iter().map(|&w| orient3d(e0, e1, v, w)).collect();
-                let sb: Vec<Sign> = b.iter().map(|&w| orient3d(e0, e1, v, w)).collect();
-                for back in [Sign::Negative, Sign::Positive] {
-                    let front = if back == Sign::Negative {
-                        Sign::Positive
-                    } else {
-                        Sign::Negative
-                    };
-                    if sa.iter().all(|&s| s != front)
-                        && sb.iter().all(|&s| s != back)
-                        && sb.contains(&front)
-                        && (lines == Lines::Closed || sa.contains(&back))
-                    {
+                let (a_pos, a_neg) = signs(e0, e1, v, a);
+                if a_pos && a_neg {
+                    continue;
+                }
+                let (b_pos, b_neg) = signs(e0, e1, v, b);
+                // `a` on the closed back side (strictly, some vertex, for
+                // open lines), `b` on the closed front side and not in
+                // the plane.
+                for (front, a_front, a_back, b_front, b_back) in [
+                    (Sign::Positive, a_pos, a_neg, b_pos, b_neg),
+                    (Sign::Negative, a_neg, a_pos, b_neg, b_pos),
+                ] {
+                    if !a_front && !b_back && b_front && (lines == Lines::Closed || a_back) {
                         out.push(Plane3 {
                             pts: [e0, e1, v],
                             front,
@@ -502,25 +565,14 @@ impl Ctx<'_> {
         }
         if levels[n - 1].seps.is_none() {
             // Separating planes of every earlier portal and the last one.
-            let last = &levels[n - 1].step;
-            let gb = &self.geom.portals[last.portal];
-            let mut seps = Vec::new();
-            if gb.exact_f64 {
-                for l in &levels[..n - 1] {
-                    let ga = &self.geom.portals[l.step.portal];
+            let last = levels[n - 1].step.portal;
+            let seps = levels[..n - 1]
+                .iter()
+                .filter_map(|l| {
                     let d = directed(self.model, l.step.portal, l.step.into);
-                    let apart = match &self.planes[d] {
-                        Some(pl) if ga.exact_f64 => {
-                            let [a, b, c] = pl.pts;
-                            gb.approx.iter().all(|&w| orient3d(a, b, c, w) == pl.front)
-                        }
-                        _ => false,
-                    };
-                    if apart {
-                        seps.extend(separators(&ga.approx, &gb.approx, lines));
-                    }
-                }
-            }
+                    self.separators_of(d, last)
+                })
+                .collect();
             levels[n - 1].seps = Some(seps);
         }
         levels[n - 1]
@@ -528,6 +580,7 @@ impl Ctx<'_> {
             .as_ref()
             .expect("built")
             .iter()
+            .flat_map(|v| v.iter())
             .any(|pl| pl.all_behind(pts, lines))
     }
 
