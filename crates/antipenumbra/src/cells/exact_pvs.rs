@@ -75,17 +75,20 @@
 //!    exactly: [`super::sight::passes_in`]; strictly for open lines);
 //! 2. exact side tests (`orient3d` on exact `f64` vertices) that prove no
 //!    line passes: the new portal lies strictly behind the plane of a
-//!    portal crossed before, or behind a separating plane of an earlier
-//!    portal and the last one (planes through an edge of one and a vertex
-//!    of the other, the earlier one on the closed back side, the last one
-//!    on the closed front side; used only when the last portal is strictly
-//!    in front of the earlier one's plane, so that the two polygons are
-//!    disjoint and every line crosses the plane forward in between). This
-//!    is Quake's separator test, decided exactly; it needs no cone. For
-//!    open lines: on the closed back side of an earlier portal's plane, or
-//!    of a separating plane that neither polygon lies in (then the
-//!    relative interiors lie strictly on its two sides, and a line through
-//!    them is strictly in front of it after the last portal). The
+//!    portal crossed before, or behind a separating plane of two portals
+//!    crossed before (planes through an edge of one and a vertex of the
+//!    other, the earlier one on the closed back side, the later one on the
+//!    closed front side; used only when the later portal is strictly in
+//!    front of the earlier one's plane, so that the two polygons are
+//!    disjoint and every line crosses the plane forward in between, or
+//!    lies in it: either way it is on the closed front side from its
+//!    crossing of the later portal on, where the new portal comes). This
+//!    is Quake's separator test, decided exactly, for every pair of the
+//!    sequence; it needs no cone. For open lines: on the closed back side
+//!    of an earlier portal's plane, or of a separating plane that neither
+//!    polygon lies in (then the relative interiors lie strictly on its two
+//!    sides, and a line through them is strictly in front of it after the
+//!    later portal). The
 //!    separating planes of a directed portal and a later portal depend on
 //!    nothing else, so all walks share them through a cache in the run's
 //!    context (capped at `SEP_CACHE_ITEMS` entries and planes; past it
@@ -225,10 +228,14 @@ struct Ctx<'a> {
     /// Per directed portal `a`, the separating planes of `a` and each
     /// portal `b` met after it (`None`: they do not apply), shared by all
     /// walks: see [`Ctx::separators_of`].
-    seps: Vec<Mutex<FxHashMap<u32, Option<Arc<[Plane3]>>>>>,
+    seps: Vec<Mutex<SepCache>>,
     /// Entries plus planes held in `seps`, to cap its memory.
     sep_items: AtomicUsize,
 }
+
+/// One directed portal's cached separating planes, by later portal
+/// (`None`: none apply).
+type SepCache = FxHashMap<u32, Option<Arc<[Plane3]>>>;
 
 /// The separator cache holds at most this many entries plus planes (under
 /// 80 bytes each, so at most about 80 MB); past it, separating planes are
@@ -533,8 +540,8 @@ impl Ctx<'_> {
     /// Whether exact side tests show that no line through `levels` passes
     /// `step`: its whole portal lies strictly behind the plane of a portal
     /// crossed before (a forward line is in front of each plane after
-    /// crossing it), or behind a separating plane of an earlier portal and
-    /// the last one ([`separators`]). For [`Lines::Open`], on the closed
+    /// crossing it), or behind a separating plane of two portals crossed
+    /// before ([`separators`]). For [`Lines::Open`], on the closed
     /// back side (a line through the relative interiors, strictly in order,
     /// is strictly in front of each plane after crossing it).
     fn hidden(&self, levels: &mut [Level], step: &Step) -> bool {
@@ -563,25 +570,32 @@ impl Ctx<'_> {
         if n < 2 {
             return false;
         }
-        if levels[n - 1].seps.is_none() {
-            // Separating planes of every earlier portal and the last one.
-            let last = levels[n - 1].step.portal;
-            let seps = levels[..n - 1]
+        // Separating planes of each pair of portals crossed so far, the
+        // last one's pairs first (they are the tightest most often).
+        for j in (1..n).rev() {
+            if levels[j].seps.is_none() {
+                let later = levels[j].step.portal;
+                let seps = levels[..j]
+                    .iter()
+                    .filter_map(|l| {
+                        let d = directed(self.model, l.step.portal, l.step.into);
+                        self.separators_of(d, later)
+                    })
+                    .collect();
+                levels[j].seps = Some(seps);
+            }
+            let behind = levels[j]
+                .seps
+                .as_ref()
+                .expect("built")
                 .iter()
-                .filter_map(|l| {
-                    let d = directed(self.model, l.step.portal, l.step.into);
-                    self.separators_of(d, last)
-                })
-                .collect();
-            levels[n - 1].seps = Some(seps);
+                .flat_map(|v| v.iter())
+                .any(|pl| pl.all_behind(pts, lines));
+            if behind {
+                return true;
+            }
         }
-        levels[n - 1]
-            .seps
-            .as_ref()
-            .expect("built")
-            .iter()
-            .flat_map(|v| v.iter())
-            .any(|pl| pl.all_behind(pts, lines))
+        false
     }
 
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
