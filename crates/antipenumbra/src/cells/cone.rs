@@ -123,6 +123,7 @@
 //! from the rays' mean (an interior point) and so lie in `int C` up to
 //! rounding.
 
+use std::cell::OnceCell;
 use std::sync::{Arc, OnceLock};
 
 use num_bigint::BigInt;
@@ -930,13 +931,22 @@ impl Cone {
         {
             return Decision::Hidden;
         }
-        let units: Vec<[f64; 6]> = self.rays.iter().map(|r| self.unit(r)).collect();
-        let mut mean = [0.0; 6];
-        for u in &units {
-            for k in 0..6 {
-                mean[k] += u[k] / units.len() as f64;
-            }
-        }
+        // The rays as unit `f64` vectors and their mean, for candidate
+        // points only (rounding a ray from its exact vector is costly, and
+        // hidden cones need none).
+        let lazy_units: OnceCell<(Vec<[f64; 6]>, [f64; 6])> = OnceCell::new();
+        let units_mean = || {
+            lazy_units.get_or_init(|| {
+                let units: Vec<[f64; 6]> = self.rays.iter().map(|r| self.unit(r)).collect();
+                let mut mean = [0.0; 6];
+                for u in &units {
+                    for k in 0..6 {
+                        mean[k] += u[k] / units.len() as f64;
+                    }
+                }
+                (units, mean)
+            })
+        };
         // 3. lineality
         if let Some(l) = &self.lineality {
             let lapprox = Row::approx_point(l);
@@ -957,6 +967,8 @@ impl Cone {
                 // and (open lines) as further candidates for thin cones
                 // the points halfway from it to each ray (all in the
                 // relative interior of `C'`).
+                let (units, mean) = units_mean();
+                let mean = *mean;
                 let mut xs = Vec::new();
                 let halfway = units
                     .iter()
@@ -977,19 +989,31 @@ impl Cone {
         let posv = (0..qs.len()).find(|&i| qs[i] == Sign::Positive);
         let negv = (0..qs.len()).find(|&i| qs[i] == Sign::Negative);
         if let (Some(p), Some(m)) = (posv, negv) {
-            let mut xs = interior_roots(&mean, &units);
-            xs.push(crossing(&units[p], &units[m], &mean));
+            let (units, mean) = units_mean();
+            let mut xs = interior_roots(mean, units);
+            xs.push(crossing(&units[p], &units[m], mean));
             return Decision::Visible(xs, Vec::new());
         }
         // Edges: interior signs and zeros.
         let mut zeros: Vec<([f64; 6], Tight2)> = Vec::new();
         for (i, &s) in qs.iter().enumerate() {
             if s == Sign::Zero && genuine(&self.rays[i].tight) {
-                zeros.push((units[i], self.rays[i].tight.to_vec()));
+                zeros.push((units_mean().0[i], self.rays[i].tight.to_vec()));
             }
         }
-        let mut pos_pt: Option<[f64; 6]> = posv.map(|i| units[i]);
-        let mut neg_pt: Option<[f64; 6]> = negv.map(|i| units[i]);
+        // A point of each sign of `q`: a ray's when there is one, else the
+        // first found inside an edge, as the edge's rays `a`, `b` and the
+        // rule for `t` in `u_a + t u_b` (see `edge_point`; built only when
+        // both signs are found).
+        type TOf = fn(f64, f64, f64) -> f64;
+        let edge_point = |a: usize, b: usize, t_of: TOf| -> [f64; 6] {
+            let units = &units_mean().0;
+            let (ua, ub) = (&units[a], &units[b]);
+            let t = t_of(q_approx(ua), q_approx(ub), side_approx(ua, ub));
+            std::array::from_fn(|k| ua[k] + t * ub[k])
+        };
+        let mut pos_at: Option<(usize, usize, TOf)> = None;
+        let mut neg_at: Option<(usize, usize, TOf)> = None;
         let n = self.rays.len();
         for a in 0..n {
             for b in a + 1..n {
@@ -1007,38 +1031,36 @@ impl Cone {
                 }
                 let (ra, rb) = (&self.rays[a], &self.rays[b]);
                 let bs = self.rays_side(ra, rb);
-                let (ua, ub) = (&units[a], &units[b]);
-                let at = |t: f64| -> [f64; 6] { std::array::from_fn(|k| ua[k] + t * ub[k]) };
-                let (qua, qub, sab) = (q_approx(ua), q_approx(ub), side_approx(ua, ub));
                 // q(u + t w) = q(u) + 2 t (u⊙w) + t² q(w) for t > 0: which
-                // signs it takes inside the edge, a sample point, and whether
-                // it touches zero there.
-                let mut inside: Option<(Sign, [f64; 6])> = None;
+                // signs it takes inside the edge, a sample point (the rule
+                // for `t` from approximate q(u), q(w), u⊙w), and whether it
+                // touches zero there.
+                let mut inside: Option<(Sign, TOf)> = None;
                 let mut touch = false;
                 match (qs[a], qs[b]) {
                     (Sign::Zero, Sign::Zero) => {
                         if bs == Sign::Zero {
                             touch = true;
                         } else {
-                            inside = Some((bs, at(1.0)));
+                            inside = Some((bs, |_, _, _| 1.0));
                         }
                     }
                     (Sign::Zero, s) => {
                         if bs != Sign::Zero && bs != s {
-                            inside = Some((bs, at((-sab / qub).abs().max(1e-300))));
+                            inside = Some((bs, |_, qub, sab| (-sab / qub).abs().max(1e-300)));
                         }
                     }
                     (s, Sign::Zero) => {
                         if bs != Sign::Zero && bs != s {
                             // near w: u + t w with t large
-                            inside = Some((bs, at((-2.0 * qua / sab).abs() * 4.0 + 1.0)));
+                            inside = Some((bs, |qua, _, sab| (-2.0 * qua / sab).abs() * 4.0 + 1.0));
                         }
                     }
                     (s, _) => {
                         if bs != Sign::Zero && bs != s {
                             match self.disc_sign(ra, rb) {
                                 Sign::Positive => {
-                                    inside = Some((bs, at((-sab / qub).abs())));
+                                    inside = Some((bs, |_, qub, sab| (-sab / qub).abs()));
                                 }
                                 Sign::Zero => touch = true,
                                 Sign::Negative => {}
@@ -1046,24 +1068,37 @@ impl Cone {
                         }
                     }
                 }
-                if let Some((s, x)) = inside {
+                if let Some((s, t_of)) = inside {
                     match s {
                         Sign::Positive => {
-                            pos_pt.get_or_insert(x);
+                            pos_at.get_or_insert((a, b, t_of));
                         }
                         Sign::Negative => {
-                            neg_pt.get_or_insert(x);
+                            neg_at.get_or_insert((a, b, t_of));
                         }
                         Sign::Zero => {}
                     }
-                    if let (Some(p), Some(m)) = (pos_pt, neg_pt) {
-                        let mut xs = interior_roots(&mean, &[p, m]);
-                        xs.push(crossing(&p, &m, &mean));
+                    let found = |v: Option<usize>, at: Option<(usize, usize, TOf)>| {
+                        v.is_some() || at.is_some()
+                    };
+                    if found(posv, pos_at) && found(negv, neg_at) {
+                        let point = |v: Option<usize>, at: Option<(usize, usize, TOf)>| match v {
+                            Some(i) => units_mean().0[i],
+                            None => {
+                                let (a, b, t_of) = at.expect("found");
+                                edge_point(a, b, t_of)
+                            }
+                        };
+                        let (p, m) = (point(posv, pos_at), point(negv, neg_at));
+                        let mean = &units_mean().1;
+                        let mut xs = interior_roots(mean, &[p, m]);
+                        xs.push(crossing(&p, &m, mean));
                         return Decision::Visible(xs, Vec::new());
                     }
                 }
                 if touch && genuine(&common) {
-                    zeros.push((edge_root(ua, ub), common.to_vec()));
+                    let units = &units_mean().0;
+                    zeros.push((edge_root(&units[a], &units[b]), common.to_vec()));
                 }
             }
         }
@@ -1073,7 +1108,7 @@ impl Cone {
         }
         if zeros.is_empty() {
             // A genuine zero strictly inside a totally isotropic face.
-            if let Some(z) = self.isotropic_zero(&qs, &units, &genuine) {
+            if let Some(z) = self.isotropic_zero(&qs, &units_mean().0, &genuine) {
                 zeros.push(z);
             }
         }
