@@ -313,6 +313,22 @@ impl Exact {
         on_exact!(self, (_b, x, _M) => x.map(|v| v.to_bigint()), g => g.clone())
     }
 
+    /// [`Row::approx_point`] of the vector, without big integers for the
+    /// fixed widths (the same `f64` values).
+    fn approx_point(&self) -> [f64; 6] {
+        on_exact!(self, (_b, x, _M) => {
+            let top = x.iter().map(|v| v.bits()).max().unwrap_or(0) as i64;
+            x.map(|v| {
+                if v.is_zero() {
+                    0.0
+                } else {
+                    let (t, k) = v.top64();
+                    super::sight::scale_top(t, k as i64 - (top - 1))
+                }
+            })
+        }, g => Row::approx_point(g))
+    }
+
     /// The exact sign of `self ⊙ o`, `None` for big integers.
     fn side_sign(&self, o: &Exact) -> Option<Sign> {
         on_exact!(self, (_b, x, _M) => on_exact!(o, (_c, y, _L) => fixed::side_sign(x, y), _g => None), _g => None)
@@ -836,22 +852,21 @@ impl Cone {
                 created.push(self.make_ray(basis, &refs, tight, pre));
             }
         }
-        let mut kept: Vec<Ray> = Vec::with_capacity(self.rays.len() - neg.len() + created.len());
-        for (mut r, s) in std::mem::take(&mut self.rays).into_iter().zip(signs) {
-            match s {
-                Sign::Negative => {}
+        // In place: the rays not cut off, in order, then the new ones.
+        let mut signs = signs.into_iter();
+        self.rays
+            .retain_mut(|r| match signs.next().expect("a sign per ray") {
+                Sign::Negative => false,
                 Sign::Zero => {
                     insert_sorted(&mut r.tight, h);
-                    kept.push(r);
+                    true
                 }
-                Sign::Positive => kept.push(r),
-            }
-        }
-        kept.extend(created);
-        if kept.is_empty() {
+                Sign::Positive => true,
+            });
+        self.rays.extend(created);
+        if self.rays.is_empty() {
             self.empty = true;
         }
-        self.rays = kept;
     }
 
     fn balls(&self, r: &Ray) -> Option<[Ball; 6]> {
@@ -1136,7 +1151,7 @@ impl Cone {
         let v = if r.filter && n.is_finite() && err <= 1e-12 * n {
             r.approx
         } else {
-            Row::approx_point(self.ray_big(r))
+            self.ray_exact(r).approx_point()
         };
         let n = norm(&v);
         v.map(|x| x / n)
@@ -1429,6 +1444,8 @@ mod tests {
                 Exact::Big(_) => 9,
             }] += 1;
             assert_eq!(e.to_big(), want, "case {case}");
+            let (got, exp) = (e.approx_point(), Row::approx_point(&want));
+            assert_eq!(got.map(f64::to_bits), exp.map(f64::to_bits), "case {case}");
             assert_eq!(e.is_zero(), want.iter().all(num_traits::Zero::is_zero));
             let neg = e.negated();
             assert_eq!(neg.to_big(), want.clone().map(|v| -v));

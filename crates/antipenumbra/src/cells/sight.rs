@@ -99,8 +99,14 @@ pub(crate) fn scaled_f64(x: &BigInt, s: i64) -> f64 {
     } else {
         (x.clone(), 0)
     };
-    let t = top.to_i128().expect("at most 64 bits") as f64;
-    let e = shift - s;
+    let t = top.to_i128().expect("at most 64 bits");
+    scale_top(t, shift - s)
+}
+
+/// `t · 2^e` for the top bits `t` of a scaled value ([`scaled_f64`]):
+/// `t` rounded to `f64`, then scaled.
+pub(crate) fn scale_top(t: i128, e: i64) -> f64 {
+    let t = t as f64;
     // Split the power so that neither factor overflows.
     if e.abs() > 1000 {
         t * pow2(e / 2) * pow2(e - e / 2)

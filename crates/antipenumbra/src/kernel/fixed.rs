@@ -265,6 +265,32 @@ impl<const N: usize> Fixed<N> {
         }
     }
 
+    /// The value's top 64 bits: `(t, k)` with `t = ⌊x / 2^k⌋` (rounded
+    /// toward −∞, as a big integer's right shift does), `k` the smallest
+    /// shift ≥ 0 that leaves at most 64 bits of magnitude. For `f64`
+    /// roundings without big integers.
+    pub fn top64(&self) -> (i128, u32) {
+        let (m, neg) = self.magnitude();
+        let bits = match m.iter().rposition(|&v| v != 0) {
+            Some(p) => 64 * p as u32 + (64 - m[p].leading_zeros()),
+            None => 0,
+        };
+        if bits <= 64 {
+            let v = m[0] as i128;
+            return (if neg { -v } else { v }, 0);
+        }
+        let k = bits - 64;
+        let (limb, off) = ((k / 64) as usize, k % 64);
+        let mut t = m[limb] >> off;
+        if off > 0 && limb + 1 < N {
+            t |= m[limb + 1] << (64 - off);
+        }
+        let rest = m[..limb].iter().any(|&v| v != 0) || (off > 0 && m[limb] << (64 - off) != 0);
+        let t = t as i128;
+        // ⌊−y / 2^k⌋ = −⌈y / 2^k⌉
+        (if neg { -(t + rest as i128) } else { t }, k)
+    }
+
     /// The value as a big integer.
     pub fn to_bigint(&self) -> BigInt {
         let (m, neg) = self.magnitude();
@@ -674,6 +700,44 @@ mod tests {
             s ^= s >> 7;
             s ^= s << 17;
             s
+        }
+    }
+
+    /// `top64` is a big integer's right shift by the excess over 64 bits,
+    /// at the edges (powers of two and their neighbours, both signs, one
+    /// and several limbs) and on random values.
+    #[test]
+    fn top64_is_the_big_integer_shift() {
+        let check = |x: &BigInt| {
+            let f = Fixed::<4>(std::array::from_fn(|i| {
+                let m: BigInt = x >> (64 * i);
+                let (_, d) = (m & BigInt::from(u64::MAX)).to_u64_digits();
+                d.first().copied().unwrap_or(0)
+            }));
+            assert_eq!(&f.to_bigint(), x);
+            let bits = x.bits();
+            let k = bits.saturating_sub(64);
+            let want: BigInt = x >> k as usize;
+            let (t, got_k) = f.top64();
+            assert_eq!((BigInt::from(t), got_k as u64), (want, k), "{x}");
+        };
+        let one = BigInt::from(1);
+        for p in [0usize, 1, 63, 64, 65, 127, 128, 129, 190] {
+            for d in [-1i32, 0, 1] {
+                let v: BigInt = (&one << p) + BigInt::from(d);
+                check(&v);
+                check(&-v);
+            }
+        }
+        let mut next = stream(0x2545_f491_4f6c_dd1d);
+        for _ in 0..2000 {
+            let limbs = 1 + next() % 3;
+            let mut v = BigInt::from(0);
+            for _ in 0..limbs {
+                v = (v << 64usize) + BigInt::from(next() >> (next() % 64));
+            }
+            check(&v);
+            check(&-v);
         }
     }
 
