@@ -235,12 +235,13 @@ struct Ctx<'a> {
 
 /// One directed portal's cached separating planes, by later portal
 /// (`None`: none apply).
-type SepCache = FxHashMap<u32, Option<Arc<[Plane3]>>>;
+type SepCache = FxHashMap<u32, Option<Arc<[Sep]>>>;
 
-/// The separator cache holds at most this many entries plus planes (under
-/// 80 bytes each, so at most about 80 MB); past it, separating planes are
-/// computed again when needed.
-const SEP_CACHE_ITEMS: usize = 1 << 20;
+/// The separator cache holds at most this many entries plus planes (an
+/// entry takes about 40 bytes with the table's overhead, a plane 12, so at
+/// most about 80 MB); past it, separating planes are computed again when
+/// needed.
+const SEP_CACHE_ITEMS: usize = 1 << 21;
 
 impl<'a> Ctx<'a> {
     /// The walk's context: the portal planes of `geom`'s directed portals.
@@ -270,7 +271,7 @@ impl<'a> Ctx<'a> {
     /// The separating planes of directed portal `a` (crossed first) and
     /// portal `b` (crossed later), when both have exact `f64` vertices and
     /// `b` lies strictly in front of `a`'s plane ([`separators`]); cached.
-    fn separators_of(&self, a: usize, b: usize) -> Option<Arc<[Plane3]>> {
+    fn separators_of(&self, a: usize, b: usize) -> Option<Arc<[Sep]>> {
         if let Some(hit) = self.seps[a].lock().expect("no panics").get(&(b as u32)) {
             return hit.clone();
         }
@@ -282,7 +283,7 @@ impl<'a> Ctx<'a> {
             }
             _ => false,
         };
-        let planes: Option<Arc<[Plane3]>> = apart
+        let planes: Option<Arc<[Sep]>> = apart
             .then(|| separators(&ga.approx, &gb.approx, self.lines))
             .filter(|v| !v.is_empty())
             .map(Arc::from);
@@ -315,9 +316,10 @@ struct Level {
     cone: Option<Option<Cone>>,
     /// The cells the subtree below may reach, sorted (`None`: unbounded).
     bound: Option<Rc<[u32]>>,
-    /// The separating planes of each earlier portal and this one, built on
-    /// demand (see [`separators`]; none for pairs where they do not apply).
-    seps: Option<Vec<Arc<[Plane3]>>>,
+    /// The separating planes of each earlier portal (its index) and this
+    /// one, built on demand (see [`separators`]; none for pairs where they
+    /// do not apply).
+    seps: Option<Vec<(u32, Arc<[Sep]>)>>,
 }
 
 /// A plane through three exact `f64` points with the sign that its front
@@ -337,6 +339,30 @@ impl Plane3 {
             let s = orient3d(a, b, c, w);
             s != self.front && (s != Sign::Zero || lines == Lines::Open)
         })
+    }
+}
+
+/// A separating plane of two portals `a`, `b` by vertex indices: through
+/// edge `i` (vertices `i`, `i + 1`) of `a` (`of_a`) or of `b`, and vertex
+/// `v` of the other; `front` as in [`Plane3`]. (Twelve bytes where the
+/// plane takes eighty: the run caches many.)
+#[derive(Debug, Clone, Copy)]
+struct Sep {
+    i: u32,
+    v: u32,
+    of_a: bool,
+    front: Sign,
+}
+
+impl Sep {
+    /// The plane, from the two portals' vertices.
+    fn plane(&self, a: &[[f64; 3]], b: &[[f64; 3]]) -> Plane3 {
+        let (e, o) = if self.of_a { (a, b) } else { (b, a) };
+        let i = self.i as usize;
+        Plane3 {
+            pts: [e[i], e[(i + 1) % e.len()], o[self.v as usize]],
+            front: self.front,
+        }
     }
 }
 
@@ -374,7 +400,7 @@ fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
 /// have a vertex strictly behind: then neither polygon lies in the plane,
 /// so their relative interiors lie strictly on the two sides, and a line
 /// through them is *strictly* in front from its crossing of `b` on.
-fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Plane3> {
+fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
     // Which signs `orient3d(e0, e1, v, ·)` takes on `poly`: (some
     // positive, some negative), stopping once both occur.
     let signs = |e0, e1, v, poly: &[[f64; 3]]| {
@@ -392,11 +418,11 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Plane3> {
         (pos, neg)
     };
     let mut out = Vec::new();
-    for (edge_of, other) in [(a, b), (b, a)] {
+    for (of_a, edge_of, other) in [(true, a, b), (false, b, a)] {
         let m = edge_of.len();
         for i in 0..m {
             let (e0, e1) = (edge_of[i], edge_of[(i + 1) % m]);
-            for &v in other {
+            for (vi, &v) in other.iter().enumerate() {
                 let (a_pos, a_neg) = signs(e0, e1, v, a);
                 if a_pos && a_neg {
                     continue;
@@ -410,8 +436,10 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Plane3> {
                     (Sign::Negative, a_neg, a_pos, b_neg, b_pos),
                 ] {
                     if !a_front && !b_back && b_front && (lines == Lines::Closed || a_back) {
-                        out.push(Plane3 {
-                            pts: [e0, e1, v],
+                        out.push(Sep {
+                            i: i as u32,
+                            v: vi as u32,
+                            of_a,
                             front,
                         });
                     }
@@ -579,18 +607,22 @@ impl Ctx<'_> {
                     .iter()
                     .filter_map(|l| {
                         let d = directed(self.model, l.step.portal, l.step.into);
-                        self.separators_of(d, later)
+                        Some((l.step.portal as u32, self.separators_of(d, later)?))
                     })
                     .collect();
                 levels[j].seps = Some(seps);
             }
+            let vb = &self.geom.portals[levels[j].step.portal].approx;
             let behind = levels[j]
                 .seps
                 .as_ref()
                 .expect("built")
                 .iter()
-                .flat_map(|v| v.iter())
-                .any(|pl| pl.all_behind(pts, lines));
+                .any(|(pa, seps)| {
+                    let va = &self.geom.portals[*pa as usize].approx;
+                    seps.iter()
+                        .any(|sp| sp.plane(va, vb).all_behind(pts, lines))
+                });
             if behind {
                 return true;
             }
