@@ -611,8 +611,8 @@ impl Cone {
     }
 
     fn approx_cross(&self, b: &[u32; 5]) -> ([f64; 6], [f64; 6], bool) {
-        let rows: Vec<&[f64; 6]> = b.iter().map(|&i| &self.rows[i as usize].approx).collect();
-        let mags: Vec<&[f64; 6]> = b.iter().map(|&i| &self.rows[i as usize].mag).collect();
+        let rows: [&[f64; 6]; 5] = std::array::from_fn(|k| &self.rows[b[k] as usize].approx);
+        let mags: [&[f64; 6]; 5] = std::array::from_fn(|k| &self.rows[b[k] as usize].mag);
         let filt = b.iter().all(|&i| self.rows[i as usize].filter);
         let (c, p) = filter::cross(&rows, &mags, 6);
         (c, p, filt)
@@ -720,8 +720,10 @@ impl Cone {
                 a
             }
         };
-        let mut chosen: Vec<u32> = vec![h];
-        let mut qs: Vec<[f64; 6]> = vec![unit(h)];
+        let mut chosen: SmallVec<[u32; 5]> = SmallVec::new();
+        chosen.push(h);
+        let mut qs: SmallVec<[[f64; 6]; 5]> = SmallVec::new();
+        qs.push(unit(h));
         for &c in common {
             if chosen.len() == 5 {
                 break;
@@ -741,7 +743,7 @@ impl Cone {
         }
         if chosen.len() == 5 {
             if let (true, e) = self.cross_check(&chosen) {
-                return (chosen.try_into().expect("five"), e);
+                return (chosen[..].try_into().expect("five"), e);
             }
         }
         // Exact greedy.
@@ -774,7 +776,7 @@ impl Cone {
 
     /// Inserts row `h`.
     fn insert(&mut self, h: u32) {
-        let signs: Vec<Sign> = self.rays.iter().map(|r| self.sign(h, r)).collect();
+        let signs: SmallVec<[Sign; 64]> = self.rays.iter().map(|r| self.sign(h, r)).collect();
         if !signs.contains(&Sign::Negative) {
             for (r, &s) in self.rays.iter_mut().zip(&signs) {
                 if s == Sign::Zero {
@@ -783,27 +785,28 @@ impl Cone {
             }
             return;
         }
-        let pos: Vec<usize> = (0..signs.len())
+        let pos: SmallVec<[usize; 64]> = (0..signs.len())
             .filter(|&i| signs[i] == Sign::Positive)
             .collect();
-        let neg: Vec<usize> = (0..signs.len())
+        let neg: SmallVec<[usize; 64]> = (0..signs.len())
             .filter(|&i| signs[i] == Sign::Negative)
             .collect();
         let mut created = Vec::new();
         // The tight sets as bit sets (when the rows fit), for the
         // combinatorial adjacency test.
-        let bitsets: Option<Vec<Bits>> = (self.rows.len() <= 64 * BITS_WORDS).then(|| {
-            self.rays
-                .iter()
-                .map(|r| {
-                    let mut b = [0u64; BITS_WORDS];
-                    for &t in &r.tight {
-                        b[t as usize / 64] |= 1 << (t % 64);
-                    }
-                    b
-                })
-                .collect()
-        });
+        let bitsets: Option<SmallVec<[Bits; 64]>> =
+            (self.rows.len() <= 64 * BITS_WORDS).then(|| {
+                self.rays
+                    .iter()
+                    .map(|r| {
+                        let mut b = [0u64; BITS_WORDS];
+                        for &t in &r.tight {
+                            b[t as usize / 64] |= 1 << (t % 64);
+                        }
+                        b
+                    })
+                    .collect()
+            });
         for &p in &pos {
             for &m in &neg {
                 if let Some(bs) = &bitsets {
