@@ -1172,6 +1172,17 @@ mod tests {
 
     /// The first `count` cells of `m` in breadth-first order from cell
     /// `start`, and the portals among them, renumbered.
+    /// A shipped portal file of `../shared/data/librequake/`, parsed.
+    fn shipped_prt(name: &str) -> Model {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../../shared/data/librequake/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .or_else(|_| std::fs::read_to_string(format!("/work/shared/data/librequake/{name}")))
+        .expect("the shipped portal file");
+        Model::from_prt(&text).unwrap()
+    }
+
     fn sub_model(m: &Model, start: usize, count: usize) -> Model {
         let mut id = vec![usize::MAX; m.cells];
         let mut queue = vec![start];
@@ -1301,16 +1312,7 @@ mod tests {
         assert!(reuse < own, "reuse prunes something: {reuse} vs {own}");
         check_pairs(&b.model, Lines::Open);
         for (name, start, cells) in [("lqdm13_a3.prt", 0, 30), ("start.prt", 40, 14)] {
-            let path = format!(
-                "{}/../../../shared/data/librequake/{name}",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let text = std::fs::read_to_string(path)
-                .or_else(|_| {
-                    std::fs::read_to_string(format!("/work/shared/data/librequake/{name}"))
-                })
-                .expect("the shipped portal file");
-            let m = sub_model(&Model::from_prt(&text).unwrap(), start, cells);
+            let m = sub_model(&shipped_prt(name), start, cells);
             let (own, reuse) = check_pairs(&m, Lines::Closed);
             assert!(reuse <= own, "{name}: {reuse} vs {own}");
         }
@@ -1438,16 +1440,7 @@ mod tests {
     fn capped_might_bounds_hold_the_exact_reach_on_portal_file_pieces() {
         // (Pieces kept small: the unbounded walks on start.prt are slow.)
         for (name, start, cells) in [("lqdm13_a3.prt", 0, 30), ("start.prt", 40, 14)] {
-            let path = format!(
-                "{}/../../../shared/data/librequake/{name}",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let text = std::fs::read_to_string(path)
-                .or_else(|_| {
-                    std::fs::read_to_string(format!("/work/shared/data/librequake/{name}"))
-                })
-                .expect("the shipped portal file");
-            let m = sub_model(&Model::from_prt(&text).unwrap(), start, cells);
+            let m = sub_model(&shipped_prt(name), start, cells);
             let (bounded, unbounded) = check_capped(&m, &[6, 12]);
             assert!(
                 bounded > 0 && unbounded > 0,
@@ -1470,15 +1463,7 @@ mod tests {
 
     #[test]
     fn reuse_keeps_results_on_a_portal_file() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/data/librequake/lqdm13_a3.prt"
-        );
-        let text = std::fs::read_to_string(path)
-            .or_else(|_| std::fs::read_to_string("/work/shared/data/librequake/lqdm13_a3.prt"))
-            .expect("the shipped portal file");
-        let m = Model::from_prt(&text).unwrap();
-        let sub = sub_model(&m, 0, 40);
+        let sub = sub_model(&shipped_prt("lqdm13_a3.prt"), 0, 40);
         check_reuse(&sub, Lines::Closed);
         check_reuse(&sub, Lines::Open);
     }
@@ -1498,14 +1483,7 @@ mod tests {
     /// isotropic faces.
     #[test]
     fn cone_of_a_grazing_chain_is_visible() {
-        let path = "/work/shared/data/librequake/lqdm13_a3.prt";
-        let text = std::fs::read_to_string(format!(
-            "{}/../../../shared/data/librequake/lqdm13_a3.prt",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .or_else(|_| std::fs::read_to_string(path))
-        .expect("the shipped portal file");
-        let m = sub_model(&Model::from_prt(&text).unwrap(), 300, 24);
+        let m = sub_model(&shipped_prt("lqdm13_a3.prt"), 300, 24);
         let geom = Geometry::new(&m);
         let line = [[480.0, -288.0, 704.0], [0.0, -160.0, 768.0]];
         let mut steps: Vec<Step> = Vec::new();
@@ -1635,15 +1613,10 @@ mod tests {
             ("start.prt", 0, 16, 4),
             ("start.prt", 150, 16, 4),
         ] {
-            let path = format!("/work/shared/data/librequake/{name}");
-            let text = std::fs::read_to_string(format!(
-                "{}/../../../shared/data/librequake/{name}",
-                env!("CARGO_MANIFEST_DIR")
-            ))
-            .or_else(|_| std::fs::read_to_string(&path))
-            .expect("the shipped portal file");
-            let m = Model::from_prt(&text).unwrap();
-            add(check_vertex_lines(&sub_model(&m, start, count), depth));
+            add(check_vertex_lines(
+                &sub_model(&shipped_prt(name), start, count),
+                depth,
+            ));
         }
         let b = building::generate(&BuildingOptions {
             rooms: 24,
