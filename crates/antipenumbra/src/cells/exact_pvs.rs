@@ -88,11 +88,10 @@
 //!    of an earlier portal's plane, or of a separating plane that neither
 //!    polygon lies in (then the relative interiors lie strictly on its two
 //!    sides, and a line through them is strictly in front of it after the
-//!    later portal). The
-//!    separating planes of a directed portal and a later portal depend on
-//!    nothing else, so all walks share them through a cache in the run's
-//!    context (capped at `SEP_CACHE_ITEMS` entries and planes; past it
-//!    they are computed again);
+//!    later portal). The separating planes of a directed portal and a
+//!    later portal depend on nothing else, so all walks share them through
+//!    a cache in the run's context (capped at `SEP_CACHE_ITEMS` entries
+//!    and planes; past it they are computed again);
 //! 3. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
 //!    exactly on every portal of the sequence (strictly for open lines);
@@ -1170,8 +1169,6 @@ mod tests {
     use crate::cells::building::{self, BuildingOptions};
     use crate::cells::Portal;
 
-    /// The first `count` cells of `m` in breadth-first order from cell
-    /// `start`, and the portals among them, renumbered.
     /// A shipped portal file of `../shared/data/librequake/`, parsed.
     fn shipped_prt(name: &str) -> Model {
         let text = std::fs::read_to_string(format!(
@@ -1183,6 +1180,8 @@ mod tests {
         Model::from_prt(&text).unwrap()
     }
 
+    /// The first `count` cells of `m` in breadth-first order from cell
+    /// `start`, and the portals among them, renumbered.
     fn sub_model(m: &Model, start: usize, count: usize) -> Model {
         let mut id = vec![usize::MAX; m.cells];
         let mut queue = vec![start];

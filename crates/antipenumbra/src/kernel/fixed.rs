@@ -258,11 +258,7 @@ impl<const N: usize> Fixed<N> {
 
     /// The number of bits of the magnitude (0 for zero).
     pub fn bits(&self) -> u32 {
-        let (m, _) = self.magnitude();
-        match m.iter().rposition(|&v| v != 0) {
-            Some(p) => 64 * p as u32 + (64 - m[p].leading_zeros()),
-            None => 0,
-        }
+        magnitude_bits(&self.magnitude().0)
     }
 
     /// The value's top 64 bits: `(t, k)` with `t = ⌊x / 2^k⌋` (rounded
@@ -271,10 +267,7 @@ impl<const N: usize> Fixed<N> {
     /// roundings without big integers.
     pub fn top64(&self) -> (i128, u32) {
         let (m, neg) = self.magnitude();
-        let bits = match m.iter().rposition(|&v| v != 0) {
-            Some(p) => 64 * p as u32 + (64 - m[p].leading_zeros()),
-            None => 0,
-        };
+        let bits = magnitude_bits(&m);
         if bits <= 64 {
             let v = m[0] as i128;
             return (if neg { -v } else { v }, 0);
@@ -301,6 +294,14 @@ impl<const N: usize> Fixed<N> {
         }
         let s = if neg { BigSign::Minus } else { BigSign::Plus };
         BigInt::from_slice(s, &digits)
+    }
+}
+
+/// The number of bits of a magnitude's limbs (0 for zero).
+fn magnitude_bits(m: &[u64]) -> u32 {
+    match m.iter().rposition(|&v| v != 0) {
+        Some(p) => 64 * p as u32 + (64 - m[p].leading_zeros()),
+        None => 0,
     }
 }
 
