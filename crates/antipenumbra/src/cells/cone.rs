@@ -5,7 +5,15 @@
 //! `C = {x ∈ R⁶ : x · a_k ≥ 0}` for the rows `a_k` of a sequence's (clipped)
 //! portals ([`super::sight`]): extreme rays with exact tight sets, built by
 //! inserting rows one at a time into a simplicial start cone, with the
-//! combinatorial adjacency test. Every sign is exact: `f64` filters
+//! combinatorial adjacency test. A row that is an exact multiple of an
+//! earlier one (portals of a cell share edges, and clip edges often lie on
+//! them: half the exact signs on `start.prt` came from such rows) is
+//! inserted without arithmetic: it is zero exactly where the earlier row
+//! is, and a negative multiple cuts the cone down to that row's face. A new
+//! ray between adjacent rays takes four rows of either one's basis that are
+//! tight on both, when there are four, with the new row as its basis: they
+//! are independent and the new row is not zero on the old ray, so no rank
+//! test is needed. Every sign is exact: `f64` filters
 //! ([`crate::kernel::filter`]) with an exact fallback in stack-allocated
 //! fixed-width integers ([`crate::kernel::fixed`], widths chosen from bit
 //! bounds of the rows), and big integers for rows of `2^384` or more. Each
@@ -774,8 +782,53 @@ impl Cone {
         )
     }
 
+    /// An earlier real row that is a multiple of real row `h`, and whether
+    /// the factor is positive (exactly; rows of one line are common: portals
+    /// of a cell share edges, and a clip edge often lies on one).
+    fn duplicate_of(&self, h: u32) -> Option<(u32, bool)> {
+        if self.tags[h as usize] == ARTIFICIAL {
+            return None;
+        }
+        let row = &self.rows[h as usize];
+        let n = norm(&row.approx);
+        if !(n > 0.0 && n.is_finite()) {
+            return None;
+        }
+        let u = row.approx.map(|v| v / n);
+        (0..h).find_map(|k| {
+            if self.tags[k as usize] == ARTIFICIAL {
+                return None;
+            }
+            let o = &self.rows[k as usize];
+            let m = norm(&o.approx);
+            let d: f64 = (0..6).map(|j| (o.approx[j] / m - u[j]).abs()).sum();
+            let e: f64 = (0..6).map(|j| (o.approx[j] / m + u[j]).abs()).sum();
+            if !(d < 1e-6 || e < 1e-6) {
+                return None;
+            }
+            exact::proportional(&row.exact, &o.exact).map(|positive| (k, positive))
+        })
+    }
+
     /// Inserts row `h`.
     fn insert(&mut self, h: u32) {
+        if let Some((k, positive)) = self.duplicate_of(h) {
+            // `h = λ a_k`: zero exactly where `a_k` is; for `λ > 0` nothing
+            // else changes, for `λ < 0` the cone shrinks to its face tight
+            // on `a_k` (every other ray is strictly negative on `h`).
+            self.rays.retain_mut(|r| {
+                if r.tight.binary_search(&k).is_ok() {
+                    insert_sorted(&mut r.tight, h);
+                    true
+                } else {
+                    positive
+                }
+            });
+            if self.rays.is_empty() {
+                self.empty = true;
+            }
+            return;
+        }
         let signs: SmallVec<[Sign; 64]> = self.rays.iter().map(|r| self.sign(h, r)).collect();
         if !signs.contains(&Sign::Negative) {
             for (r, &s) in self.rays.iter_mut().zip(&signs) {
@@ -849,7 +902,24 @@ impl Cone {
                     !refs.is_empty(),
                     "adjacent extreme rays have incomparable tight sets"
                 );
-                let (basis, pre) = self.choose_basis(&common, h);
+                // Four rows of either ray's basis tight on both are
+                // independent and zero on both rays, and `h` is not zero on
+                // them: a basis of the new ray with no test.
+                let within = |a: &Ray| -> Option<[u32; 5]> {
+                    let mut b = [h; 5];
+                    let mut n = 0;
+                    for &t in &a.basis {
+                        if common.binary_search(&t).is_ok() {
+                            b[n] = t;
+                            n += 1;
+                        }
+                    }
+                    (n == 4).then_some(b)
+                };
+                let (basis, pre) = match within(&self.rays[p]).or_else(|| within(&self.rays[m])) {
+                    Some(b) => (b, None),
+                    None => self.choose_basis(&common, h),
+                };
                 let mut tight = common;
                 insert_sorted(&mut tight, h);
                 created.push(self.make_ray(basis, &refs, tight, pre));
@@ -906,6 +976,15 @@ impl Cone {
     /// Decides whether a genuine line exists under the convention `lines`
     /// (see the module documentation).
     pub fn decide(&self, lines: Lines) -> Decision {
+        self.decide_with(lines, true)
+    }
+
+    /// [`Cone::decide`], with candidate points built from the rays' `f64`
+    /// cross products as they are when `precise` is false (cheaper: no
+    /// exact vector is rounded; the decision itself is the same, only the
+    /// candidates may be poorer, so callers retry with `precise` when none
+    /// of them gives an exact witness).
+    pub fn decide_with(&self, lines: Lines, precise: bool) -> Decision {
         if self.empty || self.rays.is_empty() {
             return Decision::Hidden;
         }
@@ -955,7 +1034,17 @@ impl Cone {
         let lazy_units: OnceCell<(Vec<[f64; 6]>, [f64; 6])> = OnceCell::new();
         let units_mean = || {
             lazy_units.get_or_init(|| {
-                let units: Vec<[f64; 6]> = self.rays.iter().map(|r| self.unit(r)).collect();
+                let units: Vec<[f64; 6]> = self
+                    .rays
+                    .iter()
+                    .map(|r| {
+                        if precise {
+                            self.unit(r)
+                        } else {
+                            Self::unit_fast(r).unwrap_or_else(|| self.unit(r))
+                        }
+                    })
+                    .collect();
                 let mut mean = [0.0; 6];
                 for u in &units {
                     for k in 0..6 {
@@ -1144,6 +1233,11 @@ impl Cone {
     /// exact vector (the `f64` product can lose every digit to
     /// cancellation, and candidate witness lines built from it then miss
     /// the cone).
+    fn unit_fast(r: &Ray) -> Option<[f64; 6]> {
+        let n = norm(&r.approx);
+        (r.filter && n.is_finite() && n > 0.0).then(|| r.approx.map(|x| x / n))
+    }
+
     fn unit(&self, r: &Ray) -> [f64; 6] {
         let n = norm(&r.approx);
         let err = r
@@ -1402,6 +1496,102 @@ mod tests {
             }
         });
         Row::of_real(e)
+    }
+
+    /// The extreme rays of `{x : a_k · x ≥ 0}` by brute force: every
+    /// 5-subset of rows with a non-zero cross product, oriented both ways,
+    /// kept when every row is `≥ 0` on it (distinct up to positive scale).
+    fn brute_rays(rows: &[Arc<Row>]) -> Vec<[BigInt; 6]> {
+        let n = rows.len();
+        let mut out: Vec<[BigInt; 6]> = Vec::new();
+        for mask in 0u32..(1 << n) {
+            if mask.count_ones() != 5 {
+                continue;
+            }
+            let pick: Vec<&[BigInt; 6]> = (0..n)
+                .filter(|&i| mask >> i & 1 == 1)
+                .map(|i| &rows[i].exact)
+                .collect();
+            let c = exact::cross(&pick, 6);
+            if c.iter().all(num_traits::Zero::is_zero) {
+                continue;
+            }
+            for v in [c.clone(), c.map(|x| -x)] {
+                let inside = rows
+                    .iter()
+                    .all(|r| exact::sign(&exact::dot(&r.exact, &v, 6)) != Sign::Negative);
+                if inside && !out.iter().any(|o| exact::proportional(o, &v) == Some(true)) {
+                    out.push(v);
+                }
+            }
+        }
+        out
+    }
+
+    /// Cones whose rows repeat earlier ones (positive multiples: the same
+    /// half-space; negative multiples: the cone shrinks to a face) have
+    /// exactly the extreme rays and tight sets of brute force, as do cones
+    /// without repeats.
+    #[test]
+    fn repeated_rows_keep_the_exact_rays_and_tight_sets() {
+        let mut next = stream(0x2545_f491_4f6c_dd1d);
+        let x0: [BigInt; 6] = std::array::from_fn(|i| BigInt::from(3 + i as i64));
+        let mut shrunk = 0;
+        for case in 0..120 {
+            let bits = [4u32, 12, 40][case % 3];
+            let mut rows: Vec<Arc<Row>> = Vec::new();
+            while rows.len() < 8 {
+                let r = row_of(&mut next, bits);
+                let s = exact::sign(&exact::dot(&r.exact, &x0, 6));
+                if s == Sign::Zero {
+                    continue;
+                }
+                rows.push(Arc::new(if s == Sign::Negative { r.negated() } else { r }));
+            }
+            // repeats of earlier rows, scaled by ±2 or 1
+            for j in 0..3 {
+                if (case + j) % 2 == 0 {
+                    let k = (next() % rows.len() as u64) as usize;
+                    let f = [
+                        BigInt::from(2),
+                        BigInt::from(-1),
+                        BigInt::from(1),
+                        BigInt::from(-2),
+                    ][(next() % 4) as usize]
+                        .clone();
+                    let e = rows[k].exact.clone().map(|v| v * &f);
+                    rows.push(Arc::new(Row::of_real(e)));
+                }
+            }
+            let tags: Vec<u16> = (0..rows.len() as u16).collect();
+            let Some(cone) = Cone::build(rows.clone(), tags, None) else {
+                panic!("case {case}: rows of full rank");
+            };
+            let want = brute_rays(&rows);
+            let got: Vec<[BigInt; 6]> = if cone.empty {
+                Vec::new()
+            } else {
+                cone.rays.iter().map(|r| cone.ray_big(r).clone()).collect()
+            };
+            assert_eq!(got.len(), want.len(), "case {case}");
+            for (r, g) in cone.rays.iter().zip(&got) {
+                assert!(
+                    want.iter().any(|w| exact::proportional(w, g) == Some(true)),
+                    "case {case}: ray not extreme"
+                );
+                let tight: Vec<u32> = (0..rows.len() as u32)
+                    .filter(|&k| {
+                        num_traits::Zero::is_zero(&exact::dot(&rows[k as usize].exact, g, 6))
+                    })
+                    .collect();
+                assert_eq!(r.tight.to_vec(), tight, "case {case}");
+            }
+            if want.len() < 6 {
+                shrunk += 1;
+            }
+        }
+        // some cones shrank to a face of fewer rays (or to the origin)
+        assert!(shrunk > 0);
     }
 
     /// The cone's exact rays, in whatever width [`Exact::cross`] picks,

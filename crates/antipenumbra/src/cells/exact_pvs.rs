@@ -106,11 +106,12 @@
 //!    passes (thin cones, whose lines a rounded construction rarely hits),
 //!    the witness is kept as an `f64` construction and marked inexact (the
 //!    pair is visible by the cone's exact decision). The candidates are
-//!    built from ray directions rounded from the exact rays where the `f64`
-//!    ones lost their digits, as roots of `q` on segments from the cone's
-//!    mean (so inside it): on `start.prt` that left 1,742 of 187,827
-//!    visible cones without an exact line (its cell 1 alone: 6,769 of
-//!    15,591 before).
+//!    roots of `q` on segments from the cone's mean (so inside it), built
+//!    first from the rays' `f64` cross products as they are (cheap); when
+//!    none of those passes, again from ray directions rounded from the
+//!    exact rays where the `f64` ones lost their digits (on `start.prt`
+//!    7% of the visible cones need the second round, and 2,080 of 159,857
+//!    stay without an exact line).
 //!
 //! # Bounds and reuse
 //!
@@ -536,8 +537,9 @@ impl PortalRun {
 
 /// How extensions were decided: by the parent's witness, a cheap
 /// candidate, the cone (hidden), the cone (visible), of those the ones
-/// without an exact witness, and by side tests (hidden).
-type Stats = [u64; 6];
+/// without an exact witness, by side tests (hidden); and the visible cones
+/// whose cheap candidates all failed (built again from precise roundings).
+type Stats = [u64; 7];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
@@ -681,13 +683,24 @@ impl Ctx<'_> {
             }
         };
         let first = &levels[0].step;
-        match cone.decide(self.lines) {
+        match cone.decide_with(self.lines, false) {
             Decision::Hidden => {
                 stats[2] += 1;
                 None
             }
-            Decision::Visible(points, tights) => {
+            Decision::Visible(points, _) => {
                 stats[3] += 1;
+                for x in &points {
+                    if let Some(line) = line_points(x, first, step) {
+                        if let Some(pi) = self.check_all(levels, step, line) {
+                            return Some((line, pi, true, Some(cone)));
+                        }
+                    }
+                }
+                stats[6] += 1;
+                let Decision::Visible(points, tights) = cone.decide(self.lines) else {
+                    unreachable!("the same decision")
+                };
                 let mut fallback = None;
                 for x in &points {
                     if let Some(line) = line_points(x, first, step) {
@@ -789,7 +802,7 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 6],
+            stats: [0; 7],
             pairs: Vec::new(),
         };
         let Some(step0) = self.geom.steps[d].as_ref() else {
@@ -1108,7 +1121,7 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 6];
+        let mut t: Stats = [0; 7];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
@@ -1116,8 +1129,8 @@ fn run_with(
         }
         eprintln!(
             "exact walk: {} sequences; by parent witness {}, candidate {}, side tests (hidden) {}, \
-             cone hidden {}, cone visible {} (of which inexact {})",
-            sequences, t[0], t[1], t[5], t[2], t[3], t[4]
+             cone hidden {}, cone visible {} (of which inexact {}, precise retries {})",
+            sequences, t[0], t[1], t[5], t[2], t[3], t[4], t[6]
         );
     }
     // Per source: itself and the union of its portals' reach; the witness

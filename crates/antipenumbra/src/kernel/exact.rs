@@ -144,6 +144,27 @@ pub fn dot(a: &[BigInt], b: &[BigInt], d: usize) -> BigInt {
     s
 }
 
+/// Whether `a = λ b` for some `λ ≠ 0`, and then whether `λ > 0` (`None`:
+/// not proportional, or either vector is zero).
+pub fn proportional(a: &[BigInt], b: &[BigInt]) -> Option<bool> {
+    if a.len() != b.len() {
+        return None;
+    }
+    let i = a.iter().position(|x| !x.is_zero())?;
+    if b[i].is_zero() {
+        return None;
+    }
+    for j in 0..a.len() {
+        if a[j].is_zero() != b[j].is_zero() {
+            return None;
+        }
+        if j != i && !a[j].is_zero() && &a[j] * &b[i] != &b[j] * &a[i] {
+            return None;
+        }
+    }
+    Some(a[i].is_positive() == b[i].is_positive())
+}
+
 /// The generalised cross product of `d − 1` rows of length `d` (`d ≤ 6`): the
 /// vector `c` with `h · c = det[rows; h]` for every `h`.
 pub fn cross(rows: &[&[BigInt; 6]], d: usize) -> [BigInt; 6] {
@@ -224,6 +245,19 @@ pub fn rank(rows: &[&[BigInt; 6]], d: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn proportional_tells_the_sign_of_the_factor() {
+        let v = |x: [i64; 6]| x.map(BigInt::from);
+        let a = v([0, 3, -6, 0, 9, 1]);
+        assert_eq!(proportional(&a, &v([0, 6, -12, 0, 18, 2])), Some(true));
+        assert_eq!(proportional(&a, &v([0, -3, 6, 0, -9, -1])), Some(false));
+        // a zero in a different place, or a different ratio
+        assert_eq!(proportional(&a, &v([1, 3, -6, 0, 9, 1])), None);
+        assert_eq!(proportional(&a, &v([0, 3, -6, 0, 9, 2])), None);
+        assert_eq!(proportional(&a, &v([0; 6])), None);
+        assert_eq!(proportional(&v([0; 6]), &a), None);
+    }
 
     #[test]
     fn decompose_is_exact() {
