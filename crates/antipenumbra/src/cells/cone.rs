@@ -636,11 +636,26 @@ impl Cone {
     /// ray; the first one decided by the filter orients it, else `refs[0]`
     /// exactly).
     fn make_ray(&self, basis: [u32; 5], refs: &[u32], tight: Tight, pre: Option<Exact>) -> Ray {
+        self.make_ray_oriented(basis, refs, tight, pre, None)
+    }
+
+    /// [`Cone::make_ray`], with the orientation given (`Some(negate)`: the
+    /// ray is `−cross(basis)` when `negate`) instead of tested.
+    fn make_ray_oriented(
+        &self,
+        basis: [u32; 5],
+        refs: &[u32],
+        tight: Tight,
+        pre: Option<Exact>,
+        known: Option<bool>,
+    ) -> Ray {
         let (c, p, filt) = self.approx_cross(&basis);
         let k = &self.rows[refs[0] as usize];
         // an exact product already computed is kept whoever orients the ray
         let mut exact_c = pre;
-        let s = if filt {
+        let s = if let Some(negate) = known {
+            Some(if negate { Sign::Negative } else { Sign::Positive })
+        } else if filt {
             refs.iter().find_map(|&i| {
                 let k = &self.rows[i as usize];
                 if k.filter {
@@ -905,24 +920,51 @@ impl Cone {
                 // Four rows of either ray's basis tight on both are
                 // independent and zero on both rays, and `h` is not zero on
                 // them: a basis of the new ray with no test.
-                let within = |a: &Ray| -> Option<[u32; 5]> {
+                //
+                // Its orientation follows with no arithmetic either. Say
+                // `a`'s basis is `(b_0, …, b_4)`, `t = b_j` the row not tight
+                // on the other ray, `B` the other four in order, and the new
+                // basis `(B, h)`; `cross(rows) · x = det[rows; x]`. Then
+                // `cross(B, h) · t = det[B, h, t] = −det[B, t, h]
+                // = (−1)^(j+1) cross(b) · h`, where `cross(b) = ±a` by `a`'s
+                // orientation and `a · h` is positive for `p`, negative for
+                // `m`; and `t` is positive on the new ray (`t · a = 0`, `t`
+                // positive on the other ray).
+                let within = |a: &Ray, a_sign: i32| -> Option<([u32; 5], bool)> {
                     let mut b = [h; 5];
                     let mut n = 0;
-                    for &t in &a.basis {
+                    let mut j = 0;
+                    for (i, &t) in a.basis.iter().enumerate() {
                         if common.binary_search(&t).is_ok() {
-                            b[n] = t;
+                            if n < 4 {
+                                b[n] = t;
+                            }
                             n += 1;
+                        } else {
+                            j = i;
                         }
                     }
-                    (n == 4).then_some(b)
+                    let s = if j % 2 == 0 { -1 } else { 1 } * if a.negate { -1 } else { 1 } * a_sign;
+                    (n == 4).then_some((b, s < 0))
                 };
-                let (basis, pre) = match within(&self.rays[p]).or_else(|| within(&self.rays[m])) {
-                    Some(b) => (b, None),
-                    None => self.choose_basis(&common, h),
+                let ray = match within(&self.rays[p], 1).or_else(|| within(&self.rays[m], -1)) {
+                    Some((basis, negate)) => {
+                        let mut tight = common;
+                        insert_sorted(&mut tight, h);
+                        self.make_ray_oriented(basis, &refs, tight, None, Some(negate))
+                    }
+                    None => {
+                        let (basis, pre) = self.choose_basis(&common, h);
+                        let mut tight = common;
+                        insert_sorted(&mut tight, h);
+                        self.make_ray(basis, &refs, tight, pre)
+                    }
                 };
-                let mut tight = common;
-                insert_sorted(&mut tight, h);
-                created.push(self.make_ray(basis, &refs, tight, pre));
+                debug_assert!(
+                    self.sign(refs[0], &ray) == Sign::Positive,
+                    "a new ray is positive on the rows tight on one end only"
+                );
+                created.push(ray);
             }
         }
         // In place: the rays not cut off, in order, then the new ones.
