@@ -654,7 +654,11 @@ impl Cone {
         // an exact product already computed is kept whoever orients the ray
         let mut exact_c = pre;
         let s = if let Some(negate) = known {
-            Some(if negate { Sign::Negative } else { Sign::Positive })
+            Some(if negate {
+                Sign::Negative
+            } else {
+                Sign::Positive
+            })
         } else if filt {
             refs.iter().find_map(|&i| {
                 let k = &self.rows[i as usize];
@@ -944,7 +948,8 @@ impl Cone {
                             j = i;
                         }
                     }
-                    let s = if j % 2 == 0 { -1 } else { 1 } * if a.negate { -1 } else { 1 } * a_sign;
+                    let s =
+                        if j % 2 == 0 { -1 } else { 1 } * if a.negate { -1 } else { 1 } * a_sign;
                     (n == 4).then_some((b, s < 0))
                 };
                 let ray = match within(&self.rays[p], 1).or_else(|| within(&self.rays[m], -1)) {

@@ -644,7 +644,7 @@ impl Ctx<'_> {
     fn extend(&self, levels: &mut [Level], step: &Step, stats: &mut Stats) -> Option<Extension> {
         let last = levels.last().expect("a sequence has a first portal");
         // 1. the parent's witness
-        if last.exact && passes_in(&last.pi, step, self.lines) {
+        if last.exact && sight::passes_line(last.line, &last.pi, step, self.lines) {
             stats[0] += 1;
             return Some((last.line, last.pi.clone(), true, None));
         }

@@ -740,6 +740,90 @@ fn passes_with(pi: &[BigInt; 6], pe: Option<&[Entry; 6]>, step: &Step, lines: Li
     }
 }
 
+/// The `f64` Plücker vector of a line between two `f64` points, with
+/// entrywise error bounds, for filtering [`passes_in`] (see
+/// [`passes_filtered`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LineF {
+    /// `Π(a → b)` in real coordinates, rounded.
+    pi: [f64; 6],
+    /// `M` with `|pi − Π| ≤ u · M` entrywise ([`crate::kernel::filter::row`]).
+    mag: [f64; 6],
+}
+
+impl LineF {
+    /// The filtered line `a → b`; `None` when a coordinate is not finite or
+    /// so large or small (beyond `2^±400`) that products could overflow or
+    /// underflow.
+    pub(crate) fn of(a: [f64; 3], b: [f64; 3]) -> Option<LineF> {
+        let ok = |x: f64| x == 0.0 || (x.abs() < 2f64.powi(400) && x.abs() > 2f64.powi(-400));
+        if !a.iter().chain(&b).all(|&x| ok(x)) {
+            return None;
+        }
+        let (r, m) = crate::kernel::filter::row(a, b);
+        // `row` gives `J Π`; `J` is an involution.
+        Some(LineF {
+            pi: jmap(&r),
+            mag: jmap(&m),
+        })
+    }
+}
+
+/// [`passes_in`] decided by the `f64` filter when it can: `Some(false)` if
+/// some row is certainly negative (closed lines: the line misses the
+/// polygon; open lines too), `Some(true)` if every row is certainly
+/// positive, `None` otherwise. A line positive on every row crosses the
+/// plane forward: the rows of a (clipped) portal are positive multiples of
+/// its boundary edges' Plücker vectors, whose sum is `(0, 2A n)` (area `A`,
+/// normal `n`), so the row values sum with positive weights to
+/// `2A n · u` for the line's direction `u`.
+///
+/// Error bound: rows carry `|ã − a| ≤ u·mag` (relative error below
+/// `2^-52.9`, `mag = 2|ã|`), the line `|π̃ − π| ≤ u·M`; the products' and
+/// the sum's rounding add at most `7u Σ|ã π̃|`, so the error is below
+/// `6u Σ mag·M`, far inside `K Σ mag·M + TINY` (`K = 2^-45`).
+pub(crate) fn passes_filtered(l: &LineF, step: &Step) -> Option<bool> {
+    use crate::kernel::filter::{K, TINY};
+    let mut all_pos = true;
+    for r in &step.rows {
+        if !r.filter {
+            all_pos = false;
+            continue;
+        }
+        let mut v = 0.0;
+        let mut b = 0.0;
+        for j in 0..6 {
+            v += r.approx[j] * l.pi[j];
+            b += r.mag[j] * l.mag[j];
+        }
+        let bound = K * b + TINY;
+        if v < -bound {
+            return Some(false);
+        }
+        if v <= bound {
+            all_pos = false;
+        }
+    }
+    all_pos.then_some(true)
+}
+
+/// [`passes_in`] for the line through the `f64` points `line`, whose exact
+/// Plücker vector (real units) is `pi`: filtered first ([`passes_filtered`]).
+pub(crate) fn passes_line(
+    line: [[f64; 3]; 2],
+    pi: &[BigInt; 6],
+    step: &Step,
+    lines: Lines,
+) -> bool {
+    if let Some(l) = LineF::of(line[0], line[1]) {
+        if let Some(d) = passes_filtered(&l, step) {
+            debug_assert_eq!(d, passes_in(pi, step, lines), "filtered pass");
+            return d;
+        }
+    }
+    passes_in(pi, step, lines)
+}
+
 /// A mean point of a polygon (construction).
 pub(crate) fn centroid(pts: &[[f64; 3]]) -> [f64; 3] {
     let m = pts.len().max(1) as f64;
@@ -773,14 +857,28 @@ pub(crate) fn line_through_in<'s>(
     if a == b || !a.iter().chain(&b).all(|v| v.is_finite()) {
         return None;
     }
+    // The filter first: most candidates miss some portal clearly.
+    let lf = LineF::of(a, b);
+    let mut all: smallvec::SmallVec<[(&Step, bool); 8]> = smallvec::SmallVec::new();
+    for s in steps {
+        match lf.as_ref().and_then(|l| passes_filtered(l, s)) {
+            Some(false) => return None,
+            Some(true) => all.push((s, true)),
+            None => all.push((s, false)),
+        }
+    }
     let pi = geom.pi_real(a, b);
     if is_point(&pi) {
         return None;
     }
     let pe = entries(&pi);
-    steps
-        .into_iter()
-        .all(|s| passes_with(&pi, pe.as_ref(), s, lines))
+    debug_assert!(
+        all.iter()
+            .all(|(s, sure)| !sure || passes_with(&pi, pe.as_ref(), s, lines)),
+        "filtered pass"
+    );
+    all.iter()
+        .all(|(s, sure)| *sure || passes_with(&pi, pe.as_ref(), s, lines))
         .then_some(pi)
 }
 
