@@ -26,7 +26,7 @@
 //!
 //! * first a cheap superset `might(S)` of every `vis(S)` is computed: Quake
 //!   vis's base pass, a plain flood from `b` through the portals *in front*
-//!   of `S`, decided exactly ([`super::might`]; [`might_pvs`] gives it as a
+//!   of `S`, decided exactly (`cells::might`; [`might_pvs`] gives it as a
 //!   PVS), then tightened by symmetry (a cell that `a` sees sees `a` back);
 //! * the floods then run in parallel in order of increasing `might`; the
 //!   flood at position `i` waits for the floods at positions below `i − 16`
@@ -39,14 +39,14 @@
 //!   that can still see `a` back through one of their portals (by those
 //!   portals' bounds).
 //! * Before any clipping, a new portal `T` must be *in order* after every
-//!   portal `P` of the path, the source included ([`super::might`]'s test
+//!   portal `P` of the path, the source included (`cells::might`'s test
 //!   for a source, which holds for any earlier portal since a forward line
 //!   crosses `P`'s plane once): `T` touches `P`, or `T` has a point strictly
 //!   in front of `P` and `P` a point strictly behind `T` (decided exactly,
 //!   cached per pair). This removes chains that only limit lines lying in
 //!   portal planes pass, which the closed separator clips keep (a line
 //!   along an edge shared by many portals touches all of them).
-//! * A flood that follows [`STALL`] sequences in a row without reaching a
+//! * A flood that follows `STALL` (1,000) sequences in a row without reaching a
 //!   new cell may no longer grow paths past the current depth (minus one;
 //!   again after each further stall, down to the first portal beyond the
 //!   source): an extension that would go deeper is not followed, and the
@@ -138,10 +138,10 @@ pub enum PvsMethod {
     /// ([`baseline_pvs`]).
     Baseline,
     /// The exact PVS: a depth-first walk over portal sequences, each decided
-    /// exactly in Plücker space ([`exact_pvs`]; see [`super::exact_pvs`]).
+    /// exactly in Plücker space ([`exact_pvs`]; see `cells::exact_pvs`).
     Exact,
     /// The cheap conservative bound `might` that prunes the other two
-    /// ([`might_pvs`]; see [`super::might`]).
+    /// ([`might_pvs`]; see `cells::might`).
     Might,
 }
 
@@ -173,7 +173,7 @@ pub struct PvsOptions {
 }
 
 /// Which lines the exact PVS counts as sight lines ([`PvsOptions::lines`];
-/// see [`super::exact_pvs`]).
+/// see `cells::exact_pvs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Lines {
     /// Lines crossing every portal of a chain, in order, each forward, at a
@@ -207,7 +207,7 @@ pub enum Prune {
     /// No pruning: every sequence a line passes is followed.
     None,
     /// The cheap superset `might(S)` of what each directed portal reaches
-    /// (Quake vis's base pass, exact; see [`super::might`]).
+    /// (Quake vis's base pass, exact; see `cells::might`).
     Might,
     /// The full baseline (tighter than `Might`; on generated buildings
     /// cheaper overall, on real portal files its floods can cost more than
@@ -295,7 +295,7 @@ pub fn pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     }
 }
 
-/// The exact PVS of every cell (see [`super::exact_pvs`]); `opts.method`
+/// The exact PVS of every cell (see `cells::exact_pvs`); `opts.method`
 /// is ignored.
 pub fn exact_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     let sources: Vec<usize> = (0..model.cells).collect();
@@ -419,7 +419,7 @@ struct Directed {
 
 /// `might(d)` for every directed portal `d` (`2 p`: into `cells[1]`), each
 /// sorted and holding its far cell, and the number of portals the floods
-/// passed (see [`super::might`]).
+/// passed (see `cells::might`).
 fn might_sets(model: &Model) -> (Vec<Vec<u32>>, u64) {
     let fronts = might::fronts(model);
     let per: Vec<([Vec<u32>; 2], u64)> = (0..model.portals.len())
@@ -513,7 +513,7 @@ pub(crate) fn capped_might_bounds(model: &Model, cap: usize) -> Bounds {
 }
 
 /// The cheap conservative bound `might` as a PVS: every cell sees itself
-/// and the cells of `might(S)` for its portals `S` (see [`super::might`]);
+/// and the cells of `might(S)` for its portals `S` (see `cells::might`);
 /// `opts.method` is ignored. [`Pvs::sequences_explored`] counts the portals
 /// the floods passed.
 pub fn might_pvs(model: &Model, opts: &PvsOptions) -> Pvs {

@@ -10,7 +10,7 @@
 //! cells; instead the order along the line is part of the definition. `R`
 //! is *visible* from `A` when some line crosses the portals `P_1 … P_k` of a
 //! chain of distinct cells from `A` to `B` in order, each forward, at points
-//! of the closed polygons (the convention of [`super::exact_pvs`]: grazing
+//! of the closed polygons (the convention of `cells::exact_pvs`: grazing
 //! counts, lines lying in a portal's plane do not pass it), and then meets
 //! `R` at a point at or after its crossing of `P_k`. With a source box, the
 //! line must also meet `S` at a point at or before its crossing of `P_1`.
@@ -29,7 +29,7 @@
 //! at a point of `R`). So the target adds, to the sequence, either
 //!
 //! * a face of `R`, oriented inward and clipped to the front of `H` with
-//!   [`super::sight::clip_step`], as one more portal, or
+//!   `sight::clip_step`, as one more portal, or
 //! * the constraints `n_G · X ≥ c_G` of the six face planes `G` on the
 //!   crossing point `X` of `P_k`'s plane, merged into `P_k`'s step: for a
 //!   forward line `(u, m)` and plane `n · X = c`, `(n · u)(n_G · X − c_G) =
@@ -41,8 +41,8 @@
 //! `P_1` clipped to the front of that face, or the constraints of `S` merged
 //! into `P_1`. Each alternative is a sequence of convex polygons decided
 //! exactly by the exact walk's machinery: the parent's witness line, cheap
-//! candidate lines checked exactly ([`super::sight::passes`]), then the
-//! cone ([`super::cone::Cone`]). A sequence of one plane only (a merged
+//! candidate lines checked exactly (`sight::passes`), then the
+//! cone (`cone::Cone`). A sequence of one plane only (a merged
 //! first portal) is decided in the plane: the candidate vertices, where two
 //! constraint lines meet, are exact rational points, and the set is
 //! non-empty iff one of them satisfies every constraint.
