@@ -1274,17 +1274,20 @@ impl Cone {
         }
     }
 
+    /// The ray's `f64` cross product as a unit vector, however many digits
+    /// cancellation left it ([`Cone::unit`] rounds from the exact vector
+    /// when they are too few); `None` if it is not usable.
+    fn unit_fast(r: &Ray) -> Option<[f64; 6]> {
+        let n = norm(&r.approx);
+        (r.filter && n.is_finite() && n > 0.0).then(|| r.approx.map(|x| x / n))
+    }
+
     /// The ray's direction as a unit `f64` vector in the filters' scaled
     /// coordinates, accurate to a few units in the last place: its `f64`
     /// cross product when the error bound allows, else rounded from the
     /// exact vector (the `f64` product can lose every digit to
     /// cancellation, and candidate witness lines built from it then miss
     /// the cone).
-    fn unit_fast(r: &Ray) -> Option<[f64; 6]> {
-        let n = norm(&r.approx);
-        (r.filter && n.is_finite() && n > 0.0).then(|| r.approx.map(|x| x / n))
-    }
-
     fn unit(&self, r: &Ray) -> [f64; 6] {
         let n = norm(&r.approx);
         let err = r
