@@ -1138,8 +1138,27 @@ impl Cone {
                 return Decision::Visible(xs, Vec::new());
             }
         }
-        // 4. signs of q at rays and inside edges
-        let qs: Vec<Sign> = self.rays.iter().map(|r| self.rays_side(r, r)).collect();
+        // 4. signs of q at rays and inside edges; the filtered signs first
+        // (both signs among them settle it with no exact vector)
+        let qf: SmallVec<[Option<Sign>; 32]> = self
+            .rays
+            .iter()
+            .map(|r| self.balls(r).and_then(|b| ball_side(&b, &b).sign()))
+            .collect();
+        let pf = qf.iter().position(|&s| s == Some(Sign::Positive));
+        let mf = qf.iter().position(|&s| s == Some(Sign::Negative));
+        if let (Some(p), Some(m)) = (pf, mf) {
+            let (units, mean) = units_mean();
+            let mut xs = interior_roots(mean, units);
+            xs.push(crossing(&units[p], &units[m], mean));
+            return Decision::Visible(xs, Vec::new());
+        }
+        let qs: Vec<Sign> = self
+            .rays
+            .iter()
+            .zip(&qf)
+            .map(|(r, s)| s.unwrap_or_else(|| self.rays_side(r, r)))
+            .collect();
         let posv = (0..qs.len()).find(|&i| qs[i] == Sign::Positive);
         let negv = (0..qs.len()).find(|&i| qs[i] == Sign::Negative);
         if let (Some(p), Some(m)) = (posv, negv) {
