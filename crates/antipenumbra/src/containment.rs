@@ -72,7 +72,7 @@
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 
-use crate::kernel::exact::{decompose, min_exponent, to_int};
+use crate::kernel::exact::{decompose, min_exponent, proportional, to_int};
 use crate::kernel::filter::Ball;
 use crate::kernel::Sign;
 use crate::scene::Scene;
@@ -173,7 +173,7 @@ fn pivots(a: &[I; 6], b: &[I; 6], c: &[I; 6]) -> Option<[usize; 3]> {
 
 /// Two vectors proportional (including either being zero).
 fn proportional6(a: &[I; 6], b: &[I; 6]) -> bool {
-    (0..6).all(|i| (0..6).all(|j| (&a[i] * &b[j] - &a[j] * &b[i]).is_zero()))
+    a.iter().all(Zero::is_zero) || b.iter().all(Zero::is_zero) || proportional(a, b).is_some()
 }
 
 /// A non-zero kernel vector of a 3-column matrix given by rows, if its rank

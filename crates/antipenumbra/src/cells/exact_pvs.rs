@@ -690,25 +690,25 @@ impl Ctx<'_> {
             }
             Decision::Visible(points, _) => {
                 stats[3] += 1;
-                for x in &points {
-                    if let Some(line) = line_points(x, first, step) {
-                        if let Some(pi) = self.check_all(levels, step, line) {
-                            return Some((line, pi, true, Some(cone)));
-                        }
-                    }
+                // The first candidate whose line passes exactly; the first
+                // line built goes to `fallback`.
+                let passing = |points: &[[f64; 6]], fallback: &mut Option<[[f64; 3]; 2]>| {
+                    points.iter().find_map(|x| {
+                        let line = line_points(x, first, step)?;
+                        fallback.get_or_insert(line);
+                        Some((line, self.check_all(levels, step, line)?))
+                    })
+                };
+                if let Some((line, pi)) = passing(&points, &mut None) {
+                    return Some((line, pi, true, Some(cone)));
                 }
                 stats[6] += 1;
                 let Decision::Visible(points, tights) = cone.decide(self.lines) else {
                     unreachable!("the same decision")
                 };
                 let mut fallback = None;
-                for x in &points {
-                    if let Some(line) = line_points(x, first, step) {
-                        if let Some(pi) = self.check_all(levels, step, line) {
-                            return Some((line, pi, true, Some(cone)));
-                        }
-                        fallback.get_or_insert(line);
-                    }
+                if let Some((line, pi)) = passing(&points, &mut fallback) {
+                    return Some((line, pi, true, Some(cone)));
                 }
                 // Snap to portal vertices met by a candidate.
                 for t in &tights {
