@@ -147,6 +147,24 @@
 //! `pair_reach_bounds_hold_the_exact_pair_reach` checks the lists against
 //! walks on their own).
 //!
+//! A finished walk also keeps its *tree* ([`Trie`]): every visible
+//! sequence it went through, with the cells entered below each one. A
+//! line through a sequence `…, e_1, …, e_k, …` passes the suffix
+//! `e_1, …, e_k`, so a walk that has `e_1, …, e_k` as consecutive portals
+//! follows the node of that suffix in `e_1`'s finished tree (for every
+//! `e_1` on its path whose walk is finished, longest suffix first). An
+//! extension that the finished walk tried and that is not a child there
+//! (and was not skipped as settled) is passed by no line: it is dropped
+//! with no test at all. And when every cell entered below the node is
+//! settled (for nodes whose subtree was finished and skipped nothing) the
+//! subtree is skipped. The pair reach is this tree's first level; on
+//! `start.prt` the trees drop 288,867 extensions untested and cut the
+//! sequences from 1,065,370 to 759,165, with the same output. Skipped
+//! subtrees are not kept (only a bit in their parent), so the trees cost
+//! one node per visible sequence (test
+//! `pair_and_suffix_reach_bounds_hold_the_exact_reach` checks them against
+//! the trees of walks on their own).
+//!
 //! Walks with small bounds go first (the baseline's order), and the walk at
 //! position `i` uses exactly the reach of the walks at positions below
 //! `i − WINDOW` (it waits for them), so the sequence counts are the same for
@@ -164,6 +182,7 @@ use std::sync::{Arc, Mutex};
 use num_bigint::BigInt;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 use super::cone::{Cone, Decision};
 use super::pvs::Lines;
@@ -522,6 +541,110 @@ struct PortalRun {
     /// below `e`, and the bounds of its subtrees skipped because all their
     /// cells were settled). Missing for subtrees the walk left unfinished.
     pairs: Vec<(u32, Vec<u32>)>,
+    /// The tree of the walk's visible sequences ([`Trie`]).
+    trie: Trie,
+}
+
+/// No node.
+const NO_NODE: u32 = u32::MAX;
+
+/// A node of a [`Trie`]: the sequence of its parent extended by directed
+/// portal `dp`, which some line passes.
+#[derive(Debug, Clone, Copy)]
+struct TNode {
+    dp: u32,
+    first_child: u32,
+    next_sibling: u32,
+    /// The cells entered in the subtree: `events[start..end]` of the trie.
+    start: u32,
+    end: u32,
+    /// How many neighbours of the node's cell the walk tried (all of them
+    /// unless the walk stopped inside the subtree). A tried extension that
+    /// is not a child is passed by no line, unless it was skipped.
+    tried: u32,
+    /// The tried extensions skipped as settled (bit `i`: neighbour `i`;
+    /// `skipped_far`: some neighbour from 64 on), which may be passed.
+    skipped: u64,
+    skipped_far: bool,
+    /// Whether the cells are a superset of what lines through the sequence
+    /// reach: nothing in the subtree was skipped, and (once the walk is
+    /// over) the subtree was finished.
+    cells_hold: bool,
+}
+
+impl TNode {
+    /// Whether extension `index` (a neighbour of the node's cell), not
+    /// being a child, is passed by no line.
+    fn excludes(&self, index: u32) -> bool {
+        index < self.tried
+            && if index < 64 {
+                self.skipped & (1 << index) == 0
+            } else {
+                !self.skipped_far
+            }
+    }
+}
+
+/// The visible sequences of a finished walk from `d`, as a tree rooted at
+/// `d` (node 0), with the cells entered below each node. A later walk
+/// whose sequence holds `d, e_1, …, e_k` as consecutive portals follows
+/// the node of that suffix: lines through its sequence pass the suffix, so
+/// an extension the node [excludes](TNode::excludes) is passed by no line,
+/// and cells of a node that hold bound the subtree.
+///
+/// Skipped subtrees are not recorded (they would cost memory in
+/// proportion to their bounds): they only mark their parent's bit and make
+/// the cells of their ancestors not hold.
+#[derive(Debug, Default)]
+struct Trie {
+    nodes: Vec<TNode>,
+    events: Vec<u32>,
+}
+
+impl Trie {
+    /// A new open node below `parent` (`NO_NODE` for the root), entering
+    /// `cell` through `dp`.
+    fn push_node(&mut self, parent: u32, dp: u32, cell: u32) -> u32 {
+        let k = self.nodes.len() as u32;
+        let start = self.events.len() as u32;
+        let next_sibling = if parent == NO_NODE {
+            NO_NODE
+        } else {
+            std::mem::replace(&mut self.nodes[parent as usize].first_child, k)
+        };
+        self.nodes.push(TNode {
+            dp,
+            first_child: NO_NODE,
+            next_sibling,
+            start,
+            end: start,
+            tried: 0,
+            skipped: 0,
+            skipped_far: false,
+            cells_hold: true,
+        });
+        self.events.push(cell);
+        k
+    }
+
+    fn child(&self, node: u32, dp: u32) -> Option<u32> {
+        let mut c = self.nodes[node as usize].first_child;
+        while c != NO_NODE {
+            let n = &self.nodes[c as usize];
+            if n.dp == dp {
+                return Some(c);
+            }
+            c = n.next_sibling;
+        }
+        None
+    }
+
+    /// The cells of `node`, when they hold.
+    fn cells(&self, node: u32) -> Option<&[u32]> {
+        let n = &self.nodes[node as usize];
+        n.cells_hold
+            .then(|| &self.events[n.start as usize..n.end as usize])
+    }
 }
 
 impl PortalRun {
@@ -539,11 +662,31 @@ impl PortalRun {
 /// candidate, the cone (hidden), the cone (visible), of those the ones
 /// without an exact witness, by side tests (hidden); and the visible cones
 /// whose cheap candidates all failed (built again from precise roundings).
-type Stats = [u64; 7];
+type Stats = [u64; 8];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
 type Done<'a> = dyn Fn(usize) -> Option<&'a PortalRun> + 'a;
+
+/// Records that the extension through neighbour `index` of the last node
+/// of `stack` was skipped as settled: its bit, and the cells of every node
+/// on the stack no longer hold.
+fn skip_in(trie: &mut Trie, stack: &[u32], index: u32) {
+    let top = *stack.last().expect("a node per level");
+    let n = &mut trie.nodes[top as usize];
+    if index < 64 {
+        n.skipped |= 1 << index;
+    } else {
+        n.skipped_far = true;
+    }
+    for &k in stack.iter().rev() {
+        let n = &mut trie.nodes[k as usize];
+        if !n.cells_hold {
+            break;
+        }
+        n.cells_hold = false;
+    }
+}
 
 /// The members of a bit set, ascending.
 fn bits_to_sorted(bits: &[u64]) -> Vec<u32> {
@@ -802,8 +945,9 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 7],
+            stats: [0; 8],
             pairs: Vec::new(),
+            trie: Trie::default(),
         };
         let Some(step0) = self.geom.steps[d].as_ref() else {
             return out;
@@ -854,6 +998,13 @@ impl Ctx<'_> {
         let mut pairs: Vec<(u32, Vec<u32>)> = Vec::new();
         let mut child: Option<(u32, Vec<u64>)> = None;
         let add = |acc: &mut Vec<u64>, c: u32| acc[c as usize / 64] |= 1u64 << (c % 64);
+        // This walk's tree, and for each level its node and the nodes of
+        // its suffixes in finished walks' trees (longest suffix first).
+        let mut trie = Trie::default();
+        trie.push_node(NO_NODE, d as u32, c1 as u32);
+        let mut tnode: Vec<u32> = vec![0];
+        type Cursors = SmallVec<[(u32, u32); 6]>;
+        let mut cursors: Vec<Cursors> = vec![Cursors::new()];
         // Explicit stack of neighbour cursors.
         let mut cursor: Vec<usize> = vec![0];
         while let Some(top) = cursor.last_mut() {
@@ -864,6 +1015,12 @@ impl Ctx<'_> {
             let nb = self.model.neighbors(cur);
             if *top == nb.len() {
                 cursor.pop();
+                let k = tnode.pop().expect("a node per level");
+                cursors.pop();
+                let end = trie.events.len() as u32;
+                let node = &mut trie.nodes[k as usize];
+                node.end = end;
+                node.tried = nb.len() as u32;
                 levels.pop();
                 path_cells.pop();
                 path_portals.pop();
@@ -874,6 +1031,7 @@ impl Ctx<'_> {
                 continue;
             }
             let (p, next) = nb[*top];
+            let index = *top as u32;
             *top += 1;
             let at_root = levels.len() == 1;
             let dn = directed(self.model, p, next);
@@ -907,6 +1065,58 @@ impl Ctx<'_> {
                     continue;
                 }
             }
+            // The suffixes' nodes one portal further; a complete node
+            // without this child means no line passes.
+            let mut below = Cursors::new();
+            let mut passed = true;
+            for &(w, node) in cursors.last().expect("cursors per level") {
+                let t = &done(w as usize)
+                    .expect("a finished walk stays finished")
+                    .trie;
+                match t.child(node, dn as u32) {
+                    Some(c) => below.push((w, c)),
+                    None if t.nodes[node as usize].excludes(index) => {
+                        passed = false;
+                        break;
+                    }
+                    None => {}
+                }
+            }
+            if !passed {
+                out.stats[7] += 1;
+                none_here(&mut pairs);
+                continue;
+            }
+            if done(dn).is_some() {
+                below.push((dn as u32, 0));
+            }
+            // The cells of the longest suffix that knows them.
+            let known: Option<&[u32]> = if std::env::var_os("AP_NOKNOWN").is_some() {
+                None
+            } else {
+                below.iter().find_map(|&(w, c)| {
+                    let t = &done(w as usize).expect("finished").trie;
+                    t.cells(c)
+                })
+            };
+            if let Some(cells) = known {
+                if cells.iter().all(|&c| settled(&found, c)) && settled(&found, next as u32) {
+                    skip_in(&mut trie, &tnode, index);
+                    if at_root {
+                        let mut all: Vec<u32> = cells.to_vec();
+                        all.push(next as u32);
+                        all.sort_unstable();
+                        all.dedup();
+                        pairs.push((dn as u32, all));
+                    } else if let Some((_, acc)) = child.as_mut() {
+                        add(acc, next as u32);
+                        for &c in cells {
+                            add(acc, c);
+                        }
+                    }
+                    continue;
+                }
+            }
             // The bound of the subtree below `p`: the parent's, cut by what
             // `p` reaches as a source portal (exactly when finished) and by
             // the pair reach.
@@ -927,6 +1137,7 @@ impl Ctx<'_> {
             }
             if let Some(b) = &bound {
                 if settled(&found, next as u32) && b.iter().all(|&c| settled(&found, c)) {
+                    skip_in(&mut trie, &tnode, index);
                     // Skipped: everything the subtree may reach counts for
                     // the pair reach.
                     if at_root {
@@ -965,6 +1176,9 @@ impl Ctx<'_> {
                 add(acc, next as u32);
             }
             path_portals.push(p);
+            let k = trie.push_node(*tnode.last().expect("node"), dn as u32, next as u32);
+            tnode.push(k);
+            cursors.push(below);
             note(&mut found, &mut remaining, next, &path_portals, line, exact);
             path_cells.push(next);
             levels.push(Level {
@@ -980,6 +1194,15 @@ impl Ctx<'_> {
         }
         pairs.sort_unstable_by_key(|(e, _)| *e);
         out.pairs = pairs;
+        // Nodes left on the stack by an early stop stay open.
+        let end = trie.events.len() as u32;
+        for (&k, &tried) in tnode.iter().zip(&cursor) {
+            let n = &mut trie.nodes[k as usize];
+            n.end = end;
+            n.tried = tried as u32;
+            n.cells_hold = false;
+        }
+        out.trie = trie;
         let mut ws: Vec<Witness> = found.into_values().collect();
         ws.sort_by_key(|w| w.to);
         out.reach = ws.iter().map(|w| w.to as u32).collect();
@@ -1121,7 +1344,7 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 7];
+        let mut t: Stats = [0; 8];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
@@ -1132,6 +1355,12 @@ fn run_with(
              cone hidden {}, cone visible {} (of which inexact {}, precise retries {})",
             sequences, t[0], t[1], t[5], t[2], t[3], t[4], t[6]
         );
+        eprintln!(
+            "exact walk: {} extensions passed by no line of a finished walk's suffix",
+            t[7]
+        );
+        let nodes: usize = runs.iter().map(|r| r.trie.nodes.len()).sum();
+        eprintln!("exact walk: {nodes} visible sequences kept for later walks");
     }
     // Per source: itself and the union of its portals' reach; the witness
     // of a pair is the first exact one over the portals in neighbour order,
@@ -1252,7 +1481,7 @@ mod tests {
         }
     }
 
-    /// The pair reach ([`PortalRun::pairs`]) of walks that reuse finished
+    /// The pair reach ([`PortalRun::pairs`]) and trees ([`check_trie`]) of walks that reuse finished
     /// walks (their reach and their own pair reach) holds the exact pair
     /// reach of walks on their own, and the reuse changes neither reach nor
     /// witnesses. The walks on their own split their reach exactly: the
@@ -1285,16 +1514,21 @@ mod tests {
                 );
             }
         }
+        // The reusing walks also prune with `might` bounds, so that they stop
+        // early and leave open nodes.
+        let might = super::super::pvs::might_bounds(m);
+        let pruned = Ctx::new(m, &geom, Some(&might), lines);
         let mut reused: Vec<Option<PortalRun>> = (0..n).map(|_| None).collect();
         let mut sequences = (0, 0);
         for d in (0..n).chain((0..n).rev()) {
             let r = {
                 let done = |e: usize| reused[e].as_ref();
-                ctx.portal_walk(d, &done)
+                pruned.portal_walk(d, &done)
             };
             let t = &truth[d];
             assert_eq!(r.reach, t.reach, "portal {d}");
             assert_eq!(r.witnesses, t.witnesses, "portal {d}");
+            check_trie(m, &t.trie, &r.trie);
             for (e, cells) in &t.pairs {
                 if let Some(b) = r.pair(*e as usize) {
                     assert!(
@@ -1313,7 +1547,7 @@ mod tests {
     }
 
     #[test]
-    fn pair_reach_bounds_hold_the_exact_pair_reach() {
+    fn pair_and_suffix_reach_bounds_hold_the_exact_reach() {
         let b = building::generate(&BuildingOptions {
             rooms: 60,
             floors: 2,
@@ -1327,6 +1561,66 @@ mod tests {
             let m = sub_model(&shipped_prt(name), start, cells);
             let (own, reuse) = check_pairs(&m, Lines::Closed);
             assert!(reuse <= own, "{name}: {reuse} vs {own}");
+        }
+    }
+
+    /// The cells below each node of `t`, a walk's tree on its own (no bounds,
+    /// no reuse: every visible sequence is a complete node), sorted.
+    fn subtree_cells(t: &Trie, k: u32) -> Vec<u32> {
+        let mut c = t
+            .cells(k)
+            .expect("a walk on its own skips nothing")
+            .to_vec();
+        c.sort_unstable();
+        c.dedup();
+        c
+    }
+
+    /// `r`, the tree of a walk that reused finished walks, against `t`, the
+    /// same walk's on its own: the same visible sequences where `r` went, no
+    /// extension of `t` excluded by `r`, and cells of `r` that hold contain
+    /// the exact cells of their sequence.
+    fn check_trie(m: &Model, t: &Trie, r: &Trie) {
+        // (node of r, node of t, cell of the node)
+        let mut stack = vec![(0u32, 0u32, t.events[0])];
+        while let Some((a, b, cell)) = stack.pop() {
+            let (na, nb) = (&r.nodes[a as usize], &t.nodes[b as usize]);
+            assert_eq!(na.dp, nb.dp);
+            assert_eq!(nb.tried as usize, m.neighbors(cell as usize).len());
+            let exact = subtree_cells(t, b);
+            if let Some(cells) = r.cells(a) {
+                let mut bound = cells.to_vec();
+                bound.sort_unstable();
+                assert!(
+                    contained(&exact, &bound),
+                    "node {a}: cells {exact:?} not within {bound:?}"
+                );
+            }
+            let nbrs = m.neighbors(cell as usize);
+            let mut c = nb.first_child;
+            while c != NO_NODE {
+                let dp = t.nodes[c as usize].dp;
+                let to = m.portals[dp as usize / 2].cells[1 - dp as usize % 2];
+                let index = nbrs
+                    .iter()
+                    .position(|&(p, o)| directed(m, p, o) == dp as usize)
+                    .expect("a child leaves the cell") as u32;
+                match r.child(a, dp) {
+                    Some(ca) => stack.push((ca, c, to as u32)),
+                    None => assert!(!na.excludes(index), "node {a}: child {dp} excluded"),
+                }
+                c = t.nodes[c as usize].next_sibling;
+            }
+            let mut c = na.first_child;
+            while c != NO_NODE {
+                let n = &r.nodes[c as usize];
+                assert!(
+                    t.child(b, n.dp).is_some(),
+                    "node {a}: an extra child {}",
+                    n.dp
+                );
+                c = n.next_sibling;
+            }
         }
     }
 
