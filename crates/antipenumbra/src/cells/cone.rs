@@ -58,20 +58,44 @@
 //! That `q` is semidefinite on `C` when case 4 finds no sign change is
 //! proved in the next section (the proof needs only that every face of
 //! dimension at most 4 is tight on a real row, which holds for any `C`:
-//! a cone of lower dimension has real implicit equalities). Case 5's last
-//! step is where the decision relies on the zeros of a semidefinite `q`
-//! showing at rays, edges or totally isotropic ray sets. A genuine zero
-//! `x` strictly inside a face `F` has `x ⊙ y = 0` for every `y` in the span
-//! of `F` (for `q ≤ 0`: `q(x + t y) = 2 t x ⊙ y + t² q(y) ≤ 0` for small `t`
-//! of both signs), i.e. `G λ = 0` for `x = Σ λ_i r_i`, `λ > 0`, with the
-//! Gram matrix `G_ij = r_i ⊙ r_j` of `F`'s rays. The search above covers
-//! `G = 0`; a face with `G ≠ 0` but such a `λ` (a zero in the radical of
-//! `q` on the span, strictly inside, with every ray, edge and isotropic
-//! ray set in a portal plane) would still be missed. We know of no
-//! sequence where this happens. A case with `G = 0` did happen (a 3-ray
-//! face spanning a totally isotropic space, on a piece of `lqdm13_a3.prt`: test
-//! `cone_of_a_grazing_chain_is_visible` in `exact_pvs.rs`), and said
-//! hidden before the isotropic search.
+//! a cone of lower dimension has real implicit equalities). Case 5 then
+//! finds every zero, because a semidefinite `q` can vanish only at rays,
+//! inside edges, or inside faces that span a totally isotropic space:
+//!
+//! *Claim.* Let `q ≤ 0` on `C` (the case `q ≥ 0` is the same with `−q`),
+//! and let `x ≠ 0` with `q(x) = 0` lie in the relative interior of a face
+//! `F` of `C` with span `W`. Then `dim W ≤ 2` (for a pointed `C`: `F` is a
+//! ray or an edge), or `dim W = 3` and `W` is totally isotropic
+//! (`r ⊙ s = 0` for all `r, s ∈ W`).
+//!
+//! *Proof.* For `y ∈ W` and small `t` of both signs `x + t y ∈ F`, so
+//! `q(x + t y) = 2 t x ⊙ y + t² q(y) ≤ 0`: `x ⊙ y = 0` and `q(y) ≤ 0`, i.e.
+//! `q|W` is negative semidefinite. `W` is the set where the rows tight on
+//! `F` vanish, and row `a_k = J Π(e_k)` vanishes at `y` iff
+//! `Π(e_k) ⊙ y = 0`: `W = U^⊙` for `U`, the span of the Plücker vectors
+//! `Π(e_k)` of the tight rows' real lines (portal edges and clip edges).
+//! `q` is non-degenerate of signature `(3, 3)` on `R⁶`. Let `R = W ∩ U`,
+//! the radical of `q|W` (dimension `z`), `w = dim W`, and `W = R ⊕ W₁`:
+//! `q|W₁` is negative definite, so `N = W₁^⊙` is non-degenerate of
+//! signature `(3, 3 − w + z)`; `R` is totally isotropic in `N` and
+//! `U = R^⊙ ∩ N`, so `q` on `U / R` has signature `(3 − z, 3 − w)`. So
+//! `w ≤ 3`, and for `w = 3` `q|U` is positive semidefinite. A
+//! positive semidefinite form's isotropic vectors lie in its radical, and
+//! `U` is spanned by isotropic vectors (real lines have `q = 0`), so
+//! `U = R`, `dim U = 6 − w = 3 = z`, and `W = R = U`: totally isotropic. ∎
+//!
+//! With a lineality line `L` case 5 is reached only when every ray `r` of
+//! `C'` has `r ⊙ L = 0`; then `q(x + tL) = q(x)` and the claim applied to
+//! the face `F' ⊕ ℝL` of `C` (dimension `≤ 3`) puts every zero of `C'` at a
+//! ray or inside an edge of `C'`. A zero inside a face has the face's tight
+//! set, so case 5's ray, edge and totally isotropic tests (maximal cliques
+//! of pairwise orthogonal zero rays; a totally isotropic face's rays are
+//! such a clique, and a larger clique's common tight set is smaller, so
+//! genuine too) see a genuine zero whenever one exists: the closed decision
+//! has no gap. A totally isotropic face did carry the only genuine zeros
+//! in one case (a 3-ray face, on a piece of `lqdm13_a3.prt`: test
+//! `cone_of_a_grazing_chain_is_visible` in `exact_pvs.rs`; it said hidden
+//! before the isotropic search).
 //!
 //! # The open convention ([`Lines::Open`])
 //!
