@@ -270,7 +270,14 @@ fn corridor_boxes_hidden_and_visible_against_sampling() {
                 assert!(hit, "case {i}: sampling finds no line to a visible box");
             }
         }
-        assert_eq!(ans[6].witness.as_ref().unwrap().entry, Contact::AtPortal);
+        // The flush box is met where lines cross the doorway: at the portal,
+        // or on its face `x = 20`, which lies in the doorway's plane (a face
+        // in the last portal's plane, facing the same way, is kept whole).
+        let entry = ans[6].witness.as_ref().unwrap().entry;
+        assert!(
+            entry == Contact::AtPortal || entry == Contact::Face(0),
+            "flush box entered at {entry:?}"
+        );
     }
 }
 

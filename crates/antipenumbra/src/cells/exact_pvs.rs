@@ -55,9 +55,15 @@
 //! exact in big integers from the two planes. (A cell is convex and both
 //! portals lie on its boundary, so for exact input the clip removes
 //! nothing; real portal files are not exact.) A portal with no vertex
-//! strictly in front of the previous plane (coplanar portals of one wall,
-//! or portals touching along the planes' common line) is not passed: a line
-//! would have to cross both planes at one point of that line.
+//! strictly in front of the previous plane but touching it along the
+//! planes' common line keeps its part on that line: lines crossing both
+//! planes at one point of it cross them in order (doorways meeting at a
+//! corner), and the portal's rows with the clip row leave exactly those.
+//! A portal wholly behind, or in the same plane facing the other way, is
+//! not passed. So the same lines pass a sequence and, run backwards, its
+//! reversal: visibility through a sequence is symmetric (test
+//! `pair_and_suffix_reach_bounds_hold_the_exact_reach` checks every
+//! visible sequence of its models reversed), which the walk uses below.
 //!
 //! # The walk
 //!
@@ -157,7 +163,10 @@
 //! (and was not skipped as settled) is passed by no line: it is dropped
 //! with no test at all. And when every cell entered below the node is
 //! settled (for nodes whose subtree was finished and skipped nothing) the
-//! subtree is skipped. The pair reach is this tree's first level; on
+//! subtree is skipped. The finished walk from the reverse of the new
+//! portal serves too: if its tree excludes a prefix of the reversed
+//! sequence (a suffix of this one, reversed), no line passes. The pair
+//! reach is the trees' first level; on
 //! `start.prt` the trees drop 288,867 extensions untested and cut the
 //! sequences from 1,065,370 to 759,165, with the same output. Skipped
 //! subtrees are not kept (only a bit in their parent), so the trees cost
@@ -661,8 +670,10 @@ impl PortalRun {
 /// How extensions were decided: by the parent's witness, a cheap
 /// candidate, the cone (hidden), the cone (visible), of those the ones
 /// without an exact witness, by side tests (hidden); and the visible cones
-/// whose cheap candidates all failed (built again from precise roundings).
-type Stats = [u64; 8];
+/// whose cheap candidates all failed (built again from precise roundings);
+/// the extensions dropped with no test by a suffix's node in a finished
+/// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]).
+type Stats = [u64; 9];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
@@ -896,6 +907,46 @@ impl Ctx<'_> {
         levels[i].cone = Some(cone);
     }
 
+    /// Whether the finished walk from the reverse of directed portal `dn`
+    /// shows that no line passes the sequence of `levels` (through the
+    /// cells `path_cells`) extended by `dn`. Visibility through a sequence
+    /// is symmetric: a line crossing the portals forward in order, run
+    /// backwards, crosses the reversed portals forward in the reverse
+    /// order (the clip of each portal to the front of the one before
+    /// keeps exactly the lines crossing in order, either way). So if that
+    /// walk's tree excludes a prefix of the reversed sequence — a suffix
+    /// of this one, reversed — no line passes this sequence.
+    fn reversal_hidden(
+        &self,
+        done: &Done<'_>,
+        levels: &[Level],
+        path_cells: &[usize],
+        dn: usize,
+    ) -> bool {
+        let Some(rev) = done(dn ^ 1) else {
+            return false;
+        };
+        let t = &rev.trie;
+        let mut node = 0u32;
+        // The node after `rev(ds[i + 1])` lies in `path_cells[i + 1]`; its
+        // child `rev(ds[i])` enters `path_cells[i]`.
+        for (i, l) in levels.iter().enumerate().rev() {
+            let dp = directed(self.model, l.step.portal, l.step.into) ^ 1;
+            match t.child(node, dp as u32) {
+                Some(c) => node = c,
+                None => {
+                    let nb = self.model.neighbors(path_cells[i + 1]);
+                    let index = nb
+                        .iter()
+                        .position(|&(p, o)| directed(self.model, p, o) == dp)
+                        .expect("a portal of the path leaves its cell");
+                    return t.nodes[node as usize].excludes(index as u32);
+                }
+            }
+        }
+        false
+    }
+
     /// A line through two exact portal vertices that a candidate with tight
     /// rows `tight` passes (both edges at the vertex tight).
     fn snap(&self, levels: &[Level], step: &Step, tight: &[u32]) -> Option<[[f64; 3]; 2]> {
@@ -945,7 +996,7 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 8],
+            stats: [0; 9],
             pairs: Vec::new(),
             trie: Trie::default(),
         };
@@ -1155,6 +1206,11 @@ impl Ctx<'_> {
                     continue;
                 }
             }
+            if self.reversal_hidden(done, &levels, &path_cells, dn) {
+                out.stats[8] += 1;
+                none_here(&mut pairs);
+                continue;
+            }
             let Some(base) = self.geom.step(self.model, p, next) else {
                 none_here(&mut pairs);
                 continue;
@@ -1344,7 +1400,7 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 8];
+        let mut t: Stats = [0; 9];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
@@ -1518,6 +1574,7 @@ mod tests {
         // early and leave open nodes.
         let might = super::super::pvs::might_bounds(m);
         let pruned = Ctx::new(m, &geom, Some(&might), lines);
+        check_symmetric(&truth);
         let mut reused: Vec<Option<PortalRun>> = (0..n).map(|_| None).collect();
         let mut sequences = (0, 0);
         for d in (0..n).chain((0..n).rev()) {
@@ -1622,6 +1679,71 @@ mod tests {
                 c = n.next_sibling;
             }
         }
+    }
+
+    #[test]
+    fn visibility_through_sequences_is_symmetric() {
+        let b = building::generate(&BuildingOptions {
+            rooms: 40,
+            floors: 2,
+            seed: 5,
+        })
+        .unwrap();
+        let mut pieces = vec![b.model];
+        for (name, start, cells) in [
+            // (Two portals touching along their planes' line: asymmetric
+            // before `clip_step` kept such touching parts.)
+            ("start.prt", 40, 14),
+            ("start.prt", 0, 40),
+            ("start.prt", 100, 40),
+            ("start.prt", 160, 40),
+            ("lqdm13_a3.prt", 0, 40),
+            ("lqdm13_a3.prt", 300, 40),
+        ] {
+            pieces.push(sub_model(&shipped_prt(name), start, cells));
+        }
+        for m in &pieces {
+            let geom = Geometry::new(m);
+            for lines in [Lines::Closed, Lines::Open] {
+                let ctx = Ctx::new(m, &geom, None, lines);
+                let truth: Vec<PortalRun> = (0..2 * m.portals.len())
+                    .map(|d| ctx.portal_walk(d, &|_| None))
+                    .collect();
+                check_symmetric(&truth);
+            }
+        }
+    }
+
+    /// Every visible sequence of the walks on their own is visible reversed:
+    /// the walk from the reverse of its last portal has the reversed
+    /// sequence as a node (what [`Ctx::reversal_hidden`] relies on).
+    fn check_symmetric(truth: &[PortalRun]) {
+        let mut checked = 0;
+        for (d, run) in truth.iter().enumerate() {
+            // (node, directed portals from the root to it)
+            let mut stack = vec![(0u32, vec![d as u32])];
+            while let Some((k, path)) = stack.pop() {
+                let last = *path.last().expect("a path") as usize;
+                let rev = &truth[last ^ 1].trie;
+                if !rev.nodes.is_empty() {
+                    let mut node = 0u32;
+                    for &dp in path.iter().rev().skip(1) {
+                        node = rev.child(node, dp ^ 1).unwrap_or_else(|| {
+                            panic!("sequence {path:?} is visible, its reversal is not")
+                        });
+                    }
+                    checked += 1;
+                }
+                let mut c = run.trie.nodes[k as usize].first_child;
+                while c != NO_NODE {
+                    let mut p = path.clone();
+                    p.push(run.trie.nodes[c as usize].dp);
+                    stack.push((c, p));
+                    c = run.trie.nodes[c as usize].next_sibling;
+                }
+            }
+        }
+        assert!(checked > 0);
     }
 
     /// The exact reach of every directed portal, each walk on its own (no

@@ -634,9 +634,16 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
 }
 
 /// The step `next` restricted to the part in front of `prev`'s plane
-/// (`n_prev · X ≥ c_prev`). `None` when no vertex lies strictly in front:
-/// then a line crossing both planes forward would have to cross them at one
-/// point of their common line, which this implementation does not count.
+/// (`n_prev · X ≥ c_prev`). `None` when no line crosses `prev` and then
+/// `next` forward in order: every vertex strictly behind, or both portals
+/// in one plane facing opposite ways (a portal in `prev`'s plane facing
+/// the same way is kept whole: a line crosses both at one point). A portal
+/// touching the plane along the planes' common line `ℓ` with no vertex
+/// strictly in front keeps its part on `ℓ`: lines crossing both planes at
+/// one point of it cross in order (at the same point), as they do for a
+/// portal with a part in front; its rows and the clip row leave exactly
+/// those crossings. (Either way round the same lines pass: visibility
+/// through a sequence is symmetric.)
 pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Step> {
     let g = &geom.portals[next.portal];
     let s: Vec<Sign> = g
@@ -644,10 +651,15 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
         .iter()
         .map(|v| exact::sign(&(dot3(&prev.n, v) - &prev.c)))
         .collect();
-    if !s.contains(&Sign::Positive) {
+    let touching = !s.contains(&Sign::Positive);
+    if touching && !s.contains(&Sign::Zero) {
         return None;
     }
     if !s.contains(&Sign::Negative) {
+        if touching {
+            // In `prev`'s plane.
+            return dot3(&prev.n, &next.n).is_positive().then(|| next.clone());
+        }
         return Some(next.clone());
     }
     let m = g.verts.len();
@@ -655,12 +667,14 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
     let mut rows = Vec::new();
     let mut edge_of = Vec::new();
     for i in 0..m {
-        if s[i] == Sign::Positive || s[(i + 1) % m] == Sign::Positive {
+        if touching || s[i] == Sign::Positive || s[(i + 1) % m] == Sign::Positive {
             rows.push(next.rows[i].clone());
             edge_of.push(next.edge_of[i]);
         }
     }
-    // The new edge on plane(prev) ∩ plane(next).
+    // The new edge on plane(prev) ∩ plane(next), positive on the front
+    // side: at a vertex strictly in front, or negative at one strictly
+    // behind.
     let u = cross3(&prev.n, &next.n);
     let mo: V3 = [
         &next.c * &prev.n[0] - &prev.c * &next.n[0],
@@ -668,15 +682,20 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
         &next.c * &prev.n[2] - &prev.c * &next.n[2],
     ];
     let mut row = Row::of_pi(&pi_of(&u, &mo), geom.grid);
-    let front = s
-        .iter()
-        .position(|&x| x == Sign::Positive)
-        .expect("checked");
-    let pr = real_units(&probe(&g.verts[front], 1, &next.n), geom.grid);
+    let (at, want) = match s.iter().position(|&x| x == Sign::Positive) {
+        Some(i) => (i, Sign::Positive),
+        None => (
+            s.iter()
+                .position(|&x| x == Sign::Negative)
+                .expect("checked"),
+            Sign::Negative,
+        ),
+    };
+    let pr = real_units(&probe(&g.verts[at], 1, &next.n), geom.grid);
     match row.side(&pr) {
-        Sign::Negative => row = row.negated(),
-        Sign::Positive => {}
-        Sign::Zero => unreachable!("a vertex strictly in front is off the clip line"),
+        Sign::Zero => unreachable!("a vertex off the plane is off the clip line"),
+        side if side != want => row = row.negated(),
+        _ => {}
     }
     rows.push(Arc::new(row));
     edge_of.push(None);
