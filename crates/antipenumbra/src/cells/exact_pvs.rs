@@ -564,8 +564,8 @@ struct TNode {
     dp: u32,
     first_child: u32,
     next_sibling: u32,
-    /// The cells entered in the subtree: `events[start..end]` of the trie.
-    start: u32,
+    /// The cells entered in the subtree: `events[k..end]` of the trie, for
+    /// node `k` (each node adds its own cell, in walk order).
     end: u32,
     /// How many neighbours of the node's cell the walk tried (all of them
     /// unless the walk stopped inside the subtree). A tried extension that
@@ -615,7 +615,7 @@ impl Trie {
     /// `cell` through `dp`.
     fn push_node(&mut self, parent: u32, dp: u32, cell: u32) -> u32 {
         let k = self.nodes.len() as u32;
-        let start = self.events.len() as u32;
+        debug_assert_eq!(self.events.len(), self.nodes.len());
         let next_sibling = if parent == NO_NODE {
             NO_NODE
         } else {
@@ -625,8 +625,7 @@ impl Trie {
             dp,
             first_child: NO_NODE,
             next_sibling,
-            start,
-            end: start,
+            end: k + 1,
             tried: 0,
             skipped: 0,
             skipped_far: false,
@@ -652,7 +651,7 @@ impl Trie {
     fn cells(&self, node: u32) -> Option<&[u32]> {
         let n = &self.nodes[node as usize];
         n.cells_hold
-            .then(|| &self.events[n.start as usize..n.end as usize])
+            .then(|| &self.events[node as usize..n.end as usize])
     }
 }
 
@@ -1412,8 +1411,9 @@ fn run_with(
             sequences, t[0], t[1], t[5], t[2], t[3], t[4], t[6]
         );
         eprintln!(
-            "exact walk: {} extensions passed by no line of a finished walk's suffix",
-            t[7]
+            "exact walk: extensions dropped untested by finished walks' trees: {} by a suffix, \
+             {} by the reversal",
+            t[7], t[8]
         );
         let nodes: usize = runs.iter().map(|r| r.trie.nodes.len()).sum();
         eprintln!("exact walk: {nodes} visible sequences kept for later walks");
