@@ -62,8 +62,9 @@
 //! A portal wholly behind, or in the same plane facing the other way, is
 //! not passed. So the same lines pass a sequence and, run backwards, its
 //! reversal: visibility through a sequence is symmetric (test
-//! `pair_and_suffix_reach_bounds_hold_the_exact_reach` checks every
-//! visible sequence of its models reversed), which the walk uses below.
+//! `visibility_through_sequences_is_symmetric` checks every visible
+//! sequence of pieces of both portal files reversed), which the walk uses
+//! below.
 //!
 //! # The walk
 //!
@@ -150,7 +151,7 @@
 //! enters the next cell only if the finished walk of `e` lists it for `f`,
 //! and cuts the bound below `f` by that list. On `start.prt` this removes
 //! a quarter of the sequences with the same output (test
-//! `pair_reach_bounds_hold_the_exact_pair_reach` checks the lists against
+//! `pair_and_suffix_reach_bounds_hold_the_exact_reach` checks the lists against
 //! walks on their own).
 //!
 //! A finished walk also keeps its *tree* ([`Trie`]): every visible
@@ -166,9 +167,10 @@
 //! subtree is skipped. The finished walk from the reverse of the new
 //! portal serves too: if its tree excludes a prefix of the reversed
 //! sequence (a suffix of this one, reversed), no line passes. The pair
-//! reach is the trees' first level; on
-//! `start.prt` the trees drop 288,867 extensions untested and cut the
-//! sequences from 1,065,370 to 759,165, with the same output. Skipped
+//! reach is the trees' first level; on `start.prt` the trees drop 291,054
+//! extensions untested by suffixes and 120,299 by reversals, and cut the
+//! sequences from 1,065,370 to 642,027; they drop only extensions no line
+//! passes and subtrees with nothing new, so the output does not change. Skipped
 //! subtrees are not kept (only a bit in their parent), so the trees cost
 //! one node per visible sequence (test
 //! `pair_and_suffix_reach_bounds_hold_the_exact_reach` checks them against
@@ -1115,8 +1117,8 @@ impl Ctx<'_> {
                     continue;
                 }
             }
-            // The suffixes' nodes one portal further; a complete node
-            // without this child means no line passes.
+            // The suffixes' nodes one portal further; a node that excludes
+            // this extension means no line passes.
             let mut below = Cursors::new();
             let mut passed = true;
             for &(w, node) in cursors.last().expect("cursors per level") {
@@ -1141,14 +1143,10 @@ impl Ctx<'_> {
                 below.push((dn as u32, 0));
             }
             // The cells of the longest suffix that knows them.
-            let known: Option<&[u32]> = if std::env::var_os("AP_NOKNOWN").is_some() {
-                None
-            } else {
-                below.iter().find_map(|&(w, c)| {
-                    let t = &done(w as usize).expect("finished").trie;
-                    t.cells(c)
-                })
-            };
+            let known: Option<&[u32]> = below.iter().find_map(|&(w, c)| {
+                let t = &done(w as usize).expect("finished").trie;
+                t.cells(c)
+            });
             if let Some(cells) = known {
                 if cells.iter().all(|&c| settled(&found, c)) && settled(&found, next as u32) {
                     skip_in(&mut trie, &tnode, index);
@@ -1249,7 +1247,8 @@ impl Ctx<'_> {
         }
         pairs.sort_unstable_by_key(|(e, _)| *e);
         out.pairs = pairs;
-        // Nodes left on the stack by an early stop stay open.
+        // Nodes left on the stack by an early stop keep how many
+        // neighbours they tried; their cells do not hold.
         let end = trie.events.len() as u32;
         for (&k, &tried) in tnode.iter().zip(&cursor) {
             let n = &mut trie.nodes[k as usize];
