@@ -643,7 +643,10 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
 /// one point of it cross in order (at the same point), as they do for a
 /// portal with a part in front; its rows and the clip row leave exactly
 /// those crossings. (Either way round the same lines pass: visibility
-/// through a sequence is symmetric.)
+/// through a sequence is symmetric.) The open convention counts neither
+/// (no crossing strictly after the previous one): the walk's side tests
+/// drop a portal on the closed back side of an earlier plane under it, and
+/// the clip row of a touching portal is zero on every line that passes.
 pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Step> {
     let g = &geom.portals[next.portal];
     let s: Vec<Sign> = g
