@@ -1117,6 +1117,24 @@ impl Ctx<'_> {
                     continue;
                 }
             }
+            // A subtree skipped as settled: everything it may reach counts
+            // for the pair reach.
+            let skip_reach = |cells: &[u32],
+                              pairs: &mut Vec<(u32, Vec<u32>)>,
+                              child: &mut Option<(u32, Vec<u64>)>| {
+                if at_root {
+                    let mut all: Vec<u32> = cells.to_vec();
+                    all.push(next as u32);
+                    all.sort_unstable();
+                    all.dedup();
+                    pairs.push((dn as u32, all));
+                } else if let Some((_, acc)) = child.as_mut() {
+                    add(acc, next as u32);
+                    for &c in cells {
+                        add(acc, c);
+                    }
+                }
+            };
             // The suffixes' nodes one portal further; a node that excludes
             // this extension means no line passes.
             let mut below = Cursors::new();
@@ -1150,18 +1168,7 @@ impl Ctx<'_> {
             if let Some(cells) = known {
                 if cells.iter().all(|&c| settled(&found, c)) && settled(&found, next as u32) {
                     skip_in(&mut trie, &tnode, index);
-                    if at_root {
-                        let mut all: Vec<u32> = cells.to_vec();
-                        all.push(next as u32);
-                        all.sort_unstable();
-                        all.dedup();
-                        pairs.push((dn as u32, all));
-                    } else if let Some((_, acc)) = child.as_mut() {
-                        add(acc, next as u32);
-                        for &c in cells {
-                            add(acc, c);
-                        }
-                    }
+                    skip_reach(cells, &mut pairs, &mut child);
                     continue;
                 }
             }
@@ -1186,20 +1193,7 @@ impl Ctx<'_> {
             if let Some(b) = &bound {
                 if settled(&found, next as u32) && b.iter().all(|&c| settled(&found, c)) {
                     skip_in(&mut trie, &tnode, index);
-                    // Skipped: everything the subtree may reach counts for
-                    // the pair reach.
-                    if at_root {
-                        let mut all: Vec<u32> = b.to_vec();
-                        if let Err(i) = all.binary_search(&(next as u32)) {
-                            all.insert(i, next as u32);
-                        }
-                        pairs.push((dn as u32, all));
-                    } else if let Some((_, acc)) = child.as_mut() {
-                        add(acc, next as u32);
-                        for &c in b.iter() {
-                            add(acc, c);
-                        }
-                    }
+                    skip_reach(b, &mut pairs, &mut child);
                     continue;
                 }
             }
