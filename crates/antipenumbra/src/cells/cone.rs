@@ -188,11 +188,32 @@ struct Ray {
     perm: [f64; 6],
     filter: bool,
     tight: Tight,
-    /// The exact ray, in fixed width when its rows allow ([`Exact`]).
-    exact: OnceLock<Arc<Exact>>,
+    /// The exact ray, in fixed width when its rows allow ([`Exact`]),
+    /// with its rounding ([`ExactRay`]).
+    exact: OnceLock<Arc<ExactRay>>,
     /// The exact ray as big integers (for `f64` roundings and the rare
     /// products that need them), converted once.
     big: OnceLock<Arc<[BigInt; 6]>>,
+}
+
+/// An exact ray and its `f64` rounding `fine` ([`Exact::approx_point`]:
+/// scaled by a power of two so that its largest entry is in `[1, 2)`, each
+/// entry within `2^-52` of its own magnitude, or below `2^-1000`). The
+/// rounding decides the signs of row products that the permanent bound of
+/// the ray's `f64` cross product leaves open ([`filter::sign_dot_fine`]):
+/// with cancellation in the ray's minors that bound is loose, and most
+/// signs the filter declined were not zero.
+#[derive(Debug)]
+struct ExactRay {
+    v: Exact,
+    fine: [f64; 6],
+}
+
+impl ExactRay {
+    fn new(v: Exact) -> ExactRay {
+        let fine = v.approx_point();
+        ExactRay { v, fine }
+    }
 }
 
 /// An exact ray vector: in `N` limbs of [`Fixed`] when the rows it comes
@@ -715,18 +736,25 @@ impl Cone {
             big: OnceLock::new(),
         };
         if let Some(e) = exact_c {
-            let _ = ray
-                .exact
-                .set(Arc::new(if negate { e.negated() } else { e }));
+            let _ = ray.exact.set(Arc::new(ExactRay::new(if negate {
+                e.negated()
+            } else {
+                e
+            })));
         }
         ray
     }
 
     /// The exact ray (computed once).
     fn ray_exact<'a>(&self, r: &'a Ray) -> &'a Exact {
+        &self.ray_exact_fine(r).v
+    }
+
+    /// The exact ray with its rounding (computed once).
+    fn ray_exact_fine<'a>(&self, r: &'a Ray) -> &'a ExactRay {
         r.exact.get_or_init(|| {
             let e = self.raw_exact(&r.basis);
-            Arc::new(if r.negate { e.negated() } else { e })
+            Arc::new(ExactRay::new(if r.negate { e.negated() } else { e }))
         })
     }
 
@@ -749,12 +777,28 @@ impl Cone {
         exact::sign(&Self::side_value_exact(self.ray_big(a), self.ray_big(b)))
     }
 
+    /// The exact sign of `row_k · r`: the filter of the ray's `f64` cross
+    /// product, else of the exact ray's rounding (computing the exact ray
+    /// once), else the exact product.
     fn sign(&self, k: u32, r: &Ray) -> Sign {
         let row = &self.rows[k as usize];
-        if r.filter && row.filter {
-            if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
+        if row.filter {
+            if let Some(e) = r.exact.get() {
+                if let Some(s) = filter::sign_dot_fine(&row.approx, &row.mag, &e.fine) {
+                    return s;
+                }
+                return e.v.dot_sign(row);
+            }
+            if r.filter {
+                if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
+                    return s;
+                }
+            }
+            let e = self.ray_exact_fine(r);
+            if let Some(s) = filter::sign_dot_fine(&row.approx, &row.mag, &e.fine) {
                 return s;
             }
+            return e.v.dot_sign(row);
         }
         self.ray_exact(r).dot_sign(row)
     }
@@ -1341,7 +1385,7 @@ impl Cone {
         let v = if r.filter && n.is_finite() && err <= 1e-12 * n {
             r.approx
         } else {
-            self.ray_exact(r).approx_point()
+            self.ray_exact_fine(r).fine
         };
         let n = norm(&v);
         v.map(|x| x / n)
@@ -1692,6 +1736,60 @@ mod tests {
     /// against rows on both sides of the fixed-width cut (`2^384`), and side
     /// signs; with dependent rows (exact zeros) and row sizes across every
     /// width and past them (big-integer fallback).
+    /// The rounding of an exact ray decides signs of row products only
+    /// correctly, down to products a few hundred bits below the sizes of
+    /// the row and the ray, and leaves exact zeros open.
+    #[test]
+    fn fine_filter_signs_agree_with_big_integers_near_zero() {
+        let mut next = stream(0x2545_f491_4f6c_dd1d);
+        let (mut decided, mut open) = (0usize, 0usize);
+        for case in 0..3000 {
+            let bits = [20u32, 53, 64, 110, 160, 250, 384, 385][case % 8];
+            let rows: Vec<Row> = (0..5).map(|_| row_of(&mut next, bits)).collect();
+            let refs: [&Row; 5] = std::array::from_fn(|i| &rows[i]);
+            let big_refs: Vec<&[BigInt; 6]> = rows.iter().map(|r| &r.exact).collect();
+            let want = exact::cross(&big_refs, 6);
+            let e = ExactRay::new(Exact::cross(&refs));
+            if want.iter().all(num_traits::Zero::is_zero) {
+                continue;
+            }
+            for k in 0..4 {
+                // a combination of the ray's rows (an exact zero), then
+                // nudged by a perturbation 0 to 80 bits smaller than it
+                let c: [i64; 5] = std::array::from_fn(|_| (next() % 2001) as i64 - 1000);
+                let mut h: [BigInt; 6] = std::array::from_fn(|j| {
+                    (0..5).map(|i| &rows[i].exact[j] * c[i]).sum::<BigInt>()
+                });
+                if k > 0 {
+                    let pb = (bits + 10).saturating_sub((next() % 80) as u32).max(1);
+                    let d = row_of(&mut next, pb);
+                    for (x, y) in h.iter_mut().zip(&d.exact) {
+                        *x += y;
+                    }
+                }
+                let h = Row::of_real(h);
+                if !h.filter {
+                    continue;
+                }
+                let exact_sign = exact::sign(&exact::dot(&h.exact, &want, 6));
+                match filter::sign_dot_fine(&h.approx, &h.mag, &e.fine) {
+                    Some(s) => {
+                        assert_eq!(s, exact_sign, "case {case}, perturbation {k}");
+                        decided += 1;
+                    }
+                    None => open += 1,
+                }
+                if k == 0 {
+                    assert_eq!(exact_sign, Sign::Zero);
+                }
+            }
+        }
+        assert!(
+            decided > 4000 && open > 4000,
+            "{decided} decided, {open} open"
+        );
+    }
+
     #[test]
     fn fixed_width_rays_agree_with_big_integers() {
         let mut next = stream(0x9e37_79b9_7f4a_7c15);

@@ -471,6 +471,40 @@ pub fn sign_dot(
     }
 }
 
+/// The filtered sign of `h · r` for a row `(h̃, M)` (`|h̃ − c h| ≤ u·M`
+/// entrywise for some `c > 0`, `M ≥ |h̃|`, no non-zero entry of `h̃` below
+/// `2⁻²⁰⁰`) and the rounding `r̂` of an exact vector `r` scaled by a power
+/// of two (`|r̂_j − s r_j| ≤ 2⁻⁵² |s r_j| + 2⁻¹⁰⁰⁰`, `s > 0`, every
+/// `|r̂_j| ≤ 2`). `None`: undecided.
+///
+/// The computed sum differs from `c s (h · r)` by at most
+/// `Σ (u M_j |s r_j| + |h̃_j| |s r_j − r̂_j|)` plus the rounding of six
+/// products and five sums, `γ₆ Σ |h̃_j r̂_j|`; with `|s r_j| ≤ |r̂_j|(1 + 3u)
+/// + 2⁻¹⁰⁰⁰` that is below `12u Σ M_j |r̂_j| + 2⁻⁹⁹⁹ Σ M_j`. The test uses
+/// `2⁻⁴⁸ > 32u` for the factor (covering the rounding of the bound) and
+/// `10⁻²⁹⁸ > 2⁻⁹⁹⁰` for the absolute term.
+#[inline]
+pub fn sign_dot_fine(h: &[f64; 6], hm: &[f64; 6], r: &[f64; 6]) -> Option<Sign> {
+    const F: f64 = 1.0 / 281474976710656.0; // 2^-48
+    const A: f64 = 1.0e-298; // about 2^-989.9
+    let mut v = 0.0;
+    let mut b = 0.0;
+    let mut m = 0.0;
+    for j in 0..6 {
+        v += h[j] * r[j];
+        b += hm[j] * r[j].abs();
+        m += hm[j];
+    }
+    let bound = F * b + A * m;
+    if v > bound {
+        Some(Sign::Positive)
+    } else if v < -bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
 /// The filtered sign of `x ⊙ y` for enclosures `(x̃, ρx)`, `(ỹ, ρy)` of two
 /// six-vectors (`|x̃ − x| ≤ ρx` coordinatewise). `None`: undecided.
 pub fn side_sign(x: &[f64; 6], rx: &[f64; 6], y: &[f64; 6], ry: &[f64; 6]) -> Option<Sign> {
