@@ -80,7 +80,14 @@
 //!
 //! 1. the parent's witness line, if it also passes the new portal (checked
 //!    exactly: [`super::sight::passes_in`]; strictly for open lines);
-//! 2. exact side tests (`orient3d` on exact `f64` vertices) that prove no
+//! 2. the lines through the centres of the sequence's beams ([`beam`]:
+//!    for five sample points of the first portal, the convex polygon of
+//!    directions through every portal so far, kept per level and clipped
+//!    by the new portal's projection), each checked exactly on every
+//!    portal of the sequence (strictly for open lines). They find a line
+//!    deep inside wide sequences, which the parent's witness, running
+//!    near an edge of the parent's portals, often misses;
+//! 3. exact side tests (`orient3d` on exact `f64` vertices) that prove no
 //!    line passes: the new portal lies strictly behind the plane of a
 //!    portal crossed before, or behind a separating plane of two portals
 //!    crossed before (planes through an edge of one and a vertex of the
@@ -99,10 +106,10 @@
 //!    later portal depend on nothing else, so all walks share them through
 //!    a cache in the run's context (capped at `SEP_CACHE_ITEMS` entries
 //!    and planes; past it they are computed again);
-//! 3. two cheap candidate lines (through the first portal's centre, or the
+//! 4. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
 //!    exactly on every portal of the sequence (strictly for open lines);
-//! 4. the cone of the sequence ([`super::cone::Cone`]): the parent's cone
+//! 5. the cone of the sequence ([`super::cone::Cone`]): the parent's cone
 //!    with the new rows inserted (built from all rows when the parent's
 //!    has a lineality line), then [`super::cone::Cone::decide`]. Every
 //!    level keeps its cone, so a sequence's cone costs the insertion of
@@ -117,8 +124,9 @@
 //!    first from the rays' `f64` cross products as they are (cheap); when
 //!    none of those passes, again from ray directions rounded from the
 //!    exact rays where the `f64` ones lost their digits (on `start.prt`
-//!    7% of the visible cones need the second round, and 2,080 of 159,857
-//!    stay without an exact line).
+//!    10% of the visible cones need the second round, and 2,100 of 69,535
+//!    stay without an exact line; the beams take most of the wide cones
+//!    first).
 //!
 //! # Bounds and reuse
 //!
@@ -195,6 +203,7 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
+use super::beam::{self, Beam, Chart};
 use super::cone::{Cone, Decision};
 use super::pvs::Lines;
 use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
@@ -330,8 +339,13 @@ impl<'a> Ctx<'a> {
 }
 
 /// A decided extension: the witness line, its exact Plücker vector,
-/// whether it was checked exactly, and the cone when one was built.
-type Extension = ([[f64; 3]; 2], [BigInt; 6], bool, Option<Cone>);
+/// whether it was checked exactly, the cone when one was built, and the
+/// beams of the sequence.
+type Extension = ([[f64; 3]; 2], [BigInt; 6], bool, Option<Cone>, Beams);
+
+/// The beams of a sequence, one per sample point of its first portal
+/// ([`beam`]; `None`: empty).
+type Beams = SmallVec<[Option<Beam>; beam::SAMPLES]>;
 
 /// One level of the walk.
 struct Level {
@@ -350,6 +364,9 @@ struct Level {
     /// one, built on demand (see [`separators`]; none for pairs where they
     /// do not apply).
     seps: Option<Vec<(u32, Arc<[Sep]>)>>,
+    /// The beams of the sequence up to here (none at the first portal,
+    /// whose beams are unbounded).
+    beams: Beams,
 }
 
 /// A plane through three exact `f64` points with the sign that its front
@@ -674,7 +691,7 @@ impl PortalRun {
 /// whose cheap candidates all failed (built again from precise roundings);
 /// the extensions dropped with no test by a suffix's node in a finished
 /// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]).
-type Stats = [u64; 9];
+type Stats = [u64; 10];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
@@ -796,30 +813,58 @@ impl Ctx<'_> {
     }
 
     /// Decides the extension of `levels` by `step`; on success the witness.
-    fn extend(&self, levels: &mut [Level], step: &Step, stats: &mut Stats) -> Option<Extension> {
+    fn extend(
+        &self,
+        levels: &mut [Level],
+        charts: &[Chart],
+        step: &Step,
+        stats: &mut Stats,
+    ) -> Option<Extension> {
         let last = levels.last().expect("a sequence has a first portal");
+        let at_first = levels.len() == 1;
+        let beams: Beams = charts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if at_first {
+                    c.through(None, &step.verts)
+                } else {
+                    c.through(Some(last.beams[i].as_ref()?), &step.verts)
+                }
+            })
+            .collect();
         // 1. the parent's witness
         if last.exact && sight::passes_line(last.line, &last.pi, step, self.lines) {
             stats[0] += 1;
-            return Some((last.line, last.pi.clone(), true, None));
+            return Some((last.line, last.pi.clone(), true, None, beams));
         }
-        // 2. cheap proofs that no line passes
+        // 2. the lines through the beams' centres
+        for (c, b) in charts.iter().zip(&beams) {
+            if let Some(b) = b {
+                let line = c.line(b, &step.verts);
+                if let Some(pi) = self.check_all(levels, step, line) {
+                    stats[9] += 1;
+                    return Some((line, pi, true, None, beams));
+                }
+            }
+        }
+        // 3. cheap proofs that no line passes
         if self.hidden(levels, step) {
             stats[5] += 1;
             return None;
         }
         let last = levels.last().expect("a sequence has a first portal");
-        // 3. cheap candidates
+        // 4. cheap candidates
         let c_new = centroid(&step.verts);
         let first = &levels[0].step;
         for a in [centroid(&first.verts), last.line[0]] {
             let line = [a, c_new];
             if let Some(pi) = self.check_all(levels, step, line) {
                 stats[1] += 1;
-                return Some((line, pi, true, None));
+                return Some((line, pi, true, None, beams));
             }
         }
-        // 4. the cone
+        // 5. the cone
         let n = levels.len();
         if n >= 2 {
             self.ensure_cone(levels, n - 1);
@@ -855,7 +900,7 @@ impl Ctx<'_> {
                     })
                 };
                 if let Some((line, pi)) = passing(&points, &mut None) {
-                    return Some((line, pi, true, Some(cone)));
+                    return Some((line, pi, true, Some(cone), beams));
                 }
                 stats[6] += 1;
                 let Decision::Visible(points, tights) = cone.decide(self.lines) else {
@@ -863,20 +908,20 @@ impl Ctx<'_> {
                 };
                 let mut fallback = None;
                 if let Some((line, pi)) = passing(&points, &mut fallback) {
-                    return Some((line, pi, true, Some(cone)));
+                    return Some((line, pi, true, Some(cone), beams));
                 }
                 // Snap to portal vertices met by a candidate.
                 for t in &tights {
                     if let Some(line) = self.snap(levels, step, t) {
                         if let Some(pi) = self.check_all(levels, step, line) {
-                            return Some((line, pi, true, Some(cone)));
+                            return Some((line, pi, true, Some(cone), beams));
                         }
                     }
                 }
                 stats[4] += 1;
                 let line = fallback.unwrap_or([centroid(&first.verts), c_new]);
                 let pi = self.geom.pi_real(line[0], line[1]);
-                Some((line, pi, false, Some(cone)))
+                Some((line, pi, false, Some(cone), beams))
             }
         }
     }
@@ -997,7 +1042,7 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 9],
+            stats: [0; 10],
             pairs: Vec::new(),
             trie: Trie::default(),
         };
@@ -1042,7 +1087,9 @@ impl Ctx<'_> {
             cone: None,
             bound: root_bound,
             seps: None,
+            beams: Beams::new(),
         }];
+        let charts = beam::charts(step0);
         // The pair reach of the first portals entered (see
         // [`PortalRun::pairs`]): the child of the root being explored, with
         // the cells of its subtree so far as a bit set.
@@ -1211,7 +1258,8 @@ impl Ctx<'_> {
                 continue;
             };
             count += 1;
-            let Some((line, pi, exact, cone)) = self.extend(&mut levels, &step, &mut out.stats)
+            let Some((line, pi, exact, cone, beams)) =
+                self.extend(&mut levels, &charts, &step, &mut out.stats)
             else {
                 none_here(&mut pairs);
                 continue;
@@ -1236,6 +1284,7 @@ impl Ctx<'_> {
                 cone: cone.map(Some),
                 bound,
                 seps: None,
+                beams,
             });
             cursor.push(0);
         }
@@ -1392,16 +1441,16 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 9];
+        let mut t: Stats = [0; 10];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
             }
         }
         eprintln!(
-            "exact walk: {} sequences; by parent witness {}, candidate {}, side tests (hidden) {}, \
-             cone hidden {}, cone visible {} (of which inexact {}, precise retries {})",
-            sequences, t[0], t[1], t[5], t[2], t[3], t[4], t[6]
+            "exact walk: {} sequences; by parent witness {}, beam {}, candidate {}, side tests \
+             (hidden) {}, cone hidden {}, cone visible {} (of which inexact {}, precise retries {})",
+            sequences, t[0], t[9], t[1], t[5], t[2], t[3], t[4], t[6]
         );
         eprintln!(
             "exact walk: extensions dropped untested by finished walks' trees: {} by a suffix, \

@@ -74,6 +74,7 @@
 //! portal needs at least 3 points and two different cells, and a model has
 //! at most [`MAX_CELLS`] cells.
 
+mod beam;
 pub mod building;
 mod clip;
 mod cone;
