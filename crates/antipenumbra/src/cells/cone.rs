@@ -14,7 +14,12 @@
 //! tight on both, when there are four, with the new row as its basis: they
 //! are independent and the new row is not zero on the old ray, so no rank
 //! test is needed. Every sign is exact: `f64` filters
-//! ([`crate::kernel::filter`]) with an exact fallback in stack-allocated
+//! ([`crate::kernel::filter`]), then the ray's cross product in
+//! double-double ([`filter::cross6_dd`], from each row's two words
+//! [`Row::lo`]; on `start.prt` it decides 88% of the 3.3M signs the `f64`
+//! filter leaves open, and most of the rest are exact zeros), then the
+//! exact ray's `f64` rounding once the exact ray is known, with an exact
+//! fallback in stack-allocated
 //! fixed-width integers ([`crate::kernel::fixed`], widths chosen from bit
 //! bounds of the rows), and big integers for rows of `2^384` or more. Each
 //! ray's exact vector is computed at most once and shared by clones. Rows may be any
@@ -191,6 +196,9 @@ struct Ray {
     /// The exact ray, in fixed width when its rows allow ([`Exact`]),
     /// with its rounding ([`ExactRay`]).
     exact: OnceLock<Arc<ExactRay>>,
+    /// The cross product in double-double ([`filter::cross6_dd`]), oriented
+    /// like the ray, when the `f64` one was too coarse for a sign.
+    dd: OnceLock<Arc<[(f64, f64); 6]>>,
     /// The exact ray as big integers (for `f64` roundings and the rare
     /// products that need them), converted once.
     big: OnceLock<Arc<[BigInt; 6]>>,
@@ -733,6 +741,7 @@ impl Cone {
             filter: filt && finite,
             tight,
             exact: OnceLock::new(),
+            dd: OnceLock::new(),
             big: OnceLock::new(),
         };
         if let Some(e) = exact_c {
@@ -777,9 +786,26 @@ impl Cone {
         exact::sign(&Self::side_value_exact(self.ray_big(a), self.ray_big(b)))
     }
 
+    /// The ray's cross product in double-double (computed once; only for
+    /// rays with `filter`, whose basis rows all have it).
+    fn ray_dd<'a>(&self, r: &'a Ray) -> &'a [(f64, f64); 6] {
+        r.dd.get_or_init(|| {
+            let hi: [&[f64; 6]; 5] =
+                std::array::from_fn(|k| &self.rows[r.basis[k] as usize].approx);
+            let lo: [&[f64; 6]; 5] = std::array::from_fn(|k| &self.rows[r.basis[k] as usize].lo);
+            let c = filter::cross6_dd(&hi, &lo);
+            Arc::new(if r.negate {
+                c.map(|(h, l)| (-h, -l))
+            } else {
+                c
+            })
+        })
+    }
+
     /// The exact sign of `row_k · r`: the filter of the ray's `f64` cross
-    /// product, else of the exact ray's rounding (computing the exact ray
-    /// once), else the exact product.
+    /// product, then of its double-double one, else of the exact ray's
+    /// rounding (computing the exact ray once), else the exact product.
+    /// Once the exact ray is known its rounding comes first.
     fn sign(&self, k: u32, r: &Ray) -> Sign {
         let row = &self.rows[k as usize];
         if row.filter {
@@ -791,6 +817,10 @@ impl Cone {
             }
             if r.filter {
                 if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
+                    return s;
+                }
+                let d = self.ray_dd(r);
+                if let Some(s) = filter::sign_dot_dd(&row.approx, &row.lo, &row.mag, d, &r.perm) {
                     return s;
                 }
             }
@@ -1787,6 +1817,86 @@ mod tests {
         assert!(
             decided > 4000 && open > 4000,
             "{decided} decided, {open} open"
+        );
+    }
+
+    use num_traits::Signed;
+
+    /// `x = m · 2^e` for an `f64`, as a big integer shifted by `shift`:
+    /// `x · 2^shift` (exact when `e + shift ≥ 0`).
+    fn f64_times_pow2(x: f64, shift: i64) -> BigInt {
+        let (m, e) = exact::decompose(x);
+        let t = i64::from(e) + shift;
+        assert!(t >= 0, "exact for the shifts used");
+        BigInt::from(m) << t as usize
+    }
+
+    /// The double-double tier: a row's two words are within `2^-104` of
+    /// the scaled exact row, and the double-double cross product decides
+    /// signs of near-zero row products only correctly, also where the
+    /// `f64` filter gives up.
+    #[test]
+    fn double_double_signs_agree_with_big_integers_near_zero() {
+        let mut next = stream(0x5851_f42d_4c95_7f2d);
+        let (mut decided, mut open, mut beyond_f64) = (0usize, 0usize, 0usize);
+        for case in 0..2000 {
+            let bits = [20u32, 53, 64, 110, 160, 250, 384][case % 7];
+            let rows: Vec<Row> = (0..5).map(|_| row_of(&mut next, bits)).collect();
+            if !rows.iter().all(|r| r.filter) {
+                continue;
+            }
+            // the words of each entry: |(hi + lo) 2^s − x| ≤ 2^-104 |x|,
+            // checked at the scale 2^(s + 1200) where both words are integers
+            for r in &rows {
+                let top = r.exact.iter().map(|v| v.bits() as i64).max().unwrap_or(0);
+                let s = top - 1;
+                for j in 0..6 {
+                    let x = &r.exact[j] << 1200usize;
+                    let sum =
+                        f64_times_pow2(r.approx[j], s + 1200) + f64_times_pow2(r.lo[j], s + 1200);
+                    let err: BigInt = (&sum - &x).abs();
+                    assert!(err << 104usize <= x.abs(), "case {case}, entry {j}");
+                }
+            }
+            let hi: [&[f64; 6]; 5] = std::array::from_fn(|k| &rows[k].approx);
+            let lo: [&[f64; 6]; 5] = std::array::from_fn(|k| &rows[k].lo);
+            let mags: [&[f64; 6]; 5] = std::array::from_fn(|k| &rows[k].mag);
+            let (c, perm) = filter::cross(&hi, &mags, 6);
+            let d = filter::cross6_dd(&hi, &lo);
+            let big_refs: Vec<&[BigInt; 6]> = rows.iter().map(|r| &r.exact).collect();
+            let want = exact::cross(&big_refs, 6);
+            for k in 0..4 {
+                let cf: [i64; 5] = std::array::from_fn(|_| (next() % 2001) as i64 - 1000);
+                let mut h: [BigInt; 6] = std::array::from_fn(|j| {
+                    (0..5).map(|i| &rows[i].exact[j] * cf[i]).sum::<BigInt>()
+                });
+                if k > 0 {
+                    let pb = (bits + 10).saturating_sub((next() % 110) as u32).max(1);
+                    let e = row_of(&mut next, pb);
+                    for (x, y) in h.iter_mut().zip(&e.exact) {
+                        *x += y;
+                    }
+                }
+                let h = Row::of_real(h);
+                if !h.filter {
+                    continue;
+                }
+                let exact_sign = exact::sign(&exact::dot(&h.exact, &want, 6));
+                match filter::sign_dot_dd(&h.approx, &h.lo, &h.mag, &d, &perm) {
+                    Some(s) => {
+                        assert_eq!(s, exact_sign, "case {case}, perturbation {k}");
+                        decided += 1;
+                        if filter::sign_dot(&h.approx, &h.mag, &c, &perm, 6).is_none() {
+                            beyond_f64 += 1;
+                        }
+                    }
+                    None => open += 1,
+                }
+            }
+        }
+        assert!(
+            decided > 2000 && open > 1000 && beyond_f64 > 1000,
+            "{decided} decided ({beyond_f64} beyond the f64 filter), {open} open"
         );
     }
 

@@ -66,6 +66,10 @@ pub(crate) type V3 = [BigInt; 3];
 pub(crate) struct Row {
     pub exact: [BigInt; 6],
     pub approx: [f64; 6],
+    /// The rounding of what `approx` leaves out: `approx + lo` is within
+    /// `2⁻¹⁰⁴ · mag` of `exact · 2^-s` (a double-double copy, for the
+    /// cone's second filter tier; zero when `filter` is false).
+    pub lo: [f64; 6],
     pub mag: [f64; 6],
     /// Whether `approx`/`mag` may be used by the filters (no entry too small
     /// after scaling).
@@ -101,6 +105,25 @@ pub(crate) fn scaled_f64(x: &BigInt, s: i64) -> f64 {
     };
     let t = top.to_i128().expect("at most 64 bits");
     scale_top(t, shift - s)
+}
+
+/// The rounding of `x · 2^-s − hi` for `hi = scaled_f64(x, s)`: `hi` is
+/// within `2⁻⁵²` of `x · 2^-s` relatively, so the remainder is exact in big
+/// integers and rounds with a relative error below `2⁻⁵²`, leaving
+/// `hi + lo` within `2⁻¹⁰⁴ |x · 2^-s|`.
+pub(crate) fn low_word(x: &BigInt, hi: f64, s: i64) -> f64 {
+    if x.is_zero() || hi == 0.0 || !hi.is_finite() {
+        return 0.0;
+    }
+    let (m, e) = decompose(hi);
+    // hi = m · 2^e, e = t − s
+    let t = i64::from(e) + s;
+    let (r, shift) = if t >= 0 {
+        (x - (BigInt::from(m) << t as usize), s)
+    } else {
+        ((x << (-t) as usize) - BigInt::from(m), s - t)
+    };
+    scaled_f64(&r, shift)
 }
 
 /// `t · 2^e` for the top bits `t` of a scaled value ([`scaled_f64`]):
@@ -195,9 +218,15 @@ impl Row {
             .zip(&approx)
             .all(|(e, a)| e.is_zero() || (a.abs() >= pow2(-200) && a.is_finite()));
         let ent = entries(&exact);
+        let lo = if filter {
+            std::array::from_fn(|i| low_word(&exact[i], approx[i], s))
+        } else {
+            [0.0; 6]
+        };
         Row {
             exact,
             approx,
+            lo,
             mag,
             filter,
             ent,
@@ -220,6 +249,7 @@ impl Row {
         Row {
             exact: self.exact.clone().map(|v| -v),
             approx: self.approx.map(|v| -v),
+            lo: self.lo.map(|v| -v),
             mag: self.mag,
             filter: self.filter,
             ent: self.ent.map(|v| v.map(|x| x.negated())),

@@ -505,6 +505,154 @@ pub fn sign_dot_fine(h: &[f64; 6], hm: &[f64; 6], r: &[f64; 6]) -> Option<Sign> 
     }
 }
 
+/// Double-double arithmetic for the second filter tier of the cone's
+/// signs ([`cross6_dd`], [`sign_dot_dd`]).
+///
+/// A value is a pair `(hi, lo)` standing for `hi + lo`. The operations are
+/// the accurate algorithms of Joldes, Muller and Popescu ("Tight and
+/// rigorous error bounds for basic building blocks of double-word
+/// arithmetic", ACM TOMS 2017): `add` (their Algorithm 6, relative error
+/// below `3u²/(1 − 4u)`) and `mul` (Algorithm 12, below `5u²`); both are
+/// within `ε = 2⁻¹⁰³` of the exact result in the absence of underflow.
+mod dd {
+    pub type Dd = (f64, f64);
+
+    #[inline(always)]
+    fn two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        let bb = s - a;
+        (s, (a - (s - bb)) + (b - bb))
+    }
+
+    #[inline(always)]
+    fn fast_two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        (s, b - (s - a))
+    }
+
+    #[inline(always)]
+    pub fn add(x: Dd, y: Dd) -> Dd {
+        let (sh, sl) = two_sum(x.0, y.0);
+        let (th, tl) = two_sum(x.1, y.1);
+        let c = sl + th;
+        let (vh, vl) = fast_two_sum(sh, c);
+        let w = tl + vl;
+        fast_two_sum(vh, w)
+    }
+
+    #[inline(always)]
+    pub fn neg(x: Dd) -> Dd {
+        (-x.0, -x.1)
+    }
+
+    #[inline(always)]
+    pub fn mul(x: Dd, y: Dd) -> Dd {
+        let ch = x.0 * y.0;
+        let cl1 = x.0.mul_add(y.0, -ch);
+        let tl0 = x.1 * y.1;
+        let tl1 = x.0.mul_add(y.1, tl0);
+        let cl2 = x.1.mul_add(y.0, tl1);
+        fast_two_sum(ch, cl1 + cl2)
+    }
+}
+
+/// Relative bound of a double-double Laplace expansion of size ≤ 7 against
+/// the permanent of magnitudes (see [`cross6_dd`]).
+pub const K_DD: f64 = 1.0 / 1237940039285380274899124224.0; // 2^-90
+
+/// Absolute allowance of the double-double tier for underflow.
+pub const TINY_DD: f64 = 1.0e-270; // about 2^-897
+
+/// The generalised cross product of five rows given as double-double
+/// values `(hi, lo)` ([`cross`] for `d = 6`, by the same expansion).
+///
+/// If every input is within `2⁻¹⁰⁴ M` of an exact row scaled by a positive
+/// factor (`M` the magnitudes given to [`cross`]), the induction of the
+/// module documentation with `u` replaced by `ε = 2⁻¹⁰³` (each product
+/// and each sum of the expansion is one double-double operation) puts every
+/// computed minor of size `k` within `θ_k P` of the exact one, `θ_1 =
+/// 2⁻¹⁰⁴`, `θ_k = θ_(k−1) + ε + γ_k (1 + θ_(k−1))`: `θ_6 < 27ε`, and one more
+/// level for a sign test `θ_7 < 35ε < 2⁻⁹⁷`. [`sign_dot_dd`] uses
+/// `K_DD = 2⁻⁹⁰`, which also covers the `f64` rounding of the permanents,
+/// and `TINY_DD` for underflow (inputs are at least `2⁻²⁰⁰`, so only the
+/// low words and products far below every input can underflow, each by at
+/// most `2⁻¹⁰⁷⁴`).
+pub fn cross6_dd(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
+    let tab = &TABLES[6];
+    let mut val = [[(0.0f64, 0.0f64); 20]; 2];
+    for c in 0..6 {
+        val[1][c] = (hi[4][c], lo[4][c]);
+    }
+    for t in 2..=5 {
+        let r = 5 - t;
+        let [a, b] = &mut val;
+        let (prev, cur) = if t % 2 == 0 { (&*b, a) } else { (&*a, b) };
+        let lv = &tab.levels[t];
+        match t {
+            2 => level_dd::<2>(lv, hi[r], lo[r], prev, cur),
+            3 => level_dd::<3>(lv, hi[r], lo[r], prev, cur),
+            4 => level_dd::<4>(lv, hi[r], lo[r], prev, cur),
+            _ => level_dd::<5>(lv, hi[r], lo[r], prev, cur),
+        }
+    }
+    let mut out = [(0.0, 0.0); 6];
+    for (&j, &v) in tab.omit.iter().zip(&val[1]) {
+        let j = j as usize;
+        out[j] = if (5 + j) % 2 == 0 { v } else { dd::neg(v) };
+    }
+    out
+}
+
+/// One level of [`cross6_dd`]: the minors of size `T` from those of size
+/// `T − 1` and the row `(hi, lo)`.
+#[inline(always)]
+fn level_dd<const T: usize>(
+    lv: &Level,
+    hi: &[f64; 6],
+    lo: &[f64; 6],
+    prev: &[dd::Dd; 20],
+    cur: &mut [dd::Dd; 20],
+) {
+    let n = lv.count.min(20);
+    for (terms, out) in lv.terms.iter().zip(cur.iter_mut()).take(n) {
+        let (c, sub) = (terms[0].0 as usize % 6, terms[0].1 as usize % 20);
+        let mut acc = dd::mul((hi[c], lo[c]), prev[sub]);
+        for (p, &(c, sub)) in terms.iter().enumerate().take(T).skip(1) {
+            let (c, sub) = (c as usize % 6, sub as usize % 20);
+            let term = dd::mul((hi[c], lo[c]), prev[sub]);
+            acc = dd::add(acc, if p % 2 == 0 { term } else { dd::neg(term) });
+        }
+        *out = acc;
+    }
+}
+
+/// The filtered sign of `h · r` in double-double: a row given as
+/// `(hi, lo)` with magnitudes `hm` (within `2⁻¹⁰⁴ hm` of the exact row
+/// scaled), and a ray from [`cross6_dd`] with the permanents `rp` that
+/// [`cross`] computed for it. `None`: undecided.
+pub fn sign_dot_dd(
+    hh: &[f64; 6],
+    hl: &[f64; 6],
+    hm: &[f64; 6],
+    r: &[(f64, f64); 6],
+    rp: &[f64; 6],
+) -> Option<Sign> {
+    let mut v = (0.0, 0.0);
+    let mut b = 0.0;
+    for j in 0..6 {
+        v = dd::add(v, dd::mul((hh[j], hl[j]), r[j]));
+        b += hm[j] * rp[j];
+    }
+    let bound = K_DD * b + TINY_DD;
+    if v.0 > bound {
+        Some(Sign::Positive)
+    } else if v.0 < -bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
 /// The filtered sign of `x ⊙ y` for enclosures `(x̃, ρx)`, `(ỹ, ρy)` of two
 /// six-vectors (`|x̃ − x| ≤ ρx` coordinatewise). `None`: undecided.
 pub fn side_sign(x: &[f64; 6], rx: &[f64; 6], y: &[f64; 6], ry: &[f64; 6]) -> Option<Sign> {
