@@ -690,7 +690,8 @@ impl PortalRun {
 /// without an exact witness, by side tests (hidden); and the visible cones
 /// whose cheap candidates all failed (built again from precise roundings);
 /// the extensions dropped with no test by a suffix's node in a finished
-/// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]).
+/// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]); by a
+/// beam's line ([`beam`]).
 type Stats = [u64; 10];
 
 /// The walks of finished directed portals (`None`: not available to this

@@ -107,10 +107,10 @@ pub(crate) fn scaled_f64(x: &BigInt, s: i64) -> f64 {
     scale_top(t, shift - s)
 }
 
-/// The rounding of `x · 2^-s − hi` for `hi = scaled_f64(x, s)`: `hi` is
-/// within `2⁻⁵²` of `x · 2^-s` relatively, so the remainder is exact in big
-/// integers and rounds with a relative error below `2⁻⁵²`, leaving
-/// `hi + lo` within `2⁻¹⁰⁴ |x · 2^-s|`.
+/// The rounding `lo` of `x · 2^-s − hi` for `hi = scaled_f64(x, s)`. The
+/// remainder is computed exactly in big integers; it is below
+/// `2⁻⁵² |x · 2^-s|` (the relative error of `hi`), and its rounding adds
+/// at most `2⁻⁵²` of it, so `hi + lo` is within `2⁻¹⁰⁴ |x · 2^-s|`.
 pub(crate) fn low_word(x: &BigInt, hi: f64, s: i64) -> f64 {
     if x.is_zero() || hi == 0.0 || !hi.is_finite() {
         return 0.0;
