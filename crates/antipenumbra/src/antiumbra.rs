@@ -494,14 +494,7 @@ fn filtered_sign(a: &[f64; 4], b: &[f64; 4]) -> Option<Sign> {
         v += t;
         m += t.abs();
     }
-    let bound = FILTER_REL * m + FILTER_ABS;
-    if v > bound {
-        Some(Sign::Positive)
-    } else if v < -bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    crate::kernel::filter::beyond(v, FILTER_REL * m + FILTER_ABS)
 }
 
 impl Cone {

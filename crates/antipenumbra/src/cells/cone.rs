@@ -1766,6 +1766,28 @@ mod tests {
     /// against rows on both sides of the fixed-width cut (`2^384`), and side
     /// signs; with dependent rows (exact zeros) and row sizes across every
     /// width and past them (big-integer fallback).
+    /// A random combination of `rows` (an exact zero on their cross
+    /// product), nudged when `spread` is given by a random row 0 to
+    /// `spread` bits smaller than `2^(bits + 10)`.
+    fn near_zero_row(
+        next: &mut impl FnMut() -> u64,
+        rows: &[Row],
+        bits: u32,
+        spread: Option<u64>,
+    ) -> Row {
+        let c: [i64; 5] = std::array::from_fn(|_| (next() % 2001) as i64 - 1000);
+        let mut h: [BigInt; 6] =
+            std::array::from_fn(|j| (0..5).map(|i| &rows[i].exact[j] * c[i]).sum::<BigInt>());
+        if let Some(spread) = spread {
+            let pb = (bits + 10).saturating_sub((next() % spread) as u32).max(1);
+            let d = row_of(next, pb);
+            for (x, y) in h.iter_mut().zip(&d.exact) {
+                *x += y;
+            }
+        }
+        Row::of_real(h)
+    }
+
     /// The rounding of an exact ray decides signs of row products only
     /// correctly, down to products a few hundred bits below the sizes of
     /// the row and the ray, and leaves exact zeros open.
@@ -1784,20 +1806,7 @@ mod tests {
                 continue;
             }
             for k in 0..4 {
-                // a combination of the ray's rows (an exact zero), then
-                // nudged by a perturbation 0 to 80 bits smaller than it
-                let c: [i64; 5] = std::array::from_fn(|_| (next() % 2001) as i64 - 1000);
-                let mut h: [BigInt; 6] = std::array::from_fn(|j| {
-                    (0..5).map(|i| &rows[i].exact[j] * c[i]).sum::<BigInt>()
-                });
-                if k > 0 {
-                    let pb = (bits + 10).saturating_sub((next() % 80) as u32).max(1);
-                    let d = row_of(&mut next, pb);
-                    for (x, y) in h.iter_mut().zip(&d.exact) {
-                        *x += y;
-                    }
-                }
-                let h = Row::of_real(h);
+                let h = near_zero_row(&mut next, &rows, bits, (k > 0).then_some(80));
                 if !h.filter {
                     continue;
                 }
@@ -1866,18 +1875,7 @@ mod tests {
             let big_refs: Vec<&[BigInt; 6]> = rows.iter().map(|r| &r.exact).collect();
             let want = exact::cross(&big_refs, 6);
             for k in 0..4 {
-                let cf: [i64; 5] = std::array::from_fn(|_| (next() % 2001) as i64 - 1000);
-                let mut h: [BigInt; 6] = std::array::from_fn(|j| {
-                    (0..5).map(|i| &rows[i].exact[j] * cf[i]).sum::<BigInt>()
-                });
-                if k > 0 {
-                    let pb = (bits + 10).saturating_sub((next() % 110) as u32).max(1);
-                    let e = row_of(&mut next, pb);
-                    for (x, y) in h.iter_mut().zip(&e.exact) {
-                        *x += y;
-                    }
-                }
-                let h = Row::of_real(h);
+                let h = near_zero_row(&mut next, &rows, bits, (k > 0).then_some(110));
                 if !h.filter {
                     continue;
                 }

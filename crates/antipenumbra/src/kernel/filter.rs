@@ -445,6 +445,19 @@ static TABLES: [Tables; 7] = [
     tables(6),
 ];
 
+/// The sign of a computed value `v` known to within `bound` of the exact
+/// one; `None` when `|v| ≤ bound`.
+#[inline(always)]
+pub(crate) fn beyond(v: f64, bound: f64) -> Option<Sign> {
+    if v > bound {
+        Some(Sign::Positive)
+    } else if v < -bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
 /// The filtered sign of `h · r` for a row `h` (magnitudes `hm`) and a ray `r`
 /// with permanents `rp`, over the first `d` coordinates. `None`: undecided.
 #[inline]
@@ -462,13 +475,7 @@ pub fn sign_dot(
         b += hm[j] * rp[j];
     }
     let bound = K * b + TINY;
-    if v > bound {
-        Some(Sign::Positive)
-    } else if v < -bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    beyond(v, bound)
 }
 
 /// The filtered sign of `h · r` for a row `(h̃, M)` (`|h̃ − c h| ≤ u·M`
@@ -496,13 +503,7 @@ pub fn sign_dot_fine(h: &[f64; 6], hm: &[f64; 6], r: &[f64; 6]) -> Option<Sign> 
         m += hm[j];
     }
     let bound = F * b + A * m;
-    if v > bound {
-        Some(Sign::Positive)
-    } else if v < -bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    beyond(v, bound)
 }
 
 /// Double-double arithmetic for the second filter tier of the cone's
@@ -643,14 +644,7 @@ pub fn sign_dot_dd(
         v = dd::add(v, dd::mul((hh[j], hl[j]), r[j]));
         b += hm[j] * rp[j];
     }
-    let bound = K_DD * b + TINY_DD;
-    if v.0 > bound {
-        Some(Sign::Positive)
-    } else if v.0 < -bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    beyond(v.0, K_DD * b + TINY_DD)
 }
 
 /// The filtered sign of `x ⊙ y` for enclosures `(x̃, ρx)`, `(ỹ, ρy)` of two
@@ -667,14 +661,7 @@ pub fn side_sign(x: &[f64; 6], rx: &[f64; 6], y: &[f64; 6], ry: &[f64; 6]) -> Op
         b += x[i].abs() * ry[j] + rx[i] * y[j].abs() + rx[i] * ry[j];
     }
     // rounding of six products and five sums, and of the bound itself
-    let bound = (b + 8.0 * U * a) * (1.0 + 16.0 * U) + TINY;
-    if v > bound {
-        Some(Sign::Positive)
-    } else if v < -bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    beyond(v, (b + 8.0 * U * a) * (1.0 + 16.0 * U) + TINY)
 }
 
 /// A real number known to lie in `[m − r, m + r]`.
