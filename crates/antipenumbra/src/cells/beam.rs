@@ -23,6 +23,7 @@
 use smallvec::SmallVec;
 
 use super::sight::{centroid, Step};
+use crate::vec3::{cross, dot, norm, sub};
 
 /// A convex polygon in a sample's chart, counter-clockwise.
 pub(crate) type Beam = SmallVec<[[f64; 2]; 12]>;
@@ -36,24 +37,8 @@ pub(crate) struct Chart {
     n: [f64; 3],
 }
 
-fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 fn unit(a: [f64; 3]) -> Option<[f64; 3]> {
-    let l = dot(&a, &a).sqrt();
+    let l = norm(a);
     (l > 0.0 && l.is_finite()).then(|| a.map(|x| x / l))
 }
 
@@ -74,12 +59,12 @@ pub(crate) fn charts(first: &Step) -> SmallVec<[Chart; SAMPLES]> {
     // `u` along the longest direction from the centre, `v = n × u`
     let far = verts
         .iter()
-        .map(|p| sub(p, &c))
-        .max_by(|x, y| dot(x, x).total_cmp(&dot(y, y)));
-    let Some(u) = far.and_then(|d| unit(sub(&d, &n.map(|x| x * dot(&d, &n))))) else {
+        .map(|p| sub(*p, c))
+        .max_by(|x, y| dot(*x, *x).total_cmp(&dot(*y, *y)));
+    let Some(u) = far.and_then(|d| unit(sub(d, n.map(|x| x * dot(d, n))))) else {
         return out;
     };
-    let v = cross(&n, &u);
+    let v = cross(n, u);
     let chart = |a: [f64; 3]| Chart { a, u, v, n };
     out.push(chart(c));
     let k = verts.len();
@@ -109,10 +94,7 @@ impl Chart {
     /// sample's plane), counter-clockwise; `None` when it is empty or
     /// degenerate.
     fn project(&self, verts: &[[f64; 3]]) -> Option<Beam> {
-        let z: SmallVec<[f64; 12]> = verts
-            .iter()
-            .map(|p| dot(&sub(p, &self.a), &self.n))
-            .collect();
+        let z: SmallVec<[f64; 12]> = verts.iter().map(|p| dot(sub(*p, self.a), self.n)).collect();
         let zmax = z.iter().copied().fold(0.0f64, f64::max);
         if zmax <= 0.0 {
             return None;
@@ -122,9 +104,9 @@ impl Chart {
         let m = verts.len();
         let mut out = Beam::new();
         let mut put = |p: [f64; 3]| {
-            let d = sub(&p, &self.a);
-            let w = dot(&d, &self.n);
-            out.push([dot(&d, &self.u) / w, dot(&d, &self.v) / w]);
+            let d = sub(p, self.a);
+            let w = dot(d, self.n);
+            out.push([dot(d, self.u) / w, dot(d, self.v) / w]);
         };
         for i in 0..m {
             let j = (i + 1) % m;
@@ -196,7 +178,7 @@ impl Chart {
             .fold((0.0, 0.0), |(x, y), p| (x + p[0] / k, y + p[1] / k));
         let z = verts
             .iter()
-            .map(|p| dot(&sub(p, &self.a), &self.n))
+            .map(|p| dot(sub(*p, self.a), self.n))
             .fold(0.0f64, f64::max);
         let d: [f64; 3] = std::array::from_fn(|j| self.u[j] * x + self.v[j] * y + self.n[j]);
         [self.a, std::array::from_fn(|j| self.a[j] + d[j] * z)]

@@ -808,29 +808,22 @@ impl Cone {
     /// Once the exact ray is known its rounding comes first.
     fn sign(&self, k: u32, r: &Ray) -> Sign {
         let row = &self.rows[k as usize];
+        if row.filter && r.filter && r.exact.get().is_none() {
+            if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
+                return s;
+            }
+            let d = self.ray_dd(r);
+            if let Some(s) = filter::sign_dot_dd(&row.approx, &row.lo, &row.mag, d, &r.perm) {
+                return s;
+            }
+        }
+        let e = self.ray_exact_fine(r);
         if row.filter {
-            if let Some(e) = r.exact.get() {
-                if let Some(s) = filter::sign_dot_fine(&row.approx, &row.mag, &e.fine) {
-                    return s;
-                }
-                return e.v.dot_sign(row);
-            }
-            if r.filter {
-                if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
-                    return s;
-                }
-                let d = self.ray_dd(r);
-                if let Some(s) = filter::sign_dot_dd(&row.approx, &row.lo, &row.mag, d, &r.perm) {
-                    return s;
-                }
-            }
-            let e = self.ray_exact_fine(r);
             if let Some(s) = filter::sign_dot_fine(&row.approx, &row.mag, &e.fine) {
                 return s;
             }
-            return e.v.dot_sign(row);
         }
-        self.ray_exact(r).dot_sign(row)
+        e.v.dot_sign(row)
     }
 
     /// A basis of 5 independent rows among `common ∪ {h}`, containing `h`.

@@ -554,6 +554,16 @@ fn directed(model: &Model, p: usize, into: usize) -> usize {
     }
 }
 
+/// The position of directed portal `dp` among the neighbours of `cell`
+/// (the index the trees' [`TNode::excludes`] takes).
+fn neighbor_index(model: &Model, cell: usize, dp: usize) -> Option<u32> {
+    model
+        .neighbors(cell)
+        .iter()
+        .position(|&(p, o)| directed(model, p, o) == dp)
+        .map(|i| i as u32)
+}
+
 /// What the walk from one directed portal found.
 struct PortalRun {
     stats: Stats,
@@ -654,16 +664,18 @@ impl Trie {
         k
     }
 
+    /// The children of `node`, last pushed first.
+    fn children(&self, node: u32) -> impl Iterator<Item = u32> + '_ {
+        let first = self.nodes[node as usize].first_child;
+        std::iter::successors((first != NO_NODE).then_some(first), |&c| {
+            let next = self.nodes[c as usize].next_sibling;
+            (next != NO_NODE).then_some(next)
+        })
+    }
+
     fn child(&self, node: u32, dp: u32) -> Option<u32> {
-        let mut c = self.nodes[node as usize].first_child;
-        while c != NO_NODE {
-            let n = &self.nodes[c as usize];
-            if n.dp == dp {
-                return Some(c);
-            }
-            c = n.next_sibling;
-        }
-        None
+        self.children(node)
+            .find(|&c| self.nodes[c as usize].dp == dp)
     }
 
     /// The cells of `node`, when they hold.
@@ -982,12 +994,9 @@ impl Ctx<'_> {
             match t.child(node, dp as u32) {
                 Some(c) => node = c,
                 None => {
-                    let nb = self.model.neighbors(path_cells[i + 1]);
-                    let index = nb
-                        .iter()
-                        .position(|&(p, o)| directed(self.model, p, o) == dp)
+                    let index = neighbor_index(self.model, path_cells[i + 1], dp)
                         .expect("a portal of the path leaves its cell");
-                    return t.nodes[node as usize].excludes(index as u32);
+                    return t.nodes[node as usize].excludes(index);
                 }
             }
         }
@@ -1696,30 +1705,19 @@ mod tests {
                     "node {a}: cells {exact:?} not within {bound:?}"
                 );
             }
-            let nbrs = m.neighbors(cell as usize);
-            let mut c = nb.first_child;
-            while c != NO_NODE {
+            for c in t.children(b) {
                 let dp = t.nodes[c as usize].dp;
                 let to = m.portals[dp as usize / 2].cells[1 - dp as usize % 2];
-                let index = nbrs
-                    .iter()
-                    .position(|&(p, o)| directed(m, p, o) == dp as usize)
-                    .expect("a child leaves the cell") as u32;
+                let index =
+                    neighbor_index(m, cell as usize, dp as usize).expect("a child leaves the cell");
                 match r.child(a, dp) {
                     Some(ca) => stack.push((ca, c, to as u32)),
                     None => assert!(!na.excludes(index), "node {a}: child {dp} excluded"),
                 }
-                c = t.nodes[c as usize].next_sibling;
             }
-            let mut c = na.first_child;
-            while c != NO_NODE {
-                let n = &r.nodes[c as usize];
-                assert!(
-                    t.child(b, n.dp).is_some(),
-                    "node {a}: an extra child {}",
-                    n.dp
-                );
-                c = n.next_sibling;
+            for c in r.children(a) {
+                let dp = r.nodes[c as usize].dp;
+                assert!(t.child(b, dp).is_some(), "node {a}: an extra child {dp}");
             }
         }
     }
@@ -1777,12 +1775,10 @@ mod tests {
                     }
                     checked += 1;
                 }
-                let mut c = run.trie.nodes[k as usize].first_child;
-                while c != NO_NODE {
+                for c in run.trie.children(k) {
                     let mut p = path.clone();
                     p.push(run.trie.nodes[c as usize].dp);
                     stack.push((c, p));
-                    c = run.trie.nodes[c as usize].next_sibling;
                 }
             }
         }
