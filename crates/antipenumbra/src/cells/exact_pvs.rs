@@ -209,7 +209,7 @@ use super::pvs::Lines;
 use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
 use super::window;
 use super::Model;
-use crate::kernel::predicates::orient3d;
+use crate::kernel::predicates::{orient3d, Orient3dPlane};
 use crate::kernel::Sign;
 
 /// A witness of a visible pair: the portal sequence and a line through it.
@@ -317,8 +317,7 @@ impl<'a> Ctx<'a> {
         let (ga, gb) = (&self.geom.portals[a / 2], &self.geom.portals[b]);
         let apart = match &self.planes[a] {
             Some(pl) if ga.exact_f64 && gb.exact_f64 => {
-                let [p, q, r] = pl.pts;
-                gb.approx.iter().all(|&w| orient3d(p, q, r, w) == pl.front)
+                gb.approx.iter().all(|&w| pl.o.sign(w) == pl.front)
             }
             _ => false,
         };
@@ -360,32 +359,50 @@ struct Level {
     cone: Option<Option<Cone>>,
     /// The cells the subtree below may reach, sorted (`None`: unbounded).
     bound: Option<Rc<[u32]>>,
-    /// The separating planes of each earlier portal (its index) and this
-    /// one, built on demand (see [`separators`]; none for pairs where they
-    /// do not apply).
-    seps: Option<Vec<(u32, Arc<[Sep]>)>>,
+    /// The separating planes of each earlier portal and this one, built
+    /// on demand with their filters (see [`separators`]; none for pairs
+    /// where they do not apply).
+    seps: Option<Vec<Plane3>>,
     /// The beams of the sequence up to here (none at the first portal,
     /// whose beams are unbounded).
     beams: Beams,
 }
 
 /// A plane through three exact `f64` points with the sign that its front
-/// side has under `orient3d(a, b, c, ·)`.
+/// side has under `orient3d(a, b, c, ·)` (filtered once per plane:
+/// [`Orient3dPlane`]).
 #[derive(Debug, Clone, Copy)]
 struct Plane3 {
-    pts: [[f64; 3]; 3],
+    o: Orient3dPlane,
     front: Sign,
 }
 
 impl Plane3 {
+    fn new(pts: [[f64; 3]; 3], front: Sign) -> Plane3 {
+        let [a, b, c] = pts;
+        Plane3 {
+            o: Orient3dPlane::new(a, b, c),
+            front,
+        }
+    }
+
     /// Whether every point of `pts` lies strictly behind the plane
     /// ([`Lines::Closed`]), or on its closed back side ([`Lines::Open`]).
+    /// One filtered pass first: a point certainly in front settles it.
     fn all_behind(&self, pts: &[[f64; 3]], lines: Lines) -> bool {
-        let [a, b, c] = self.pts;
-        pts.iter().all(|&w| {
-            let s = orient3d(a, b, c, w);
-            s != self.front && (s != Sign::Zero || lines == Lines::Open)
-        })
+        let mut unsure = false;
+        for &w in pts {
+            match self.o.filtered(w) {
+                Some(s) if s == self.front => return false,
+                Some(_) => {}
+                None => unsure = true,
+            }
+        }
+        !unsure
+            || pts.iter().all(|&w| {
+                let s = self.o.sign(w);
+                s != self.front && (s != Sign::Zero || lines == Lines::Open)
+            })
     }
 }
 
@@ -406,10 +423,7 @@ impl Sep {
     fn plane(&self, a: &[[f64; 3]], b: &[[f64; 3]]) -> Plane3 {
         let (e, o) = if self.of_a { (a, b) } else { (b, a) };
         let i = self.i as usize;
-        Plane3 {
-            pts: [e[i], e[(i + 1) % e.len()], o[self.v as usize]],
-            front: self.front,
-        }
+        Plane3::new([e[i], e[(i + 1) % e.len()], o[self.v as usize]], self.front)
     }
 }
 
@@ -429,10 +443,7 @@ fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
         Sign::Negative => Sign::Positive,
         Sign::Zero => return None,
     };
-    Some(Plane3 {
-        pts: [g.approx[0], g.approx[1], g.approx[2]],
-        front,
-    })
+    Some(Plane3::new([g.approx[0], g.approx[1], g.approx[2]], front))
 }
 
 /// The separating planes of portals `a` (crossed first) and `b` (crossed
@@ -789,26 +800,25 @@ impl Ctx<'_> {
         for j in (1..n).rev() {
             if levels[j].seps.is_none() {
                 let later = levels[j].step.portal;
+                let vb = &self.geom.portals[later].approx;
                 let seps = levels[..j]
                     .iter()
                     .filter_map(|l| {
                         let d = directed(self.model, l.step.portal, l.step.into);
-                        Some((l.step.portal as u32, self.separators_of(d, later)?))
+                        let va = &self.geom.portals[l.step.portal].approx;
+                        let seps = self.separators_of(d, later)?;
+                        Some(seps.iter().map(|sp| sp.plane(va, vb)).collect::<Vec<_>>())
                     })
+                    .flatten()
                     .collect();
                 levels[j].seps = Some(seps);
             }
-            let vb = &self.geom.portals[levels[j].step.portal].approx;
             let behind = levels[j]
                 .seps
                 .as_ref()
                 .expect("built")
                 .iter()
-                .any(|(pa, seps)| {
-                    let va = &self.geom.portals[*pa as usize].approx;
-                    seps.iter()
-                        .any(|sp| sp.plane(va, vb).all_behind(pts, lines))
-                });
+                .any(|sp| sp.all_behind(pts, lines));
             if behind {
                 return true;
             }

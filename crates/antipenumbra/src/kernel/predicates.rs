@@ -76,6 +76,81 @@ fn orient3d_integers(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Opti
     })
 }
 
+/// `orient3d(a, b, c, ·)` for one plane through `a, b, c`, tested against
+/// many points: the plane's normal and the magnitudes of its products are
+/// computed once, so that each point costs one filtered dot product
+/// (Shewchuk's first error bound, here with `a` as the pivot), and only the
+/// points the filter leaves open (exact zeros, near-zeros) go to
+/// [`orient3d`]. The sign is always the exact one.
+#[derive(Debug, Clone, Copy)]
+pub struct Orient3dPlane {
+    pts: [[f64; 3]; 3],
+    /// `(c − a) × (b − a)`, rounded: `orient3d(a, b, c, w) = n · (w − a)`.
+    n: [f64; 3],
+    /// `|(c − a)_j (b − a)_k| + |(c − a)_k (b − a)_j|` for each component.
+    m: [f64; 3],
+}
+
+/// The filter's relative bound: the rounding error of `n · (w − a)`
+/// evaluated as [`Orient3dPlane`] does is below `(7 + 56u)u` times the
+/// permanent `Σ |w − a|_i m_i` (`u = 2⁻⁵³`; Shewchuk 1997, `o3derrboundA`,
+/// the same Laplace expansion along another row); `2⁻⁴⁹ = 16u` leaves
+/// room.
+const ORIENT_PLANE_BOUND: f64 = 1.0 / (1u64 << 49) as f64;
+
+/// Absolute slack for underflow: each of the few products may lose up to
+/// `2⁻¹⁰⁷⁵` when it underflows, and a lost product in `n` is multiplied by
+/// `|w − a|_i`.
+const ORIENT_PLANE_TINY: f64 = 1e-300;
+
+impl Orient3dPlane {
+    /// The plane through `a, b, c` (any three points; collinear ones give
+    /// the zero sign everywhere, as [`orient3d`] does).
+    pub fn new(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Orient3dPlane {
+        let ba: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+        let ca: [f64; 3] = std::array::from_fn(|k| c[k] - a[k]);
+        let n = std::array::from_fn(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            ca[j] * ba[k] - ca[k] * ba[j]
+        });
+        let m = std::array::from_fn(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            (ca[j] * ba[k]).abs() + (ca[k] * ba[j]).abs()
+        });
+        Orient3dPlane {
+            pts: [a, b, c],
+            n,
+            m,
+        }
+    }
+
+    /// The three points the plane was made from.
+    pub fn points(&self) -> [[f64; 3]; 3] {
+        self.pts
+    }
+
+    /// The sign of `orient3d(a, b, c, w)` when the filter decides it;
+    /// `None` otherwise (never a wrong sign; NaN and overflow decline).
+    #[inline]
+    pub fn filtered(&self, w: [f64; 3]) -> Option<Sign> {
+        let a = self.pts[0];
+        let wa: [f64; 3] = std::array::from_fn(|k| w[k] - a[k]);
+        let det = self.n[0] * wa[0] + self.n[1] * wa[1] + self.n[2] * wa[2];
+        let perm = self.m[0] * wa[0].abs() + self.m[1] * wa[1].abs() + self.m[2] * wa[2].abs();
+        let slack = (wa[0].abs() + wa[1].abs() + wa[2].abs() + 1.0) * ORIENT_PLANE_TINY;
+        super::filter::beyond(det, perm * ORIENT_PLANE_BOUND + slack)
+    }
+
+    /// The exact sign of `orient3d(a, b, c, w)`.
+    #[inline]
+    pub fn sign(&self, w: [f64; 3]) -> Sign {
+        self.filtered(w).unwrap_or_else(|| {
+            let [a, b, c] = self.pts;
+            orient3d(a, b, c, w)
+        })
+    }
+}
+
 /// The exact sign of `side(p→q, a→b)` for directed lines through `f64` points.
 /// Equals the sign of `orient3d(p, q, a, b)`.
 pub fn side_sign(p: [f64; 3], q: [f64; 3], a: [f64; 3], b: [f64; 3]) -> Sign {
@@ -100,6 +175,51 @@ mod tests {
             z: p[2],
         };
         Sign::of(robust::orient3d(c3(a), c3(b), c3(c), c3(d)))
+    }
+
+    /// The plane filter never contradicts [`orient3d`], on random points,
+    /// on points exactly in the plane (sums of dyadic steps along two edge
+    /// vectors), just off it by one unit in the last place, and on tiny,
+    /// huge and non-finite coordinates; and it decides nearly all random
+    /// points at ordinary scales.
+    #[test]
+    fn plane_filter_agrees_with_orient3d() {
+        let mut rng = SplitMix64::new(23);
+        let mut unit = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        let (mut decided, mut zeros, mut plain) = (0usize, 0usize, 0usize);
+        for round in 0..40_000 {
+            let scale = [1.0, 1e-3, 4096.0, 1e-150, 1e150][round % 5];
+            let mut p = || -> [f64; 3] { std::array::from_fn(|_| unit() * scale) };
+            let (a, b, c) = (p(), p(), p());
+            let plane = Orient3dPlane::new(a, b, c);
+            let mut w = p();
+            let ordinary = round % 3 != 0 && round % 5 < 3;
+            if round % 3 == 0 {
+                // In the plane: `a + s (b − a) + t (c − a)` with dyadic
+                // `s`, `t`, when every operation happens to be exact.
+                let (s, t) = ((round % 7) as f64 / 4.0, (round % 5) as f64 / 8.0);
+                w = std::array::from_fn(|k| a[k] + s * (b[k] - a[k]) + t * (c[k] - a[k]));
+                if round % 2 == 0 {
+                    w[round % 3] = f64::from_bits(w[round % 3].to_bits() + 1);
+                }
+            }
+            let exact = orient3d(a, b, c, w);
+            plain += usize::from(ordinary);
+            zeros += usize::from(exact == Sign::Zero);
+            if let Some(s) = plane.filtered(w) {
+                decided += usize::from(ordinary);
+                assert_eq!(s, exact, "{a:?} {b:?} {c:?} {w:?}");
+            }
+            assert_eq!(plane.sign(w), exact);
+        }
+        assert!(zeros > 100, "in-plane cases tried: {zeros}");
+        assert!(decided * 100 > plain * 99, "decided {decided} of {plain}");
+        let o = [0.0, 0.0, 0.0];
+        let plane = Orient3dPlane::new(o, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        assert_eq!(plane.filtered([0.0, 0.0, f64::NAN]), None);
+        assert_eq!(plane.filtered([0.0, 0.0, f64::INFINITY]), None);
+        let big = Orient3dPlane::new(o, [1e300, 0.0, 0.0], [0.0, 1e300, 0.0]);
+        assert_eq!(big.filtered([0.0, 0.0, 1e300]), None);
     }
 
     /// The `i128` path agrees with Shewchuk's adaptive predicate on small
