@@ -209,7 +209,7 @@ use super::pvs::Lines;
 use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
 use super::window;
 use super::Model;
-use crate::kernel::predicates::{orient3d, Orient3dPlane};
+use crate::kernel::predicates::Orient3dPlane;
 use crate::kernel::Sign;
 
 /// A witness of a visible pair: the portal sequence and a line through it.
@@ -460,11 +460,15 @@ fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
 /// through them is *strictly* in front from its crossing of `b` on.
 fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
     // Which signs `orient3d(e0, e1, v, ·)` takes on `poly`: (some
-    // positive, some negative), stopping once both occur.
-    let signs = |e0, e1, v, poly: &[[f64; 3]]| {
+    // positive, some negative), stopping once both occur. The plane's own
+    // points (`skip`) are zeros by construction and are not tested.
+    let signs = |plane: &Orient3dPlane, poly: &[[f64; 3]], skip: [usize; 2]| {
         let (mut pos, mut neg) = (false, false);
-        for &w in poly {
-            match orient3d(e0, e1, v, w) {
+        for (k, &w) in poly.iter().enumerate() {
+            if skip.contains(&k) {
+                continue;
+            }
+            match plane.sign(w) {
                 Sign::Positive => pos = true,
                 Sign::Negative => neg = true,
                 Sign::Zero => {}
@@ -481,11 +485,18 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
         for i in 0..m {
             let (e0, e1) = (edge_of[i], edge_of[(i + 1) % m]);
             for (vi, &v) in other.iter().enumerate() {
-                let (a_pos, a_neg) = signs(e0, e1, v, a);
+                let plane = Orient3dPlane::new(e0, e1, v);
+                let (on_edge, on_other) = ([i, (i + 1) % m], [vi, vi]);
+                let (skip_a, skip_b) = if of_a {
+                    (on_edge, on_other)
+                } else {
+                    (on_other, on_edge)
+                };
+                let (a_pos, a_neg) = signs(&plane, a, skip_a);
                 if a_pos && a_neg {
                     continue;
                 }
-                let (b_pos, b_neg) = signs(e0, e1, v, b);
+                let (b_pos, b_neg) = signs(&plane, b, skip_b);
                 // `a` on the closed back side (strictly, some vertex, for
                 // open lines), `b` on the closed front side and not in
                 // the plane.
