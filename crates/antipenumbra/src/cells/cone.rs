@@ -970,16 +970,26 @@ impl Cone {
                     })
                     .collect()
             });
+        // Words of the bit sets in use.
+        let nw = self.rows.len().div_ceil(64).max(1);
         for &p in &pos {
             for &m in &neg {
                 if let Some(bs) = &bitsets {
                     let c: Bits = std::array::from_fn(|w| bs[p][w] & bs[m][w]);
-                    if c.iter().map(|w| w.count_ones()).sum::<u32>() < 4 {
+                    if c[..nw].iter().map(|w| w.count_ones()).sum::<u32>() < 4 {
                         continue;
                     }
-                    let blocked = bs.iter().enumerate().any(|(i, r)| {
-                        i != p && i != m && (0..BITS_WORDS).all(|w| c[w] & !r[w] == 0)
-                    });
+                    // A ray tight on exactly five rows has them as its
+                    // independent basis, so four common rows have rank 4:
+                    // the face they cut out is two-dimensional, its two
+                    // extreme rays are `p` and `m`, and no other ray can
+                    // block them.
+                    let simple = self.rays[p].tight.len() == 5 || self.rays[m].tight.len() == 5;
+                    let blocked = !simple
+                        && bs
+                            .iter()
+                            .enumerate()
+                            .any(|(i, r)| i != p && i != m && (0..nw).all(|w| c[w] & !r[w] == 0));
                     if blocked {
                         continue;
                     }

@@ -206,6 +206,7 @@ use smallvec::SmallVec;
 use super::beam::{self, Beam, Chart};
 use super::cone::{Cone, Decision};
 use super::pvs::Lines;
+use super::sight::Plane3;
 use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
 use super::window;
 use super::Model;
@@ -260,8 +261,6 @@ struct Ctx<'a> {
     model: &'a Model,
     geom: &'a Geometry,
     bounds: Option<&'a Bounds>,
-    /// Per directed portal: its plane, for portals with exact `f64` vertices.
-    planes: Vec<Option<Plane3>>,
     /// Which lines count.
     lines: Lines,
     /// Per directed portal `a`, the separating planes of `a` and each
@@ -270,6 +269,9 @@ struct Ctx<'a> {
     seps: Vec<Mutex<SepCache>>,
     /// Entries plus planes held in `seps`, to cap its memory.
     sep_items: AtomicUsize,
+    /// Pairs whose separating planes were computed but not kept (the
+    /// cache full), for `AP_EXACT_STATS`.
+    sep_uncached: AtomicUsize,
 }
 
 /// One directed portal's cached separating planes, by later portal
@@ -290,32 +292,32 @@ impl<'a> Ctx<'a> {
         bounds: Option<&'a Bounds>,
         lines: Lines,
     ) -> Ctx<'a> {
-        let planes = (0..geom.steps.len())
-            .map(|d| {
-                let s = geom.steps[d].as_ref()?;
-                portal_plane(&geom.portals[d / 2], &s.n)
-            })
-            .collect();
         Ctx {
             model,
             geom,
             bounds,
-            planes,
             lines,
             seps: (0..geom.steps.len()).map(|_| Mutex::default()).collect(),
             sep_items: AtomicUsize::new(0),
+            sep_uncached: AtomicUsize::new(0),
         }
     }
 
     /// The separating planes of directed portal `a` (crossed first) and
     /// portal `b` (crossed later), when both have exact `f64` vertices and
     /// `b` lies strictly in front of `a`'s plane ([`separators`]); cached.
+    /// The plane of directed portal `d`, when its polygon has exact `f64`
+    /// vertices.
+    fn plane(&self, d: usize) -> Option<&Plane3> {
+        self.geom.steps[d].as_ref()?.plane.as_ref()
+    }
+
     fn separators_of(&self, a: usize, b: usize) -> Option<Arc<[Sep]>> {
         if let Some(hit) = self.seps[a].lock().expect("no panics").get(&(b as u32)) {
             return hit.clone();
         }
         let (ga, gb) = (&self.geom.portals[a / 2], &self.geom.portals[b]);
-        let apart = match &self.planes[a] {
+        let apart = match self.plane(a) {
             Some(pl) if ga.exact_f64 && gb.exact_f64 => {
                 gb.approx.iter().all(|&w| pl.o.sign(w) == pl.front)
             }
@@ -332,6 +334,8 @@ impl<'a> Ctx<'a> {
                 .lock()
                 .expect("no panics")
                 .insert(b as u32, planes.clone());
+        } else {
+            self.sep_uncached.fetch_add(1, Ordering::Relaxed);
         }
         planes
     }
@@ -368,44 +372,6 @@ struct Level {
     beams: Beams,
 }
 
-/// A plane through three exact `f64` points with the sign that its front
-/// side has under `orient3d(a, b, c, ·)` (filtered once per plane:
-/// [`Orient3dPlane`]).
-#[derive(Debug, Clone, Copy)]
-struct Plane3 {
-    o: Orient3dPlane,
-    front: Sign,
-}
-
-impl Plane3 {
-    fn new(pts: [[f64; 3]; 3], front: Sign) -> Plane3 {
-        let [a, b, c] = pts;
-        Plane3 {
-            o: Orient3dPlane::new(a, b, c),
-            front,
-        }
-    }
-
-    /// Whether every point of `pts` lies strictly behind the plane
-    /// ([`Lines::Closed`]), or on its closed back side ([`Lines::Open`]).
-    /// One filtered pass first: a point certainly in front settles it.
-    fn all_behind(&self, pts: &[[f64; 3]], lines: Lines) -> bool {
-        let mut unsure = false;
-        for &w in pts {
-            match self.o.filtered(w) {
-                Some(s) if s == self.front => return false,
-                Some(_) => {}
-                None => unsure = true,
-            }
-        }
-        !unsure
-            || pts.iter().all(|&w| {
-                let s = self.o.sign(w);
-                s != self.front && (s != Sign::Zero || lines == Lines::Open)
-            })
-    }
-}
-
 /// A separating plane of two portals `a`, `b` by vertex indices: through
 /// edge `i` (vertices `i`, `i + 1`) of `a` (`of_a`) or of `b`, and vertex
 /// `v` of the other; `front` as in [`Plane3`]. (Twelve bytes where the
@@ -427,25 +393,6 @@ impl Sep {
     }
 }
 
-/// The plane of a portal crossed forward along `n` (grid), when its polygon
-/// has exact `f64` vertices: front is where `n` points.
-fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
-    if !g.exact_f64 || !g.usable {
-        return None;
-    }
-    let (a, b, c) = (&g.verts[0], &g.verts[1], &g.verts[2]);
-    let e1: V3 = [&b[0] - &a[0], &b[1] - &a[1], &b[2] - &a[2]];
-    let e2: V3 = [&c[0] - &a[0], &c[1] - &a[1], &c[2] - &a[2]];
-    let nn = cross(&e1, &e2);
-    // orient3d(a, b, c, w) = −((b − a) × (c − a)) · (w − a).
-    let front = match crate::kernel::exact::sign(&sight::dot3(&nn, n)) {
-        Sign::Positive => Sign::Negative,
-        Sign::Negative => Sign::Positive,
-        Sign::Zero => return None,
-    };
-    Some(Plane3::new([g.approx[0], g.approx[1], g.approx[2]], front))
-}
-
 /// The separating planes of portals `a` (crossed first) and `b` (crossed
 /// later), both with exact `f64` vertices and `b` strictly in front of
 /// `a`'s plane (so the closed polygons are disjoint): planes through an
@@ -460,12 +407,12 @@ fn portal_plane(g: &sight::Geom, n: &V3) -> Option<Plane3> {
 /// through them is *strictly* in front from its crossing of `b` on.
 fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
     // Which signs `orient3d(e0, e1, v, ·)` takes on `poly`: (some
-    // positive, some negative), stopping once both occur. The plane's own
-    // points (`skip`) are zeros by construction and are not tested.
-    let signs = |plane: &Orient3dPlane, poly: &[[f64; 3]], skip: [usize; 2]| {
+    // positive, some negative), stopping once both occur. Points known to
+    // lie in the plane (`zero`) are not tested.
+    let signs = |plane: &Orient3dPlane, poly: &[[f64; 3]], zero: &dyn Fn(usize) -> bool| {
         let (mut pos, mut neg) = (false, false);
         for (k, &w) in poly.iter().enumerate() {
-            if skip.contains(&k) {
+            if zero(k) {
                 continue;
             }
             match plane.sign(w) {
@@ -479,24 +426,39 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
         }
         (pos, neg)
     };
+    // Which vertices of each polygon lie in the other's plane (exactly
+    // planar polygons, so the plane of their first three vertices). A
+    // candidate plane through an edge of one and a vertex in that one's
+    // plane is that plane (or degenerate): every vertex of the edge's
+    // polygon, and every vertex of the other one in that plane, is a zero
+    // there. Those are the exact zeros real maps are full of (portals
+    // sharing edges and planes), each of which the filter would send to
+    // the adaptive predicate.
+    let in_plane_of = |p: &[[f64; 3]], q: &[[f64; 3]]| -> SmallVec<[bool; 16]> {
+        let plane = Orient3dPlane::new(p[0], p[1], p[2]);
+        q.iter().map(|&w| plane.sign(w) == Sign::Zero).collect()
+    };
+    let (b_in_a, a_in_b) = (in_plane_of(a, b), in_plane_of(b, a));
     let mut out = Vec::new();
-    for (of_a, edge_of, other) in [(true, a, b), (false, b, a)] {
+    for (of_a, edge_of, other, other_in) in [(true, a, b, &b_in_a), (false, b, a, &a_in_b)] {
         let m = edge_of.len();
         for i in 0..m {
             let (e0, e1) = (edge_of[i], edge_of[(i + 1) % m]);
             for (vi, &v) in other.iter().enumerate() {
                 let plane = Orient3dPlane::new(e0, e1, v);
-                let (on_edge, on_other) = ([i, (i + 1) % m], [vi, vi]);
-                let (skip_a, skip_b) = if of_a {
-                    (on_edge, on_other)
+                let own = other_in[vi];
+                let edge_zero = |k: usize| own || k == i || k == (i + 1) % m;
+                let other_zero = |k: usize| k == vi || (own && other_in[k]);
+                let (zero_a, zero_b): (&dyn Fn(usize) -> bool, &dyn Fn(usize) -> bool) = if of_a {
+                    (&edge_zero, &other_zero)
                 } else {
-                    (on_other, on_edge)
+                    (&other_zero, &edge_zero)
                 };
-                let (a_pos, a_neg) = signs(&plane, a, skip_a);
+                let (a_pos, a_neg) = signs(&plane, a, zero_a);
                 if a_pos && a_neg {
                     continue;
                 }
-                let (b_pos, b_neg) = signs(&plane, b, skip_b);
+                let (b_pos, b_neg) = signs(&plane, b, zero_b);
                 // `a` on the closed back side (strictly, some vertex, for
                 // open lines), `b` on the closed front side and not in
                 // the plane.
@@ -785,7 +747,7 @@ impl Ctx<'_> {
         let lines = self.lines;
         for l in levels.iter() {
             let d = directed(self.model, l.step.portal, l.step.into);
-            let behind = match &self.planes[d] {
+            let behind = match self.plane(d) {
                 Some(pl) if g.exact_f64 => pl.all_behind(&g.approx, lines),
                 // Polygons without exact `f64` vertices: the same test on
                 // the grid, in big integers.
@@ -1490,6 +1452,12 @@ fn run_with(
         );
         let nodes: usize = runs.iter().map(|r| r.trie.nodes.len()).sum();
         eprintln!("exact walk: {nodes} visible sequences kept for later walks");
+        eprintln!(
+            "exact walk: separator cache holds {} entries and planes (cap {SEP_CACHE_ITEMS}); \
+             {} pairs computed past it",
+            ctx.sep_items.load(Ordering::Relaxed),
+            ctx.sep_uncached.load(Ordering::Relaxed)
+        );
     }
     // Per source: itself and the union of its portals' reach; the witness
     // of a pair is the first exact one over the portals in neighbour order,

@@ -55,6 +55,7 @@ use super::pvs::Lines;
 use super::{hull_2d, Model, Portal};
 use crate::kernel::exact::{self, decompose};
 use crate::kernel::fixed::{self, Entry};
+use crate::kernel::predicates::Orient3dPlane;
 use crate::kernel::Sign;
 
 /// An exact vector of three big integers.
@@ -397,6 +398,9 @@ pub(crate) struct Step {
     /// Approximate plane in real coordinates: `nf · x = cf`.
     pub nf: [f64; 3],
     pub cf: f64,
+    /// The plane, filtered, when the portal has exact `f64` vertices: its
+    /// [`Plane3::side`] is the sign of `n · X − c`.
+    pub plane: Option<Plane3>,
 }
 
 /// The exact geometry of a model.
@@ -629,6 +633,71 @@ fn probe(p: &V3, k: u32, n: &V3) -> [BigInt; 6] {
     pi_of(&u, &m)
 }
 
+/// A plane through three exact `f64` points with the sign that its front
+/// side has under `orient3d(a, b, c, ·)` (filtered once per plane:
+/// [`Orient3dPlane`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Plane3 {
+    pub o: Orient3dPlane,
+    pub front: Sign,
+}
+
+impl Plane3 {
+    /// The plane through `pts` whose front side has sign `front`.
+    pub fn new(pts: [[f64; 3]; 3], front: Sign) -> Plane3 {
+        let [a, b, c] = pts;
+        Plane3 {
+            o: Orient3dPlane::new(a, b, c),
+            front,
+        }
+    }
+
+    /// The exact sign of the plane's function at `w`: positive in front.
+    pub fn side(&self, w: [f64; 3]) -> Sign {
+        match self.o.sign(w) {
+            Sign::Zero => Sign::Zero,
+            s if s == self.front => Sign::Positive,
+            _ => Sign::Negative,
+        }
+    }
+
+    /// Whether every point of `pts` lies strictly behind the plane
+    /// ([`Lines::Closed`]), or on its closed back side ([`Lines::Open`]).
+    /// One filtered pass first: a point certainly in front settles it.
+    pub fn all_behind(&self, pts: &[[f64; 3]], lines: Lines) -> bool {
+        let mut unsure = false;
+        for &w in pts {
+            match self.o.filtered(w) {
+                Some(s) if s == self.front => return false,
+                Some(_) => {}
+                None => unsure = true,
+            }
+        }
+        !unsure
+            || pts.iter().all(|&w| {
+                let s = self.o.sign(w);
+                s != self.front && (s != Sign::Zero || lines == Lines::Open)
+            })
+    }
+}
+
+/// The plane of a portal crossed forward along `n` (grid), when its polygon
+/// has exact `f64` vertices: front is where `n` points.
+fn portal_plane(g: &Geom, n: &V3) -> Option<Plane3> {
+    if !g.exact_f64 || !g.usable {
+        return None;
+    }
+    let (a, b, c) = (&g.verts[0], &g.verts[1], &g.verts[2]);
+    let nn = cross3(&sub3(b, a), &sub3(c, a));
+    // orient3d(a, b, c, w) = −((b − a) × (c − a)) · (w − a).
+    let front = match exact::sign(&dot3(&nn, n)) {
+        Sign::Positive => Sign::Negative,
+        Sign::Negative => Sign::Positive,
+        Sign::Zero => return None,
+    };
+    Some(Plane3::new([g.approx[0], g.approx[1], g.approx[2]], front))
+}
+
 fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
     let m = g.verts.len();
     let mut rows: Vec<Row> = (0..m)
@@ -648,6 +717,7 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
     debug_assert!(rows.iter().all(|r| r.side(&pr) == Sign::Positive));
     let c = dot3(&n, &g.verts[0]);
     let (nf, cf) = real_plane(&n, &c, grid);
+    let plane = portal_plane(g, &n);
     Step {
         portal,
         into,
@@ -660,6 +730,7 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
             .collect(),
         nf,
         cf,
+        plane,
     }
 }
 
@@ -679,11 +750,14 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
 /// the clip row of a touching portal is zero on every line that passes.
 pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Step> {
     let g = &geom.portals[next.portal];
-    let s: Vec<Sign> = g
-        .verts
-        .iter()
-        .map(|v| exact::sign(&(dot3(&prev.n, v) - &prev.c)))
-        .collect();
+    let s: Vec<Sign> = match &prev.plane {
+        Some(pl) if g.exact_f64 => g.approx.iter().map(|&w| pl.side(w)).collect(),
+        _ => g
+            .verts
+            .iter()
+            .map(|v| exact::sign(&(dot3(&prev.n, v) - &prev.c)))
+            .collect(),
+    };
     let touching = !s.contains(&Sign::Positive);
     if touching && !s.contains(&Sign::Zero) {
         return None;
