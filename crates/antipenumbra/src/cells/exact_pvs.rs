@@ -87,7 +87,8 @@
 //!    portal of the sequence (strictly for open lines). They find a line
 //!    deep inside wide sequences, which the parent's witness, running
 //!    near an edge of the parent's portals, often misses;
-//! 3. exact side tests (`orient3d` on exact `f64` vertices) that prove no
+//! 3. exact side tests (`orient3d` on exact `f64` vertices, each plane
+//!    filtered once: [`Orient3dPlane`]) that prove no
 //!    line passes: the new portal lies strictly behind the plane of a
 //!    portal crossed before, or behind a separating plane of two portals
 //!    crossed before (planes through an edge of one and a vertex of the
@@ -105,7 +106,8 @@
 //!    later portal). The separating planes of a directed portal and a
 //!    later portal depend on nothing else, so all walks share them through
 //!    a cache in the run's context (capped at `SEP_CACHE_ITEMS` entries
-//!    and planes; past it they are computed again);
+//!    and planes; past it they are computed again), and each walk level
+//!    keeps its planes with their filters;
 //! 4. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
 //!    exactly on every portal of the sequence (strictly for open lines);
@@ -272,17 +274,22 @@ struct Ctx<'a> {
     /// Pairs whose separating planes were computed but not kept (the
     /// cache full), for `AP_EXACT_STATS`.
     sep_uncached: AtomicUsize,
+    /// Cones extended from their parent's and built from all rows, for
+    /// `AP_EXACT_STATS`.
+    cones: [AtomicUsize; 2],
 }
 
 /// One directed portal's cached separating planes, by later portal
 /// (`None`: none apply).
 type SepCache = FxHashMap<u32, Option<Arc<[Sep]>>>;
 
-/// The separator cache holds at most this many entries plus planes (an
-/// entry takes about 40 bytes with the table's overhead, a plane 12, so at
-/// most about 80 MB); past it, separating planes are computed again when
-/// needed.
-const SEP_CACHE_ITEMS: usize = 1 << 21;
+/// The separator cache holds at most this many entries plus planes; past
+/// it, separating planes are computed again when needed. On `lqdm13_a3`
+/// an item costs about 17 bytes with the table's overhead (peak memory
+/// grew by 15 MB for 0.9 M more items), so the cap is about 140 MB; at the
+/// earlier cap of `2^21` the whole map computed most pairs again (a
+/// twentieth of its sources alone needs 3 M items).
+const SEP_CACHE_ITEMS: usize = 1 << 23;
 
 impl<'a> Ctx<'a> {
     /// The walk's context: the portal planes of `geom`'s directed portals.
@@ -300,6 +307,7 @@ impl<'a> Ctx<'a> {
             seps: (0..geom.steps.len()).map(|_| Mutex::default()).collect(),
             sep_items: AtomicUsize::new(0),
             sep_uncached: AtomicUsize::new(0),
+            cones: Default::default(),
         }
     }
 
@@ -871,8 +879,12 @@ impl Ctx<'_> {
             None
         };
         let cone = match parent {
-            Some(parent) if !parent.has_lineality() => parent.extended(&step.rows, n as u16),
+            Some(parent) if !parent.has_lineality() => {
+                self.cones[0].fetch_add(1, Ordering::Relaxed);
+                parent.extended(&step.rows, n as u16)
+            }
             _ => {
+                self.cones[1].fetch_add(1, Ordering::Relaxed);
                 let mut steps: Vec<&Step> = levels.iter().map(|l| &l.step).collect();
                 steps.push(step);
                 build_cone(&steps, self.geom.grid)?
@@ -940,8 +952,12 @@ impl Ctx<'_> {
             None
         };
         let cone = match parent {
-            Some(p) if !p.has_lineality() => Some(p.extended(&levels[i].step.rows, i as u16)),
+            Some(p) if !p.has_lineality() => {
+                self.cones[0].fetch_add(1, Ordering::Relaxed);
+                Some(p.extended(&levels[i].step.rows, i as u16))
+            }
             _ => {
+                self.cones[1].fetch_add(1, Ordering::Relaxed);
                 let steps: Vec<&Step> = levels[..=i].iter().map(|l| &l.step).collect();
                 build_cone(&steps, self.geom.grid)
             }
@@ -1452,6 +1468,11 @@ fn run_with(
         );
         let nodes: usize = runs.iter().map(|r| r.trie.nodes.len()).sum();
         eprintln!("exact walk: {nodes} visible sequences kept for later walks");
+        eprintln!(
+            "exact walk: cones extended {}, built from all rows {}",
+            ctx.cones[0].load(Ordering::Relaxed),
+            ctx.cones[1].load(Ordering::Relaxed)
+        );
         eprintln!(
             "exact walk: separator cache holds {} entries and planes (cap {SEP_CACHE_ITEMS}); \
              {} pairs computed past it",
