@@ -900,23 +900,22 @@ impl Cone {
             return None;
         }
         let row = &self.rows[h as usize];
-        let n = norm(&row.approx);
-        if !(n > 0.0 && n.is_finite()) {
+        let u = row.unit;
+        if u == [0.0; 6] {
             return None;
         }
-        let u = row.approx.map(|v| v / n);
         (0..h).find_map(|k| {
             if self.tags[k as usize] == ARTIFICIAL {
                 return None;
             }
-            let o = &self.rows[k as usize];
-            let m = norm(&o.approx);
-            let d: f64 = (0..6).map(|j| (o.approx[j] / m - u[j]).abs()).sum();
-            let e: f64 = (0..6).map(|j| (o.approx[j] / m + u[j]).abs()).sum();
+            let o = &self.rows[k as usize].unit;
+            let d: f64 = (0..6).map(|j| (o[j] - u[j]).abs()).sum();
+            let e: f64 = (0..6).map(|j| (o[j] + u[j]).abs()).sum();
             if !(d < 1e-6 || e < 1e-6) {
                 return None;
             }
-            exact::proportional(&row.exact, &o.exact).map(|positive| (k, positive))
+            exact::proportional(&row.exact, &self.rows[k as usize].exact)
+                .map(|positive| (k, positive))
         })
     }
 
@@ -970,6 +969,19 @@ impl Cone {
                     })
                     .collect()
             });
+        // The rays' bases as bit sets (five independent rows each).
+        let bases: Option<SmallVec<[Bits; 64]>> = bitsets.as_ref().map(|_| {
+            self.rays
+                .iter()
+                .map(|r| {
+                    let mut b = [0u64; BITS_WORDS];
+                    for &t in &r.basis {
+                        b[t as usize / 64] |= 1 << (t % 64);
+                    }
+                    b
+                })
+                .collect()
+        });
         // Words of the bit sets in use.
         let nw = self.rows.len().div_ceil(64).max(1);
         for &p in &pos {
@@ -979,13 +991,20 @@ impl Cone {
                     if c[..nw].iter().map(|w| w.count_ones()).sum::<u32>() < 4 {
                         continue;
                     }
-                    // A ray tight on exactly five rows has them as its
-                    // independent basis, so four common rows have rank 4:
-                    // the face they cut out is two-dimensional, its two
-                    // extreme rays are `p` and `m`, and no other ray can
-                    // block them.
-                    let simple = self.rays[p].tight.len() == 5 || self.rays[m].tight.len() == 5;
-                    let blocked = !simple
+                    // Four common rows from either ray's basis (independent)
+                    // give the common rows rank 4, the most two distinct
+                    // rays allow: the face they cut out lies in a plane,
+                    // it is two-dimensional with `p` and `m` its two
+                    // extreme rays, and no other ray can block them.
+                    let bases = bases.as_ref().expect("with the bit sets");
+                    let in_basis = |a: usize| {
+                        (0..nw)
+                            .map(|w| (c[w] & bases[a][w]).count_ones())
+                            .sum::<u32>()
+                            >= 4
+                    };
+                    let blocked = !in_basis(p)
+                        && !in_basis(m)
                         && bs
                             .iter()
                             .enumerate()

@@ -78,6 +78,10 @@ pub(crate) struct Row {
     /// `exact` as fixed-width entries when every entry is below
     /// `2^ENTRY_BITS` in magnitude (the cone's fixed-width exact path).
     pub ent: Option<[Entry; 6]>,
+    /// `approx` scaled to unit length (zero when it has none), for the
+    /// cone's quick look for proportional rows (a guess, confirmed
+    /// exactly).
+    pub unit: [f64; 6],
 }
 
 /// `2^k` as an `f64` (0 or infinity out of range).
@@ -224,6 +228,12 @@ impl Row {
         } else {
             [0.0; 6]
         };
+        let n = approx.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let unit = if n > 0.0 && n.is_finite() {
+            approx.map(|v| v / n)
+        } else {
+            [0.0; 6]
+        };
         Row {
             exact,
             approx,
@@ -231,6 +241,7 @@ impl Row {
             mag,
             filter,
             ent,
+            unit,
         }
     }
 
@@ -254,6 +265,7 @@ impl Row {
             mag: self.mag,
             filter: self.filter,
             ent: self.ent.map(|v| v.map(|x| x.negated())),
+            unit: self.unit.map(|v| -v),
         }
     }
 
