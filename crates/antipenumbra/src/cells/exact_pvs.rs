@@ -314,20 +314,15 @@ impl<'a> Ctx<'a> {
     /// The separating planes of directed portal `a` (crossed first) and
     /// portal `b` (crossed later), when both have exact `f64` vertices and
     /// `b` lies strictly in front of `a`'s plane ([`separators`]); cached.
-    /// The plane of directed portal `d`, when its polygon has exact `f64`
-    /// vertices.
-    fn plane(&self, d: usize) -> Option<&Plane3> {
-        self.geom.steps[d].as_ref()?.plane.as_ref()
-    }
-
     fn separators_of(&self, a: usize, b: usize) -> Option<Arc<[Sep]>> {
         if let Some(hit) = self.seps[a].lock().expect("no panics").get(&(b as u32)) {
             return hit.clone();
         }
         let (ga, gb) = (&self.geom.portals[a / 2], &self.geom.portals[b]);
-        let apart = match self.plane(a) {
+        let plane = self.geom.steps[a].as_ref().and_then(|s| s.plane.as_ref());
+        let apart = match plane {
             Some(pl) if ga.exact_f64 && gb.exact_f64 => {
-                gb.approx.iter().all(|&w| pl.o.sign(w) == pl.front)
+                gb.approx.iter().all(|&w| pl.side(w) == Sign::Positive)
             }
             _ => false,
         };
@@ -383,7 +378,8 @@ struct Level {
 /// A separating plane of two portals `a`, `b` by vertex indices: through
 /// edge `i` (vertices `i`, `i + 1`) of `a` (`of_a`) or of `b`, and vertex
 /// `v` of the other; `front` as in [`Plane3`]. (Twelve bytes where the
-/// plane takes eighty: the run caches many.)
+/// filtered plane takes 128: the run caches many; walk levels keep the
+/// planes of their own pairs.)
 #[derive(Debug, Clone, Copy)]
 struct Sep {
     i: u32,
@@ -754,8 +750,7 @@ impl Ctx<'_> {
         let g = &self.geom.portals[step.portal];
         let lines = self.lines;
         for l in levels.iter() {
-            let d = directed(self.model, l.step.portal, l.step.into);
-            let behind = match self.plane(d) {
+            let behind = match &l.step.plane {
                 Some(pl) if g.exact_f64 => pl.all_behind(&g.approx, lines),
                 // Polygons without exact `f64` vertices: the same test on
                 // the grid, in big integers.

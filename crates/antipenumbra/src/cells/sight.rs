@@ -650,8 +650,8 @@ fn probe(p: &V3, k: u32, n: &V3) -> [BigInt; 6] {
 /// [`Orient3dPlane`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Plane3 {
-    pub o: Orient3dPlane,
-    pub front: Sign,
+    o: Orient3dPlane,
+    front: Sign,
 }
 
 impl Plane3 {
