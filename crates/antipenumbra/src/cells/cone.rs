@@ -425,6 +425,15 @@ fn intersect(a: &[u32], b: &[u32]) -> Tight {
     out
 }
 
+/// Row indices (below `64 · BITS_WORDS`) as a bit set.
+fn bits_of(rows: &[u32]) -> Bits {
+    let mut b = [0u64; BITS_WORDS];
+    for &t in rows {
+        b[t as usize / 64] |= 1 << (t % 64);
+    }
+    b
+}
+
 fn insert_sorted(v: &mut Tight, x: u32) {
     if let Err(p) = v.binary_search(&x) {
         v.insert(p, x);
@@ -954,34 +963,16 @@ impl Cone {
             .filter(|&i| signs[i] == Sign::Negative)
             .collect();
         let mut created = Vec::new();
-        // The tight sets as bit sets (when the rows fit), for the
-        // combinatorial adjacency test.
-        let bitsets: Option<SmallVec<[Bits; 64]>> =
-            (self.rows.len() <= 64 * BITS_WORDS).then(|| {
-                self.rays
-                    .iter()
-                    .map(|r| {
-                        let mut b = [0u64; BITS_WORDS];
-                        for &t in &r.tight {
-                            b[t as usize / 64] |= 1 << (t % 64);
-                        }
-                        b
-                    })
-                    .collect()
-            });
-        // The rays' bases as bit sets (five independent rows each).
-        let bases: Option<SmallVec<[Bits; 64]>> = bitsets.as_ref().map(|_| {
-            self.rays
-                .iter()
-                .map(|r| {
-                    let mut b = [0u64; BITS_WORDS];
-                    for &t in &r.basis {
-                        b[t as usize / 64] |= 1 << (t % 64);
-                    }
-                    b
-                })
-                .collect()
-        });
+        // The tight sets and the bases (five independent rows each) as bit
+        // sets, when the rows fit, for the combinatorial adjacency test.
+        type Sets = Option<SmallVec<[Bits; 64]>>;
+        let (bitsets, bases): (Sets, Sets) = if self.rows.len() <= 64 * BITS_WORDS {
+            let tight = self.rays.iter().map(|r| bits_of(&r.tight)).collect();
+            let bases = self.rays.iter().map(|r| bits_of(&r.basis)).collect();
+            (Some(tight), Some(bases))
+        } else {
+            (None, None)
+        };
         // Words of the bit sets in use.
         let nw = self.rows.len().div_ceil(64).max(1);
         for &p in &pos {
