@@ -285,8 +285,9 @@ type SepCache = FxHashMap<u32, Option<Arc<[Sep]>>>;
 
 /// The separator cache holds at most this many entries plus planes; past
 /// it, separating planes are computed again when needed. On `lqdm13_a3`
-/// an item costs about 17 bytes with the table's overhead (peak memory
-/// grew by 15 MB for 0.9 M more items), so the cap is about 140 MB; at the
+/// an item costs about 18 bytes with the table's overhead (the whole map's
+/// peak memory grew by 115 MB for 6.3 M more items), so the cap is about
+/// 150 MB; at the
 /// earlier cap of `2^21` the whole map computed most pairs again (a
 /// twentieth of its sources alone needs 3 M items).
 const SEP_CACHE_ITEMS: usize = 1 << 23;

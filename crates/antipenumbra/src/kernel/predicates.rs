@@ -124,11 +124,6 @@ impl Orient3dPlane {
         }
     }
 
-    /// The three points the plane was made from.
-    pub fn points(&self) -> [[f64; 3]; 3] {
-        self.pts
-    }
-
     /// The sign of `orient3d(a, b, c, w)` when the filter decides it;
     /// `None` otherwise (never a wrong sign; NaN and overflow decline).
     #[inline]
