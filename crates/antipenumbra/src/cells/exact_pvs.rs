@@ -153,6 +153,22 @@
 //! `lqdm13_a3.prt` did before [`Cone::decide`] searched totally isotropic
 //! faces: test `cone_of_a_grazing_chain_is_visible`.)
 //!
+//! *Cells out of reach.* Each new level also drops from its subtree's
+//! bound the cells still sought whose every portal lies behind one of its
+//! side-test planes (its portal's plane, or a separating plane of an
+//! earlier portal and its own: [`Ctx::out_of_reach`]). A line through the
+//! sequence is on the closed front side of each such plane from its
+//! crossing of the level's portal on, so it enters no such cell at any
+//! depth below. The cell's portals are tested as one point set (exact
+//! vertices, or for windings without exact `f64` vertices the corners of
+//! tight `f64` boxes around each exact vertex: [`sight::enclosing_points`]),
+//! so a plane must hold them all. Without it, a walk went on through every
+//! visible sequence towards cells it could never reach until each was
+//! proven hidden extension by extension; with it the whole `lqdm13_a3`
+//! explores 5.0 M sequences instead of 16.0 M, and `start.prt` 264k instead
+//! of 642k, with the same output (tests `cells_out_of_reach_are_not_entered`,
+//! `dropping_cells_out_of_reach_keeps_results`).
+//!
 //! A finished walk also keeps its *pair reach*: for each portal `e` entered
 //! first, a superset of the cells that lines through `d` and then `e` reach
 //! (the cells found below `e`, and the bounds of subtrees below `e` skipped
@@ -277,6 +293,13 @@ struct Ctx<'a> {
     /// Cones extended from their parent's and built from all rows, for
     /// `AP_EXACT_STATS`.
     cones: [AtomicUsize; 2],
+    /// Per cell, points whose convex hull holds every portal of the cell
+    /// that a line can cross (`None`: some portal has vertices too far
+    /// from their `f64` roundings): see [`Ctx::out_of_reach`].
+    cell_pts: Vec<Option<Vec<[f64; 3]>>>,
+    /// Whether walks drop cells out of reach from their bounds (on; tests
+    /// compare with walks that do not).
+    drop_cells: bool,
 }
 
 /// One directed portal's cached separating planes, by later portal
@@ -309,6 +332,25 @@ impl<'a> Ctx<'a> {
             sep_items: AtomicUsize::new(0),
             sep_uncached: AtomicUsize::new(0),
             cones: Default::default(),
+            cell_pts: (0..model.cells)
+                .map(|c| {
+                    let mut pts: Vec<[f64; 3]> = Vec::new();
+                    for &(p, _) in model.neighbors(c) {
+                        let g = &geom.portals[p];
+                        if !g.usable {
+                            // (Never crossed: the walk has no step for it.)
+                            continue;
+                        }
+                        for v in sight::enclosing_points(g, geom.grid)? {
+                            if !pts.contains(&v) {
+                                pts.push(v);
+                            }
+                        }
+                    }
+                    Some(pts)
+                })
+                .collect(),
+            drop_cells: true,
         }
     }
 
@@ -692,8 +734,9 @@ impl PortalRun {
 /// whose cheap candidates all failed (built again from precise roundings);
 /// the extensions dropped with no test by a suffix's node in a finished
 /// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]); by a
-/// beam's line ([`beam`]).
-type Stats = [u64; 10];
+/// beam's line ([`beam`]); and the cells dropped from subtrees' bounds as
+/// out of reach ([`Ctx::out_of_reach`]).
+type Stats = [u64; 11];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
@@ -775,21 +818,7 @@ impl Ctx<'_> {
         // Separating planes of each pair of portals crossed so far, the
         // last one's pairs first (they are the tightest most often).
         for j in (1..n).rev() {
-            if levels[j].seps.is_none() {
-                let later = levels[j].step.portal;
-                let vb = &self.geom.portals[later].approx;
-                let seps = levels[..j]
-                    .iter()
-                    .filter_map(|l| {
-                        let d = directed(self.model, l.step.portal, l.step.into);
-                        let va = &self.geom.portals[l.step.portal].approx;
-                        let seps = self.separators_of(d, later)?;
-                        Some(seps.iter().map(|sp| sp.plane(va, vb)).collect::<Vec<_>>())
-                    })
-                    .flatten()
-                    .collect();
-                levels[j].seps = Some(seps);
-            }
+            self.ensure_seps(levels, j);
             let behind = levels[j]
                 .seps
                 .as_ref()
@@ -801,6 +830,58 @@ impl Ctx<'_> {
             }
         }
         false
+    }
+
+    /// Makes sure `levels[j].seps` holds the separating planes of each
+    /// earlier portal and level `j`'s, with their filters.
+    fn ensure_seps(&self, levels: &mut [Level], j: usize) {
+        if levels[j].seps.is_some() {
+            return;
+        }
+        let seps = self.seps_before(levels[..j].iter().map(|l| &l.step), levels[j].step.portal);
+        levels[j].seps = Some(seps);
+    }
+
+    /// The separating planes of each portal crossed in `earlier` and
+    /// portal `later` ([`Ctx::separators_of`]), with their filters.
+    fn seps_before<'s>(
+        &self,
+        earlier: impl Iterator<Item = &'s Step>,
+        later: usize,
+    ) -> Vec<Plane3> {
+        let vb = &self.geom.portals[later].approx;
+        earlier
+            .filter_map(|st| {
+                let d = directed(self.model, st.portal, st.into);
+                let va = &self.geom.portals[st.portal].approx;
+                let seps = self.separators_of(d, later)?;
+                Some(seps.iter().map(|sp| sp.plane(va, vb)).collect::<Vec<_>>())
+            })
+            .flatten()
+            .collect()
+    }
+
+    /// Whether no line through a sequence gets to `cell` after crossing
+    /// its last portal: every portal of the cell lies strictly behind (for
+    /// [`Lines::Open`], on the closed back side of) that portal's `plane`
+    /// or one of its separating planes `seps` with an earlier portal
+    /// ([`Ctx::seps_before`]). These are the side tests of
+    /// [`Ctx::hidden`]: a line through the sequence is on the closed front
+    /// side of each of them from its crossing of the level's portal on, so
+    /// it crosses no portal behind one later, at any depth — and a cell is
+    /// entered only through one of its portals. One plane must hold all
+    /// of the cell's portals (the hull of [`Ctx::cell_pts`]); a portal
+    /// hidden by one plane and another by a second keep the cell (on
+    /// `lqdm13_a3`, testing portal by portal dropped no more).
+    fn out_of_reach(&self, plane: Option<&Plane3>, seps: &[Plane3], cell: u32) -> bool {
+        let Some(pts) = &self.cell_pts[cell as usize] else {
+            return false;
+        };
+        let lines = self.lines;
+        plane
+            .into_iter()
+            .chain(seps)
+            .any(|pl| pl.all_behind(pts, lines))
     }
 
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
@@ -1047,7 +1128,7 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 10],
+            stats: [0; 11],
             pairs: Vec::new(),
             trie: Trie::default(),
         };
@@ -1292,6 +1373,25 @@ impl Ctx<'_> {
                 beams,
             });
             cursor.push(0);
+            // The cells still sought below the new level that its side
+            // tests put out of reach leave its bound, so that the walk stops
+            // once the rest is settled (settled cells stay: the walk must
+            // still enter them to get further).
+            let j = levels.len() - 1;
+            if let (true, Some(b)) = (self.drop_cells && j >= 1, levels[j].bound.clone()) {
+                self.ensure_seps(&mut levels, j);
+                let (plane, seps) = (levels[j].step.plane.as_ref(), levels[j].seps.as_deref());
+                let seps = seps.expect("built");
+                let keep: Vec<u32> = b
+                    .iter()
+                    .copied()
+                    .filter(|&c| settled(&found, c) || !self.out_of_reach(plane, seps, c))
+                    .collect();
+                if keep.len() < b.len() {
+                    out.stats[10] += (b.len() - keep.len()) as u64;
+                    levels[j].bound = Some(Rc::from(keep));
+                }
+            }
         }
         pairs.sort_unstable_by_key(|(e, _)| *e);
         out.pairs = pairs;
@@ -1374,11 +1474,12 @@ pub(crate) fn run(
     progress: Option<&(dyn Fn() + Sync)>,
     lines: Lines,
 ) -> ExactRun {
-    run_with(model, bounds, sources, progress, Some(WINDOW), lines)
+    run_with(model, bounds, sources, progress, Some(WINDOW), lines, true)
 }
 
 /// [`run`] with the reuse of finished walks' reach behind `window`
-/// positions, or without any reuse (`None`).
+/// positions, or without any reuse (`None`), and with cells out of reach
+/// dropped from the bounds ([`Ctx::out_of_reach`]) or not.
 fn run_with(
     model: &Model,
     bounds: Option<&Bounds>,
@@ -1386,9 +1487,11 @@ fn run_with(
     progress: Option<&(dyn Fn() + Sync)>,
     window: Option<usize>,
     lines: Lines,
+    drop_cells: bool,
 ) -> ExactRun {
     let geom = Geometry::new(model);
-    let ctx = Ctx::new(model, &geom, bounds, lines);
+    let mut ctx = Ctx::new(model, &geom, bounds, lines);
+    ctx.drop_cells = drop_cells;
     // The directed portals out of the sources, small bounds first (so that
     // the walks with large ones can prune with finished reach).
     let mut wanted = vec![false; 2 * model.portals.len()];
@@ -1446,7 +1549,7 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 10];
+        let mut t: Stats = [0; 11];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
@@ -1461,6 +1564,10 @@ fn run_with(
             "exact walk: extensions dropped untested by finished walks' trees: {} by a suffix, \
              {} by the reversal",
             t[7], t[8]
+        );
+        eprintln!(
+            "exact walk: cells dropped from subtrees' bounds as out of reach: {}",
+            t[10]
         );
         let nodes: usize = runs.iter().map(|r| r.trie.nodes.len()).sum();
         eprintln!("exact walk: {nodes} visible sequences kept for later walks");
@@ -1524,6 +1631,7 @@ mod tests {
     use super::*;
     use crate::cells::building::{self, BuildingOptions};
     use crate::cells::Portal;
+    use crate::kernel::exact;
 
     /// A shipped portal file of `../shared/data/librequake/`, parsed.
     fn shipped_prt(name: &str) -> Model {
@@ -1572,9 +1680,9 @@ mod tests {
             .num_threads(2)
             .build()
             .unwrap();
-        let none = pool.install(|| run_with(m, None, &all, None, None, lines));
-        let some = pool.install(|| run_with(m, None, &all, None, Some(WINDOW), lines));
-        let most = pool.install(|| run_with(m, None, &all, None, Some(0), lines));
+        let none = pool.install(|| run_with(m, None, &all, None, None, lines, true));
+        let some = pool.install(|| run_with(m, None, &all, None, Some(WINDOW), lines, true));
+        let most = pool.install(|| run_with(m, None, &all, None, Some(0), lines, true));
         for r in [&some, &most] {
             assert_eq!(r.visible, none.visible);
             assert_eq!(r.witnesses, none.witnesses);
@@ -1676,6 +1784,124 @@ mod tests {
             let m = sub_model(&shipped_prt(name), start, cells);
             let (own, reuse) = check_pairs(&m, Lines::Closed);
             assert!(reuse <= own, "{name}: {reuse} vs {own}");
+        }
+    }
+
+    /// Every cell that [`Ctx::out_of_reach`] puts out of reach below a
+    /// sequence is one that no line through the sequence enters: checked at
+    /// every visible sequence of walks on their own (no bounds, so nothing
+    /// is dropped or skipped, and their trees hold every visible sequence
+    /// with the cells entered below it), for every cell of the model.
+    /// Returns how many (sequence, cell) pairs were put out of reach, and
+    /// how many were tested.
+    fn check_out_of_reach(m: &Model, lines: Lines) -> (usize, usize) {
+        let geom = Geometry::new(m);
+        let ctx = Ctx::new(m, &geom, None, lines);
+        let (mut out, mut all) = (0, 0);
+        for d in 0..2 * m.portals.len() {
+            let Some(first) = geom.steps[d].as_ref() else {
+                continue;
+            };
+            let t = ctx.portal_walk(d, &|_| None).trie;
+            let mut stack: Vec<(u32, Vec<&Step>)> = vec![(0, vec![first])];
+            while let Some((k, path)) = stack.pop() {
+                if let [earlier @ .., last] = path.as_slice() {
+                    if !earlier.is_empty() {
+                        let seps = ctx.seps_before(earlier.iter().copied(), last.portal);
+                        let end = t.nodes[k as usize].end as usize;
+                        let below = &t.events[k as usize + 1..end];
+                        for c in 0..m.cells as u32 {
+                            all += 1;
+                            if ctx.out_of_reach(last.plane.as_ref(), &seps, c) {
+                                out += 1;
+                                assert!(
+                                    !below.contains(&c),
+                                    "walk {d}, sequence {:?}: cell {c} is entered below it",
+                                    path.iter().map(|s| s.portal).collect::<Vec<_>>()
+                                );
+                            }
+                        }
+                    }
+                }
+                for c in t.children(k) {
+                    let dp = t.nodes[c as usize].dp as usize;
+                    let mut p = path.clone();
+                    p.push(geom.steps[dp].as_ref().expect("a visible step"));
+                    stack.push((c, p));
+                }
+            }
+        }
+        (out, all)
+    }
+
+    #[test]
+    fn cells_out_of_reach_are_not_entered() {
+        for (name, start, cells) in [("lqdm13_a3.prt", 0, 30), ("start.prt", 40, 20)] {
+            let m = sub_model(&shipped_prt(name), start, cells);
+            for lines in [Lines::Closed, Lines::Open] {
+                let (out, all) = check_out_of_reach(&m, lines);
+                assert!(out > 0 && out < all, "{name}, {lines:?}: {out} of {all}");
+            }
+        }
+    }
+
+    /// The boxes around inexact vertices ([`sight::bracket`]) hold the exact
+    /// grid vertex between two neighbouring `f64` values (or on one), checked
+    /// in big integers on every inexact portal of `start.prt`; exact
+    /// portals keep their vertices.
+    #[test]
+    fn brackets_hold_the_exact_vertices() {
+        let m = shipped_prt("start.prt");
+        let geom = Geometry::new(&m);
+        let mut inexact = 0;
+        for g in &geom.portals {
+            let pts = sight::enclosing_points(g, geom.grid).expect("near their roundings");
+            if g.exact_f64 {
+                assert_eq!(pts, g.approx);
+                continue;
+            }
+            inexact += 1;
+            for (v, w) in g.verts.iter().zip(&g.approx) {
+                for k in 0..3 {
+                    let [lo, hi] = sight::bracket(w[k], &v[k], geom.grid).expect("near");
+                    let e = -(geom.grid as i32);
+                    let (a, b) = (exact::to_int(lo, e), exact::to_int(hi, e));
+                    assert!(a <= v[k] && v[k] <= b, "{lo} ≤ {} ≤ {hi}", w[k]);
+                    let next = f64::from_bits(if lo >= 0.0 {
+                        lo.to_bits() + 1
+                    } else {
+                        lo.to_bits() - 1
+                    });
+                    assert!(lo == hi || (a < v[k] && v[k] < b && next == hi));
+                    for corner in [lo, hi] {
+                        assert!(pts.iter().any(|p| p[k] == corner));
+                    }
+                }
+            }
+        }
+        assert!(inexact > 0);
+    }
+
+    /// Dropping cells out of reach from the bounds changes no visible set
+    /// or witness, only the sequences explored (fewer).
+    #[test]
+    fn dropping_cells_out_of_reach_keeps_results() {
+        for (name, start, cells) in [("lqdm13_a3.prt", 0, 40), ("start.prt", 40, 30)] {
+            let m = sub_model(&shipped_prt(name), start, cells);
+            let might = super::super::pvs::might_bounds(&m);
+            let all: Vec<usize> = (0..m.cells).collect();
+            for lines in [Lines::Closed, Lines::Open] {
+                let go = |drop| run_with(&m, Some(&might), &all, None, Some(WINDOW), lines, drop);
+                let (on, off) = (go(true), go(false));
+                assert_eq!(on.visible, off.visible, "{name}, {lines:?}");
+                assert_eq!(on.witnesses, off.witnesses, "{name}, {lines:?}");
+                assert!(
+                    on.sequences < off.sequences,
+                    "{name}, {lines:?}: {} vs {}",
+                    on.sequences,
+                    off.sequences
+                );
+            }
         }
     }
 
@@ -1823,7 +2049,8 @@ mod tests {
             .num_threads(2)
             .build()
             .unwrap();
-        let plain = pool.install(|| run_with(m, None, &all, None, Some(WINDOW), Lines::Closed));
+        let plain =
+            pool.install(|| run_with(m, None, &all, None, Some(WINDOW), Lines::Closed, true));
         // The exact PVS of a cell, from the independent walks.
         let pvs_of = |a: usize| -> Vec<u32> {
             let mut v = vec![a as u32];
@@ -1875,8 +2102,8 @@ mod tests {
             if k == 0 {
                 counts = (bounded, b.reach.len() - bounded);
             }
-            let pruned =
-                pool.install(|| run_with(m, Some(&b), &all, None, Some(WINDOW), Lines::Closed));
+            let pruned = pool
+                .install(|| run_with(m, Some(&b), &all, None, Some(WINDOW), Lines::Closed, true));
             assert_eq!(pruned.visible, plain.visible, "cap {cap}");
             assert_eq!(pruned.witnesses, plain.witnesses, "cap {cap}");
         }
@@ -1887,8 +2114,17 @@ mod tests {
             let f = full.of(d).expect("the full might bounds every portal");
             assert!(contained(t, f), "might of {d}: {t:?} not in {f:?}");
         }
-        let pruned =
-            pool.install(|| run_with(m, Some(&full), &all, None, Some(WINDOW), Lines::Closed));
+        let pruned = pool.install(|| {
+            run_with(
+                m,
+                Some(&full),
+                &all,
+                None,
+                Some(WINDOW),
+                Lines::Closed,
+                true,
+            )
+        });
         assert_eq!(pruned.visible, plain.visible, "full might");
         for (a, b) in pruned.witnesses.iter().zip(&plain.witnesses) {
             assert_eq!(a, b, "full might (left), none (right)");

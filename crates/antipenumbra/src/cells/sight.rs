@@ -462,6 +462,83 @@ fn polygon_dyadic(p: &Portal) -> DyPolygon {
     (d, approx, false)
 }
 
+/// Points whose convex hull holds portal `g`'s polygon: its vertices when
+/// they are exact `f64`, else, around each vertex, the corners of the
+/// smallest box of `f64` values that holds it (each coordinate between the
+/// largest `f64` at or below the exact one and the smallest at or above).
+/// A plane with every point strictly behind has the whole polygon strictly
+/// behind, exactly. `None` when a vertex is not within a few `f64` steps
+/// of its rounding (or out of `f64`'s range).
+pub(crate) fn enclosing_points(g: &Geom, grid: i64) -> Option<Vec<[f64; 3]>> {
+    if g.exact_f64 {
+        return Some(g.approx.clone());
+    }
+    let mut out = Vec::new();
+    for (v, w) in g.verts.iter().zip(&g.approx) {
+        let range = [
+            bracket(w[0], &v[0], grid)?,
+            bracket(w[1], &v[1], grid)?,
+            bracket(w[2], &v[2], grid)?,
+        ];
+        for bits in 0..8 {
+            let p: [f64; 3] = std::array::from_fn(|k| range[k][(bits >> k) & 1]);
+            if !out.contains(&p) {
+                out.push(p);
+            }
+        }
+    }
+    Some(out)
+}
+
+/// The `f64` values next to `x · 2^-grid` (an integer `x` on the grid) at
+/// or below and at or above it (one value when it is exact), searched from
+/// `near`, its rounding, in at most 128 steps.
+pub(crate) fn bracket(near: f64, x: &BigInt, grid: i64) -> Option<[f64; 2]> {
+    // The sign of `f − x · 2^-grid` for a finite `f`.
+    let cmp = |f: f64| {
+        let (m, e) = decompose(f);
+        let s = e as i64 + grid;
+        let d = if s >= 0 {
+            (BigInt::from(m) << s as usize) - x
+        } else {
+            BigInt::from(m) - (x << (-s) as usize)
+        };
+        exact::sign(&d)
+    };
+    // The neighbouring `f64` in the direction `up`.
+    let step = |f: f64, up: bool| {
+        if f == 0.0 {
+            let tiny = f64::from_bits(1);
+            return if up { tiny } else { -tiny };
+        }
+        let b = f.to_bits();
+        f64::from_bits(if (f > 0.0) == up { b + 1 } else { b - 1 })
+    };
+    // `lo`: the largest `f64` at or below; then `hi`, the next one unless
+    // `lo` is exact.
+    let mut lo = near;
+    for _ in 0..128 {
+        if !lo.is_finite() {
+            return None;
+        }
+        if cmp(lo) == Sign::Positive {
+            lo = step(lo, false);
+            continue;
+        }
+        let hi = step(lo, true);
+        if !hi.is_finite() {
+            return None;
+        }
+        match (cmp(lo), cmp(hi)) {
+            (Sign::Zero, _) => return Some([lo, lo]),
+            (_, Sign::Positive) => return Some([lo, hi]),
+            (_, Sign::Zero) => return Some([hi, hi]),
+            _ => lo = hi,
+        }
+    }
+    None
+}
+
 fn to_grid(d: &Dy, grid: i64) -> BigInt {
     if d.0.is_zero() {
         BigInt::zero()
