@@ -1378,16 +1378,17 @@ impl Ctx<'_> {
             // once the rest is settled (settled cells stay: the walk must
             // still enter them to get further).
             let j = levels.len() - 1;
-            if let (true, Some(b)) = (self.drop_cells && j >= 1, levels[j].bound.clone()) {
+            let bound = levels[j].bound.clone();
+            let sought = |b: &[u32]| b.iter().any(|&c| !settled(&found, c));
+            if let Some(b) = bound.filter(|b| self.drop_cells && j >= 1 && sought(b)) {
                 self.ensure_seps(&mut levels, j);
                 let (plane, seps) = (levels[j].step.plane.as_ref(), levels[j].seps.as_deref());
                 let seps = seps.expect("built");
-                let keep: Vec<u32> = b
-                    .iter()
-                    .copied()
-                    .filter(|&c| settled(&found, c) || !self.out_of_reach(plane, seps, c))
-                    .collect();
-                if keep.len() < b.len() {
+                let out_of_reach =
+                    |c: u32| !settled(&found, c) && self.out_of_reach(plane, seps, c);
+                if let Some(first) = b.iter().position(|&c| out_of_reach(c)) {
+                    let mut keep: Vec<u32> = b[..first].to_vec();
+                    keep.extend(b[first + 1..].iter().copied().filter(|&c| !out_of_reach(c)));
                     out.stats[10] += (b.len() - keep.len()) as u64;
                     levels[j].bound = Some(Rc::from(keep));
                 }
