@@ -87,7 +87,9 @@
 //!    portal of the sequence (strictly for open lines). They find a line
 //!    deep inside wide sequences, which the parent's witness, running
 //!    near an edge of the parent's portals, often misses;
-//! 3. exact side tests (`orient3d` on exact `f64` vertices, each plane
+//! 3. exact side tests (`orient3d` on exact `f64` points — the vertices,
+//!    or for windings without exact `f64` vertices the corners of the
+//!    tightest `f64` boxes around the exact ones, [`Ctx::pts`] — each plane
 //!    filtered once: [`Orient3dPlane`]) that prove no
 //!    line passes: the new portal lies strictly behind the plane of a
 //!    portal crossed before, or behind a separating plane of two portals
@@ -293,6 +295,11 @@ struct Ctx<'a> {
     /// Cones extended from their parent's and built from all rows, for
     /// `AP_EXACT_STATS`.
     cones: [AtomicUsize; 2],
+    /// Per portal, points whose convex hull holds it: its vertices when
+    /// they are exact `f64`, else corners of boxes around them
+    /// ([`sight::enclosing_points`]; `None`: too far from their roundings,
+    /// or not usable).
+    pts: Vec<Option<Vec<[f64; 3]>>>,
     /// Per cell, points whose convex hull holds every portal of the cell
     /// that a line can cross (`None`: some portal has vertices too far
     /// from their `f64` roundings): see [`Ctx::out_of_reach`].
@@ -323,6 +330,15 @@ impl<'a> Ctx<'a> {
         bounds: Option<&'a Bounds>,
         lines: Lines,
     ) -> Ctx<'a> {
+        let pts: Vec<Option<Vec<[f64; 3]>>> = geom
+            .portals
+            .iter()
+            .map(|g| {
+                g.usable
+                    .then(|| sight::enclosing_points(g, geom.grid))
+                    .flatten()
+            })
+            .collect();
         Ctx {
             model,
             geom,
@@ -332,22 +348,22 @@ impl<'a> Ctx<'a> {
             sep_items: AtomicUsize::new(0),
             sep_uncached: AtomicUsize::new(0),
             cones: Default::default(),
+            pts: pts.clone(),
             cell_pts: (0..model.cells)
                 .map(|c| {
-                    let mut pts: Vec<[f64; 3]> = Vec::new();
+                    let mut cell: Vec<[f64; 3]> = Vec::new();
                     for &(p, _) in model.neighbors(c) {
-                        let g = &geom.portals[p];
-                        if !g.usable {
+                        if !geom.portals[p].usable {
                             // (Never crossed: the walk has no step for it.)
                             continue;
                         }
-                        for v in sight::enclosing_points(g, geom.grid)? {
-                            if !pts.contains(&v) {
-                                pts.push(v);
+                        for &v in pts[p].as_ref()? {
+                            if !cell.contains(&v) {
+                                cell.push(v);
                             }
                         }
                     }
-                    Some(pts)
+                    Some(cell)
                 })
                 .collect(),
             drop_cells: true,
@@ -355,22 +371,35 @@ impl<'a> Ctx<'a> {
     }
 
     /// The separating planes of directed portal `a` (crossed first) and
-    /// portal `b` (crossed later), when both have exact `f64` vertices and
-    /// `b` lies strictly in front of `a`'s plane ([`separators`]); cached.
+    /// portal `b` (crossed later), of their point sets [`Ctx::pts`], when
+    /// `b`'s lie strictly in front of `a`'s plane ([`separators`]); cached.
     fn separators_of(&self, a: usize, b: usize) -> Option<Arc<[Sep]>> {
         if let Some(hit) = self.seps[a].lock().expect("no panics").get(&(b as u32)) {
             return hit.clone();
         }
         let (ga, gb) = (&self.geom.portals[a / 2], &self.geom.portals[b]);
-        let plane = self.geom.steps[a].as_ref().and_then(|s| s.plane.as_ref());
-        let apart = match plane {
-            Some(pl) if ga.exact_f64 && gb.exact_f64 => {
-                gb.approx.iter().all(|&w| pl.side(w) == Sign::Positive)
-            }
+        let apart = match (&self.geom.steps[a], &self.pts[a / 2], &self.pts[b]) {
+            (Some(st), Some(_), Some(pb)) => pb.iter().all(|&w| {
+                let side = match &st.plane {
+                    Some(pl) => pl.side(w),
+                    None => sight::side_of_point(&st.n, &st.c, w, self.geom.grid),
+                };
+                side == Sign::Positive
+            }),
             _ => false,
         };
+        let planar = ga.exact_f64 && gb.exact_f64;
         let planes: Option<Arc<[Sep]>> = apart
-            .then(|| separators(&ga.approx, &gb.approx, self.lines))
+            .then(|| {
+                let (pa, pb) = (&self.pts[a / 2], &self.pts[b]);
+                Some(separators(
+                    pa.as_deref()?,
+                    pb.as_deref()?,
+                    planar,
+                    self.lines,
+                ))
+            })
+            .flatten()
             .filter(|v| !v.is_empty())
             .map(Arc::from);
         let n = 1 + planes.as_ref().map_or(0, |v| v.len());
@@ -441,18 +470,24 @@ impl Sep {
 }
 
 /// The separating planes of portals `a` (crossed first) and `b` (crossed
-/// later), both with exact `f64` vertices and `b` strictly in front of
-/// `a`'s plane (so the closed polygons are disjoint): planes through an
-/// edge of one and a vertex of the other with `a` on the closed back side
-/// and `b` on the closed front side, with a vertex of `b` strictly in
-/// front. A line crossing `a` and then `b` is in front of each of them
-/// (closed) from its crossing of `b` on: its plane function is `≤ 0` at the
-/// first crossing and `≥ 0` at the second, which comes strictly later
-/// because the polygons are disjoint. For [`Lines::Open`] `a` must also
-/// have a vertex strictly behind: then neither polygon lies in the plane,
-/// so their relative interiors lie strictly on the two sides, and a line
-/// through them is *strictly* in front from its crossing of `b` on.
-fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
+/// later), given as point sets whose convex hulls hold them ([`Ctx::pts`]:
+/// the vertices, exact `f64`, or corners of boxes around them), with `b`'s
+/// points strictly in front of `a`'s plane (so the closed polygons are
+/// disjoint): planes through two points of one set and a point of the
+/// other (consecutive points of a polygon's set: an edge, or near one) with
+/// all of `a`'s points on the closed back side and all of `b`'s on the
+/// closed front side, one of them strictly in front. A line crossing `a`
+/// and then `b` is in front of each of them (closed) from its crossing of
+/// `b` on: its plane function is `≤ 0` at the first crossing and `≥ 0` at
+/// the second, which comes strictly later because the polygons are
+/// disjoint. For [`Lines::Open`] `a` must also have a point strictly
+/// behind: then neither polygon lies in the plane (a box around a vertex
+/// in the plane has corners on both sides of it, or on it), so their
+/// relative interiors lie strictly on the two sides, and a line through
+/// them is *strictly* in front from its crossing of `b` on. `planar`: both
+/// sets are exact planar polygons, whose zeros in each other's planes are
+/// known without a test.
+fn separators(a: &[[f64; 3]], b: &[[f64; 3]], planar: bool, lines: Lines) -> Vec<Sep> {
     // Which signs `orient3d(e0, e1, v, ·)` takes on `poly`: (some
     // positive, some negative), stopping once both occur. Points known to
     // lie in the plane (`zero`) are not tested.
@@ -482,6 +517,9 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines) -> Vec<Sep> {
     // sharing edges and planes), each of which the filter would send to
     // the adaptive predicate.
     let in_plane_of = |p: &[[f64; 3]], q: &[[f64; 3]]| -> SmallVec<[bool; 16]> {
+        if !planar {
+            return q.iter().map(|_| false).collect();
+        }
         let plane = Orient3dPlane::new(p[0], p[1], p[2]);
         q.iter().map(|&w| plane.sign(w) == Sign::Zero).collect()
     };
@@ -807,10 +845,9 @@ impl Ctx<'_> {
                 return true;
             }
         }
-        if !g.exact_f64 {
+        let Some(pts) = self.pts[step.portal].as_deref() else {
             return false;
-        }
-        let pts = &g.approx;
+        };
         let n = levels.len();
         if n < 2 {
             return false;
@@ -849,11 +886,13 @@ impl Ctx<'_> {
         earlier: impl Iterator<Item = &'s Step>,
         later: usize,
     ) -> Vec<Plane3> {
-        let vb = &self.geom.portals[later].approx;
+        let Some(vb) = self.pts[later].as_deref() else {
+            return Vec::new();
+        };
         earlier
             .filter_map(|st| {
                 let d = directed(self.model, st.portal, st.into);
-                let va = &self.geom.portals[st.portal].approx;
+                let va = self.pts[st.portal].as_deref()?;
                 let seps = self.separators_of(d, later)?;
                 Some(seps.iter().map(|sp| sp.plane(va, vb)).collect::<Vec<_>>())
             })
@@ -1881,6 +1920,42 @@ mod tests {
             }
         }
         assert!(inexact > 0);
+    }
+
+    /// The grid planes' side of `f64` points ([`sight::side_of_point`],
+    /// big integers) agrees with the filtered `orient3d` planes of exact
+    /// portals ([`Plane3::side`]), on other portals' vertices, points
+    /// between them, and points with tiny and zero coordinates.
+    #[test]
+    fn grid_plane_sides_agree_with_orient3d() {
+        for name in ["start.prt", "lqdm13_a3.prt"] {
+            let m = shipped_prt(name);
+            let geom = Geometry::new(&m);
+            let mut pts: Vec<[f64; 3]> = Vec::new();
+            for g in geom.portals.iter().step_by(7) {
+                for (k, &w) in g.approx.iter().enumerate() {
+                    let u = g.approx[(k + 1) % g.approx.len()];
+                    pts.push(w);
+                    pts.push([
+                        (w[0] + u[0]) / 2.0,
+                        (w[1] + u[1]) / 2.0,
+                        (w[2] + u[2]) / 2.0,
+                    ]);
+                    pts.push([w[0], 1e-300, 0.0]);
+                }
+            }
+            let (mut zero, mut tested) = (0, 0);
+            for st in geom.steps.iter().flatten().step_by(5) {
+                let Some(pl) = &st.plane else { continue };
+                for &w in &pts {
+                    let s = sight::side_of_point(&st.n, &st.c, w, geom.grid);
+                    assert_eq!(s, pl.side(w), "{name}: portal {} at {w:?}", st.portal);
+                    tested += 1;
+                    zero += usize::from(s == Sign::Zero);
+                }
+            }
+            assert!(zero > 0 && zero < tested, "{name}: {zero} of {tested}");
+        }
     }
 
     /// Dropping cells out of reach from the bounds changes no visible set

@@ -490,6 +490,27 @@ pub(crate) fn enclosing_points(g: &Geom, grid: i64) -> Option<Vec<[f64; 3]>> {
     Some(out)
 }
 
+/// The exact side of the `f64` point `w` of the grid plane `n · X = c`
+/// (`X = w · 2^grid`): positive where `n` points.
+pub(crate) fn side_of_point(n: &V3, c: &BigInt, w: [f64; 3], grid: i64) -> Sign {
+    let parts = w.map(decompose);
+    // Everything times `2^-low`, `low` the smallest exponent (and `-grid`).
+    let low = parts
+        .iter()
+        .filter(|(m, _)| *m != 0)
+        .map(|&(_, e)| e as i64)
+        .chain([-grid])
+        .min()
+        .expect("nonempty");
+    let mut sum = -(c << (-grid - low) as usize);
+    for (ni, (m, e)) in n.iter().zip(parts) {
+        if m != 0 {
+            sum += ni * (BigInt::from(m) << (e as i64 - low) as usize);
+        }
+    }
+    exact::sign(&sum)
+}
+
 /// The `f64` values next to `x · 2^-grid` (an integer `x` on the grid) at
 /// or below and at or above it (one value when it is exact), searched from
 /// `near`, its rounding, in at most 128 steps.
