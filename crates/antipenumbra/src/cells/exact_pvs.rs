@@ -166,9 +166,11 @@
 //! tight `f64` boxes around each exact vertex: [`sight::enclosing_points`]),
 //! so a plane must hold them all. Without it, a walk went on through every
 //! visible sequence towards cells it could never reach until each was
-//! proven hidden extension by extension; with it the whole `lqdm13_a3`
-//! explores 5.0 M sequences instead of 16.0 M, and `start.prt` 264k instead
-//! of 642k, with the same output (tests `cells_out_of_reach_are_not_entered`,
+//! proven hidden extension by extension; with it (and the separating
+//! planes of inexact windings, from the same point sets) the whole
+//! `lqdm13_a3` explores 4.6 M sequences instead of 16.0 M, and `start.prt`
+//! 217k instead of 642k, with the same output (tests
+//! `cells_out_of_reach_are_not_entered`,
 //! `dropping_cells_out_of_reach_keeps_results`).
 //!
 //! A finished walk also keeps its *pair reach*: for each portal `e` entered
@@ -348,7 +350,6 @@ impl<'a> Ctx<'a> {
             sep_items: AtomicUsize::new(0),
             sep_uncached: AtomicUsize::new(0),
             cones: Default::default(),
-            pts: pts.clone(),
             cell_pts: (0..model.cells)
                 .map(|c| {
                     let mut cell: Vec<[f64; 3]> = Vec::new();
@@ -366,6 +367,7 @@ impl<'a> Ctx<'a> {
                     Some(cell)
                 })
                 .collect(),
+            pts,
             drop_cells: true,
         }
     }
@@ -447,9 +449,10 @@ struct Level {
     beams: Beams,
 }
 
-/// A separating plane of two portals `a`, `b` by vertex indices: through
-/// edge `i` (vertices `i`, `i + 1`) of `a` (`of_a`) or of `b`, and vertex
-/// `v` of the other; `front` as in [`Plane3`]. (Twelve bytes where the
+/// A separating plane of two portals `a`, `b` by indices into their point
+/// sets ([`Ctx::pts`]): through points `i`, `i + 1` (an edge, for exact
+/// vertices) of `a`'s (`of_a`) or of `b`'s, and point `v` of the other's;
+/// `front` as in [`Plane3`]. (Twelve bytes where the
 /// filtered plane takes 128: the run caches many; walk levels keep the
 /// planes of their own pairs.)
 #[derive(Debug, Clone, Copy)]
@@ -461,7 +464,7 @@ struct Sep {
 }
 
 impl Sep {
-    /// The plane, from the two portals' vertices.
+    /// The plane, from the two portals' point sets.
     fn plane(&self, a: &[[f64; 3]], b: &[[f64; 3]]) -> Plane3 {
         let (e, o) = if self.of_a { (a, b) } else { (b, a) };
         let i = self.i as usize;
