@@ -1178,24 +1178,27 @@ impl Ctx<'_> {
             return out;
         };
         let mut found: FxHashMap<u32, Witness> = FxHashMap::default();
-        // Cells that need no further search: the source, and cells with an
-        // exact witness (inexact ones may still be improved).
-        let settled = |found: &FxHashMap<u32, Witness>, c: u32| {
-            c as usize == a || found.get(&c).is_some_and(|w| w.exact)
-        };
+        // Cells that need no further search, as a bit set: the source, and
+        // cells with an exact witness (inexact ones may still be improved).
+        let words = self.model.cells.div_ceil(64);
+        let mut sbits = vec![0u64; words];
+        sbits[a / 64] |= 1u64 << (a % 64);
+        let settled = |sbits: &[u64], c: u32| sbits[c as usize / 64] >> (c % 64) & 1 == 1;
         let root_bound: Option<Rc<[u32]>> = self.bounds.and_then(|b| b.of(d)).map(Rc::from);
         let mut remaining = root_bound
             .as_ref()
             .map(|b| b.iter().filter(|&&c| c as usize != a).count());
         let note = |found: &mut FxHashMap<u32, Witness>,
+                    sbits: &mut [u64],
                     remaining: &mut Option<usize>,
                     c: usize,
                     portals: &[usize],
                     line: [[f64; 3]; 2],
                     exact: bool| {
-            let was = settled(found, c as u32);
+            let was = settled(sbits, c as u32);
             record(found, a, c, portals, line, exact);
             if !was && exact {
+                sbits[c / 64] |= 1u64 << (c % 64);
                 if let Some(r) = remaining.as_mut() {
                     *r = r.saturating_sub(1);
                 }
@@ -1205,7 +1208,7 @@ impl Ctx<'_> {
         let (line, pi) = first_line(self.geom, step0);
         let w_exact = passes_in(&pi, step0, self.lines);
         let mut path_portals: Vec<usize> = vec![p0];
-        note(&mut found, &mut remaining, c1, &path_portals, line, w_exact);
+        note(&mut found, &mut sbits, &mut remaining, c1, &path_portals, line, w_exact);
         let mut path_cells: Vec<usize> = vec![a, c1];
         let mut levels = vec![Level {
             step: step0.clone(),
@@ -1221,7 +1224,6 @@ impl Ctx<'_> {
         // The pair reach of the first portals entered (see
         // [`PortalRun::pairs`]): the child of the root being explored, with
         // the cells of its subtree so far as a bit set.
-        let words = self.model.cells.div_ceil(64);
         let mut pairs: Vec<(u32, Vec<u32>)> = Vec::new();
         let mut child: Option<(u32, Vec<u64>)> = None;
         let add = |acc: &mut Vec<u64>, c: u32| acc[c as usize / 64] |= 1u64 << (c % 64);
@@ -1341,7 +1343,7 @@ impl Ctx<'_> {
                 t.cells(c)
             });
             if let Some(cells) = known {
-                if cells.iter().all(|&c| settled(&found, c)) && settled(&found, next as u32) {
+                if cells.iter().all(|&c| settled(&sbits, c)) && settled(&sbits, next as u32) {
                     skip_in(&mut trie, &tnode, index);
                     skip_reach(cells, &mut pairs, &mut child);
                     continue;
@@ -1366,7 +1368,7 @@ impl Ctx<'_> {
                 });
             }
             if let Some(b) = &bound {
-                if settled(&found, next as u32) && b.iter().all(|&c| settled(&found, c)) {
+                if settled(&sbits, next as u32) && b.iter().all(|&c| settled(&sbits, c)) {
                     skip_in(&mut trie, &tnode, index);
                     skip_reach(b, &mut pairs, &mut child);
                     continue;
@@ -1402,7 +1404,7 @@ impl Ctx<'_> {
             let k = trie.push_node(*tnode.last().expect("node"), dn as u32, next as u32);
             tnode.push(k);
             cursors.push(below);
-            note(&mut found, &mut remaining, next, &path_portals, line, exact);
+            note(&mut found, &mut sbits, &mut remaining, next, &path_portals, line, exact);
             path_cells.push(next);
             levels.push(Level {
                 step,
@@ -1421,13 +1423,13 @@ impl Ctx<'_> {
             // still enter them to get further).
             let j = levels.len() - 1;
             let bound = levels[j].bound.clone();
-            let sought = |b: &[u32]| b.iter().any(|&c| !settled(&found, c));
+            let sought = |b: &[u32]| b.iter().any(|&c| !settled(&sbits, c));
             if let Some(b) = bound.filter(|b| self.drop_cells && j >= 1 && sought(b)) {
                 self.ensure_seps(&mut levels, j);
                 let (plane, seps) = (levels[j].step.plane.as_ref(), levels[j].seps.as_deref());
                 let seps = seps.expect("built");
                 let out_of_reach =
-                    |c: u32| !settled(&found, c) && self.out_of_reach(plane, seps, c);
+                    |c: u32| !settled(&sbits, c) && self.out_of_reach(plane, seps, c);
                 if let Some(first) = b.iter().position(|&c| out_of_reach(c)) {
                     let mut keep: Vec<u32> = b[..first].to_vec();
                     keep.extend(b[first + 1..].iter().copied().filter(|&c| !out_of_reach(c)));
