@@ -1208,7 +1208,15 @@ impl Ctx<'_> {
         let (line, pi) = first_line(self.geom, step0);
         let w_exact = passes_in(&pi, step0, self.lines);
         let mut path_portals: Vec<usize> = vec![p0];
-        note(&mut found, &mut sbits, &mut remaining, c1, &path_portals, line, w_exact);
+        note(
+            &mut found,
+            &mut sbits,
+            &mut remaining,
+            c1,
+            &path_portals,
+            line,
+            w_exact,
+        );
         let mut path_cells: Vec<usize> = vec![a, c1];
         let mut levels = vec![Level {
             step: step0.clone(),
@@ -1404,7 +1412,15 @@ impl Ctx<'_> {
             let k = trie.push_node(*tnode.last().expect("node"), dn as u32, next as u32);
             tnode.push(k);
             cursors.push(below);
-            note(&mut found, &mut sbits, &mut remaining, next, &path_portals, line, exact);
+            note(
+                &mut found,
+                &mut sbits,
+                &mut remaining,
+                next,
+                &path_portals,
+                line,
+                exact,
+            );
             path_cells.push(next);
             levels.push(Level {
                 step,
