@@ -515,17 +515,10 @@ pub(crate) fn side_of_point(n: &V3, c: &BigInt, w: [f64; 3], grid: i64) -> Sign 
 /// or below and at or above it (one value when it is exact), searched from
 /// `near`, its rounding, in at most 128 steps.
 pub(crate) fn bracket(near: f64, x: &BigInt, grid: i64) -> Option<[f64; 2]> {
-    // The sign of `f − x · 2^-grid` for a finite `f`.
-    let cmp = |f: f64| {
-        let (m, e) = decompose(f);
-        let s = e as i64 + grid;
-        let d = if s >= 0 {
-            (BigInt::from(m) << s as usize) - x
-        } else {
-            BigInt::from(m) - (x << (-s) as usize)
-        };
-        exact::sign(&d)
-    };
+    // The sign of `f − x · 2^-grid` for a finite `f`: the side of
+    // `(f, 0, 0)` of the grid plane `X_0 = x`.
+    let axis: V3 = [BigInt::from(1), BigInt::zero(), BigInt::zero()];
+    let cmp = |f: f64| side_of_point(&axis, x, [f, 0.0, 0.0], grid);
     // The neighbouring `f64` in the direction `up`.
     let step = |f: f64, up: bool| {
         if f == 0.0 {
@@ -542,19 +535,22 @@ pub(crate) fn bracket(near: f64, x: &BigInt, grid: i64) -> Option<[f64; 2]> {
         if !lo.is_finite() {
             return None;
         }
-        if cmp(lo) == Sign::Positive {
-            lo = step(lo, false);
-            continue;
+        match cmp(lo) {
+            Sign::Positive => {
+                lo = step(lo, false);
+                continue;
+            }
+            Sign::Zero => return Some([lo, lo]),
+            Sign::Negative => {}
         }
         let hi = step(lo, true);
         if !hi.is_finite() {
             return None;
         }
-        match (cmp(lo), cmp(hi)) {
-            (Sign::Zero, _) => return Some([lo, lo]),
-            (_, Sign::Positive) => return Some([lo, hi]),
-            (_, Sign::Zero) => return Some([hi, hi]),
-            _ => lo = hi,
+        match cmp(hi) {
+            Sign::Positive => return Some([lo, hi]),
+            Sign::Zero => return Some([hi, hi]),
+            Sign::Negative => lo = hi,
         }
     }
     None
