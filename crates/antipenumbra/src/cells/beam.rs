@@ -78,6 +78,25 @@ pub(crate) fn charts(first: &Step) -> SmallVec<[Chart; SAMPLES]> {
     out
 }
 
+/// The chart of one more sample point `a` of `first` (its plane; `None`
+/// when degenerate in `f64`), oriented like [`charts`]' ones.
+pub(crate) fn chart_at(first: &Step, a: [f64; 3]) -> Option<Chart> {
+    let n = unit(first.nf)?;
+    let c = centroid(&first.verts);
+    let far = first
+        .verts
+        .iter()
+        .map(|p| sub(*p, c))
+        .max_by(|x, y| dot(*x, *x).total_cmp(&dot(*y, *y)))?;
+    let u = unit(sub(far, n.map(|x| x * dot(far, n))))?;
+    Some(Chart {
+        a,
+        u,
+        v: cross(n, u),
+        n,
+    })
+}
+
 /// Twice the signed area of a polygon.
 fn area2(p: &[[f64; 2]]) -> f64 {
     let m = p.len();

@@ -821,6 +821,15 @@ impl Cone {
             if let Some(s) = filter::sign_dot(&row.approx, &row.mag, &r.approx, &r.perm, 6) {
                 return s;
             }
+            // A structural zero: each term of `row · r` has an exactly zero
+            // factor. A filtered row's magnitude is zero only at its zero
+            // entries, and a ray's permanent (sums of products of those
+            // magnitudes, at least `2⁻⁹⁹⁵` each, so no underflow) only at
+            // entries whose every expansion term has one (1 in 6 of the
+            // exact zeros on `start.prt`).
+            if (0..6).all(|j| row.mag[j] == 0.0 || r.perm[j] == 0.0) {
+                return Sign::Zero;
+            }
             let d = self.ray_dd(r);
             if let Some(s) = filter::sign_dot_dd(&row.approx, &row.lo, &row.mag, d, &r.perm) {
                 return s;
@@ -1772,6 +1781,86 @@ mod tests {
         }
         // some cones shrank to a face of fewer rays (or to the origin)
         assert!(shrunk > 0);
+    }
+
+    /// Rows of axis-aligned portals are sparse, and so are the rays they
+    /// make: every sign [`Cone::sign`] gives on cones of sparse rows (half
+    /// the entries exactly zero) agrees with the big integers, the
+    /// structural zeros (each term with an exactly zero factor, decided
+    /// with no arithmetic) among them.
+    #[test]
+    fn signs_on_sparse_rows_agree_with_big_integers() {
+        let mut next = stream(0x9e37_79b9_7f4a_7c15);
+        // entries of a few bits, or of 30 to 60 bits (rounded in `f64`)
+        let sparse = |next: &mut dyn FnMut() -> u64| -> Row {
+            let wide = next() % 2 == 0;
+            let e: [BigInt; 6] = std::array::from_fn(|_| {
+                if next() % 2 == 0 {
+                    BigInt::from(0)
+                } else if wide {
+                    let b = 30 + next() % 31;
+                    BigInt::from((next() >> (64 - b)) as i64 | 1) * (1 - 2 * (next() % 2) as i64)
+                } else {
+                    BigInt::from((next() % 7) as i64 - 3)
+                }
+            });
+            Row::of_real(e)
+        };
+        let (mut structural, mut zeros, mut signs) = (0, 0, 0);
+        for case in 0..300 {
+            let x0: [BigInt; 6] = std::array::from_fn(|i| BigInt::from(5 + (i + case) as i64 % 4));
+            let mut rows: Vec<Arc<Row>> = Vec::new();
+            while rows.len() < 7 {
+                let r = sparse(&mut next);
+                match exact::sign(&exact::dot(&r.exact, &x0, 6)) {
+                    Sign::Zero => continue,
+                    Sign::Negative => rows.push(Arc::new(r.negated())),
+                    Sign::Positive => rows.push(Arc::new(r)),
+                }
+            }
+            let tags: Vec<u16> = (0..rows.len() as u16).collect();
+            let Some(cone) = Cone::build(rows.clone(), tags, None) else {
+                continue;
+            };
+            // fresh rays (no exact vector yet), and the rows again
+            let probe: Vec<Row> = (0..6).map(|_| sparse(&mut next)).collect();
+            let mut cone = cone;
+            for r in probe {
+                cone.rows.push(Arc::new(r));
+                cone.tags.push(cone.tags.len() as u16);
+            }
+            for ray in &cone.rays {
+                let fresh = Cone {
+                    rays: vec![Ray {
+                        exact: OnceLock::new(),
+                        dd: OnceLock::new(),
+                        big: OnceLock::new(),
+                        ..ray.clone()
+                    }],
+                    ..cone.clone()
+                };
+                let r = &fresh.rays[0];
+                let v = cone.ray_big(ray).clone();
+                for k in 0..cone.rows.len() as u32 {
+                    let row = &cone.rows[k as usize];
+                    let want = exact::sign(&exact::dot(&row.exact, &v, 6));
+                    let fast = r.filter
+                        && row.filter
+                        && r.exact.get().is_none()
+                        && (0..6).all(|j| row.mag[j] == 0.0 || r.perm[j] == 0.0);
+                    assert_eq!(fresh.sign(k, r), want, "case {case}, row {k}");
+                    signs += 1;
+                    if want == Sign::Zero {
+                        zeros += 1;
+                        if fast {
+                            structural += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(signs > 5000 && zeros > 500, "{signs} signs, {zeros} zeros");
+        assert!(structural > 100, "{structural} structural zeros of {zeros}");
     }
 
     /// The cone's exact rays, in whatever width [`Exact::cross`] picks,

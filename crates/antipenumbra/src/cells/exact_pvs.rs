@@ -113,6 +113,11 @@
 //! 4. two cheap candidate lines (through the first portal's centre, or the
 //!    parent witness's point on it, and the new portal's centre), checked
 //!    exactly on every portal of the sequence (strictly for open lines);
+//!    then the line through the centre of the beam from the parent
+//!    witness's point on the first portal ([`Ctx::witness_beam`]: that
+//!    point sees through the parent's portals when the fixed samples'
+//!    beams are empty; built afresh, one clip per level), checked the
+//!    same way;
 //! 5. the cone of the sequence ([`super::cone::Cone`]): the parent's cone
 //!    with the new rows inserted (built from all rows when the parent's
 //!    has a lineality line), then [`super::cone::Cone::decide`]. Every
@@ -775,9 +780,10 @@ impl PortalRun {
 /// whose cheap candidates all failed (built again from precise roundings);
 /// the extensions dropped with no test by a suffix's node in a finished
 /// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]); by a
-/// beam's line ([`beam`]); and the cells dropped from subtrees' bounds as
-/// out of reach ([`Ctx::out_of_reach`]).
-type Stats = [u64; 11];
+/// beam's line ([`beam`]); the cells dropped from subtrees' bounds as
+/// out of reach ([`Ctx::out_of_reach`]); and by the line of the beam from
+/// the parent witness's point ([`Ctx::witness_beam`]).
+type Stats = [u64; 12];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
@@ -987,6 +993,11 @@ impl Ctx<'_> {
                 return Some((line, pi, true, None, beams));
             }
         }
+        // 4b. the beam from the parent witness's point
+        if let Some((line, pi)) = self.witness_beam(levels, step) {
+            stats[11] += 1;
+            return Some((line, pi, true, None, beams));
+        }
         // 5. the cone
         let n = levels.len();
         if n >= 2 {
@@ -1051,6 +1062,28 @@ impl Ctx<'_> {
                 Some((line, pi, false, Some(cone), beams))
             }
         }
+    }
+
+    /// The line through the parent witness's point `a` on the first portal
+    /// and the centre of the beam from `a` through every later portal of
+    /// the sequence and `step`, if it passes (checked exactly). The fixed
+    /// samples' beams ([`beam::charts`]) are often empty deep in a walk,
+    /// while `a` sees through the parent's portals; on `start.prt` this
+    /// decides a quarter of the extensions that went on to the cone as
+    /// visible. The beam is built afresh (one clip per level), only for
+    /// extensions that reach this step.
+    fn witness_beam(&self, levels: &[Level], step: &Step) -> Option<([[f64; 3]; 2], [BigInt; 6])> {
+        let last = levels.last()?;
+        if levels.len() < 2 || !last.exact {
+            return None;
+        }
+        let chart = beam::chart_at(&levels[0].step, last.line[0])?;
+        let mut b: Option<Beam> = None;
+        for st in levels[1..].iter().map(|l| &l.step).chain([step]) {
+            b = Some(chart.through(b.as_ref(), &st.verts)?);
+        }
+        let line = chart.line(b.as_ref()?, &step.verts);
+        Some((line, self.check_all(levels, step, line)?))
     }
 
     /// Makes sure `levels[i].cone` is set (`i ≥ 1`): the cone of the
@@ -1170,7 +1203,7 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 11],
+            stats: [0; 12],
             pairs: Vec::new(),
             trie: Trie::default(),
         };
@@ -1610,16 +1643,17 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 11];
+        let mut t: Stats = [0; 12];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
             }
         }
         eprintln!(
-            "exact walk: {} sequences; by parent witness {}, beam {}, candidate {}, side tests \
-             (hidden) {}, cone hidden {}, cone visible {} (of which inexact {}, precise retries {})",
-            sequences, t[0], t[9], t[1], t[5], t[2], t[3], t[4], t[6]
+            "exact walk: {} sequences; by parent witness {}, beam {}, candidate {}, witness's \
+             beam {}, side tests (hidden) {}, cone hidden {}, cone visible {} (of which inexact \
+             {}, precise retries {})",
+            sequences, t[0], t[9], t[1], t[11], t[5], t[2], t[3], t[4], t[6]
         );
         eprintln!(
             "exact walk: extensions dropped untested by finished walks' trees: {} by a suffix, \
