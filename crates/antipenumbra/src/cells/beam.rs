@@ -50,36 +50,24 @@ pub(crate) const SAMPLES: usize = 5;
 /// two thirds of the way to vertices spread around it); none when its
 /// plane is degenerate in `f64`.
 pub(crate) fn charts(first: &Step) -> SmallVec<[Chart; SAMPLES]> {
-    let mut out = SmallVec::new();
-    let Some(n) = unit(first.nf) else {
-        return out;
-    };
     let verts = &first.verts;
     let c = centroid(verts);
-    // `u` along the longest direction from the centre, `v = n × u`
-    let far = verts
-        .iter()
-        .map(|p| sub(*p, c))
-        .max_by(|x, y| dot(*x, *x).total_cmp(&dot(*y, *y)));
-    let Some(u) = far.and_then(|d| unit(sub(d, n.map(|x| x * dot(d, n))))) else {
-        return out;
-    };
-    let v = cross(n, u);
-    let chart = |a: [f64; 3]| Chart { a, u, v, n };
-    out.push(chart(c));
     let k = verts.len();
     let picks = (SAMPLES - 1).min(k);
-    for i in 0..picks {
-        let p = &verts[i * k / picks];
-        out.push(chart(std::array::from_fn(|j| {
-            c[j] + (p[j] - c[j]) * 2.0 / 3.0
-        })));
-    }
-    out
+    std::iter::once(c)
+        .chain((0..picks).map(|i| {
+            let p = &verts[i * k / picks];
+            std::array::from_fn(|j| c[j] + (p[j] - c[j]) * 2.0 / 3.0)
+        }))
+        .map_while(|a| chart_at(first, a))
+        .collect()
 }
 
-/// The chart of one more sample point `a` of `first` (its plane; `None`
-/// when degenerate in `f64`), oriented like [`charts`]' ones.
+/// The chart of a sample point `a` of `first`: `n` its plane's forward
+/// unit normal, `u` along the longest direction from its centre to a
+/// vertex, `v = n × u` (the frame of every sample of `first`); `None` when
+/// the plane is degenerate in `f64`. The walk also samples the point of a
+/// parent witness on `first` (`exact_pvs::Ctx::witness_beam`).
 pub(crate) fn chart_at(first: &Step, a: [f64; 3]) -> Option<Chart> {
     let n = unit(first.nf)?;
     let c = centroid(&first.verts);
