@@ -14,7 +14,10 @@
 //! tight on both, when there are four, with the new row as its basis: they
 //! are independent and the new row is not zero on the old ray, so no rank
 //! test is needed. Every sign is exact: `f64` filters
-//! ([`crate::kernel::filter`]), then the ray's cross product in
+//! ([`crate::kernel::filter`]), an exact zero with no arithmetic when each
+//! term of the product has an exactly zero factor (a row's zero entries, a
+//! ray's zero permanents: sparse rows of axis-aligned portals), then the
+//! ray's cross product in
 //! double-double ([`filter::cross6_dd`], from each row's two words
 //! [`Row::lo`]; on `start.prt` it decides 88% of the 3.3M signs the `f64`
 //! filter leaves open, and most of the rest are exact zeros), then the
