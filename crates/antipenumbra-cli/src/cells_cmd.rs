@@ -140,7 +140,10 @@ pub struct PvsArgs {
     /// per-portal `might` supersets where they hold at most 512 cells,
     /// elsewhere only the exact reach of finished walks), `might` (every
     /// `might` set), `baseline` (the full baseline first, tighter but slow
-    /// on real portal files) or `none`. The result is the same.
+    /// on real portal files) or `none`. The exact result is the same. The
+    /// baseline (`--baseline`) bounds its floods like `auto` unless this is
+    /// `might` (every set, as Quake's `vis`: on large buildings far slower,
+    /// and its PVS can come out a little smaller).
     #[arg(long, value_enum, default_value_t = PruneArg::Auto)]
     pub prune: PruneArg,
 

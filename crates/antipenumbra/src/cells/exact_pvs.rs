@@ -2289,6 +2289,51 @@ mod tests {
         }
     }
 
+    /// The baseline with capped `might` bounds (some directed portals
+    /// left with none) holds the exact PVS and does not depend on the
+    /// number of threads, on a building and a piece of `start.prt`.
+    #[test]
+    fn baseline_with_capped_bounds_holds_the_exact_pvs() {
+        let b = building::generate(&BuildingOptions {
+            rooms: 120,
+            floors: 2,
+            seed: 3,
+        })
+        .unwrap();
+        let piece = sub_model(&shipped_prt("start.prt"), 40, 30);
+        for (name, m) in [("building", &b.model), ("start.prt piece", &piece)] {
+            let all: Vec<usize> = (0..m.cells).collect();
+            let exact = run_with(m, None, &all, None, Some(WINDOW), Lines::Closed, true).visible;
+            for cap in [Some(4), Some(16), None] {
+                if let Some(cap) = cap {
+                    let r = super::super::pvs::capped_might_bounds(m, cap).reach;
+                    assert!(
+                        r.iter().any(Option::is_none) && r.iter().any(Option::is_some),
+                        "{name}, cap {cap}: some portals bounded, some not"
+                    );
+                }
+                let runs: Vec<_> = [1, 2]
+                    .iter()
+                    .map(|&t| {
+                        rayon::ThreadPoolBuilder::new()
+                            .num_threads(t)
+                            .build()
+                            .expect("a pool")
+                            .install(|| super::super::pvs::baseline_inner(m, cap))
+                    })
+                    .collect();
+                assert_eq!(runs[0].0, runs[1].0, "{name}, cap {cap:?}: threads");
+                assert_eq!(runs[0].1, runs[1].1, "{name}, cap {cap:?}: sequences");
+                for (c, (e, v)) in exact.iter().zip(&runs[0].0).enumerate() {
+                    assert!(
+                        e.iter().all(|x| v.binary_search(x).is_ok()),
+                        "{name}, cap {cap:?}: cell {c} sees {e:?} ⊄ {v:?}"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn reuse_keeps_results_on_a_building() {
         let b = building::generate(&BuildingOptions {

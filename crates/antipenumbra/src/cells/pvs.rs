@@ -27,7 +27,16 @@
 //! * first a cheap superset `might(S)` of every `vis(S)` is computed: Quake
 //!   vis's base pass, a plain flood from `b` through the portals *in front*
 //!   of `S`, decided exactly (`cells::might`; [`might_pvs`] gives it as a
-//!   PVS), then tightened by symmetry (a cell that `a` sees sees `a` back);
+//!   PVS), then tightened by symmetry (a cell that `a` sees sees `a` back).
+//!   As for the exact walk's [`Prune::Auto`], the flood of a directed
+//!   portal is given up past 512 cells and that portal has no `might`
+//!   bound (only finished floods' `vis`): on buildings the full sets grow
+//!   with the square of the size (10,000 rooms: 110 s of CPU and 1.5 GB
+//!   with them, 4.5 s and 32 MB without, 28.02 and 28.29 cells on average);
+//!   `--prune might` ([`Prune::Might`]) keeps them all, as Quake's `vis`
+//!   does. The portal files keep every set either way. A subtree with no
+//!   bound is cut only by the tests below, and the stall cap never stops
+//!   it;
 //! * the floods then run in parallel in order of increasing `might`; the
 //!   flood at position `i` waits for the floods at positions below `i − 16`
 //!   and may use their results, never others'. It bounds what the subtree
@@ -207,7 +216,13 @@ pub enum Prune {
     /// No pruning: every sequence a line passes is followed.
     None,
     /// The cheap superset `might(S)` of what each directed portal reaches
-    /// (Quake vis's base pass, exact; see `cells::might`).
+    /// (Quake vis's base pass, exact; see `cells::might`). With
+    /// [`PvsMethod::Baseline`] it bounds every flood by the full sets, as
+    /// Quake's `vis` does; otherwise the baseline bounds its floods as
+    /// [`Prune::Auto`] does (a flood with no bound is cut only by its
+    /// separating planes, so the baseline may come out a little larger: on
+    /// 10,000 rooms 28.29 cells on average instead of 28.02, in 4.5 s of
+    /// CPU instead of 110 s).
     Might,
     /// The full baseline (tighter than `Might`; on generated buildings
     /// cheaper overall, on real portal files its floods can cost more than
@@ -325,7 +340,7 @@ pub fn exact_pvs_progress(
             Prune::Auto => (Some(capped_might_bounds(model, auto_cap())), None),
             Prune::Baseline => {
                 let t = Instant::now();
-                let (visible, sequences, reach) = baseline_inner(model);
+                let (visible, sequences, reach) = baseline_inner(model, Some(auto_cap()));
                 let pvs = Pvs {
                     method: PvsMethod::Baseline,
                     visible,
@@ -389,7 +404,8 @@ fn stall_limit() -> u64 {
 /// `opts.method` is ignored.
 pub fn baseline_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     let start = Instant::now();
-    let run = || baseline_inner(model);
+    let cap = (opts.prune != Prune::Might).then(auto_cap);
+    let run = || baseline_inner(model, cap);
     let (visible, sequences, _) = match opts.threads {
         Some(t) => match rayon::ThreadPoolBuilder::new()
             .num_threads(t.max(1))
@@ -544,8 +560,12 @@ fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -
 }
 
 /// The baseline: every cell's PVS, the sequences followed, and the cells
-/// reached through every directed portal (`2 p`: into `cells[1]`).
-fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
+/// reached through every directed portal (`2 p`: into `cells[1]`); the
+/// floods bounded by the `might` sets of at most `cap` cells (`None`: all).
+pub(crate) fn baseline_inner(
+    model: &Model,
+    cap: Option<usize>,
+) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
     let windings: Vec<Winding> = model.portals.iter().map(Winding::of_portal).collect();
     let fronts = might::fronts(model);
     let mut directed = Vec::with_capacity(2 * model.portals.len());
@@ -561,11 +581,16 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
             to: p.cells[0],
         });
     }
-    // A cheap superset of vis for every directed portal, for pruning.
-    let (might, _) = might_sets(model);
+    // A cheap superset of vis for every directed portal, for pruning; as
+    // for the exact walk's `Prune::Auto`, given up past `cap` cells (on
+    // buildings the full sets grow with the square of the size).
+    let might = match cap {
+        None => might_sets(model).0.into_iter().map(Some).collect(),
+        Some(cap) => capped_might_bounds(model, cap).reach,
+    };
     // Small floods first, so that big ones can prune with finished sets.
     let mut order: Vec<usize> = (0..directed.len()).collect();
-    order.sort_by_key(|&d| (might[d].len(), d));
+    order.sort_by_key(|&d| (might[d].as_ref().map_or(usize::MAX, Vec::len), d));
     let mut position = vec![0usize; directed.len()];
     for (i, &d) in order.iter().enumerate() {
         position[d] = i;
@@ -587,7 +612,7 @@ fn baseline_inner(model: &Model) -> (Vec<Vec<usize>>, u64, Vec<Vec<u32>>) {
                     d.portal,
                     d.from,
                     d.to,
-                    might[order[i]].len(),
+                    might[order[i]].as_ref().map_or(usize::MAX, Vec::len),
                     r.0.len(),
                     r.1,
                     t0.elapsed().as_secs_f64()
@@ -650,8 +675,9 @@ struct Frame {
     /// portal is the source itself).
     pass: Option<Winding>,
     separation: Option<Separation>,
-    /// The cells the subtree may still reach: `arena[might.0..might.1]`.
-    might: (usize, usize),
+    /// The cells the subtree may still reach: `arena[might.0..might.1]`
+    /// (`None`: no bound, every cell).
+    might: Option<(usize, usize)>,
     next: usize,
 }
 
@@ -662,7 +688,7 @@ fn flood<'a>(
     fronts: &[might::PortalFront],
     windings: &[Winding],
     done: &dyn Fn(usize) -> Option<&'a [u32]>,
-    might_sets: &[Vec<u32>],
+    might_sets: &[Option<Vec<u32>>],
     d: Directed,
 ) -> (Vec<u32>, u64) {
     let words = model.cells.div_ceil(64);
@@ -678,18 +704,19 @@ fn flood<'a>(
     // Symmetry: a cell `c` seen from `d.from` sees `d.from` back through one
     // of its portals `t`, so `d.from` is in `t`'s bound (its finished vis,
     // or its might). Drop the cells for which no such portal is left.
+    // A portal with no bound may reach `d.from`.
     let from = d.from as u32;
-    let mut arena: Vec<u32> = might_sets[directed_index(model, d.portal, d.to)]
+    let bound_of = |e: usize| -> Option<&[u32]> { done(e).or(might_sets[e].as_deref()) };
+    let root = might_sets[directed_index(model, d.portal, d.to)].as_deref();
+    let mut arena: Vec<u32> = root
+        .unwrap_or(&[])
         .iter()
         .copied()
         .filter(|&c| {
             c as usize == d.to
                 || model.neighbors(c as usize).iter().any(|&(q, y)| {
-                    let t = directed_index(model, q, y);
-                    done(t)
-                        .unwrap_or(&might_sets[t])
-                        .binary_search(&from)
-                        .is_ok()
+                    bound_of(directed_index(model, q, y))
+                        .is_none_or(|b| b.binary_search(&from).is_ok())
                 })
         })
         .collect();
@@ -705,14 +732,16 @@ fn flood<'a>(
         cell: d.to,
         pass: None,
         separation: None,
-        might: (0, arena.len()),
+        might: root.map(|_| (0, arena.len())),
         next: 0,
     }];
     while let Some(top) = stack.last_mut() {
         let nb = model.neighbors(top.cell);
         if top.next == nb.len() {
             let c = top.cell;
-            arena.truncate(top.might.0);
+            if let Some((start, _)) = top.might {
+                arena.truncate(start);
+            }
             stack.pop();
             path_dir.pop();
             on_path[c / 64] &= !(1 << (c % 64));
@@ -726,30 +755,44 @@ fn flood<'a>(
         // What the subtree beyond `next` may reach: the frame's bound and
         // that of portal `e` (its finished vis, or its cheap superset).
         let e = directed_index(model, p, next);
-        let bound: &[u32] = done(e).unwrap_or(&might_sets[e]);
+        let bound = bound_of(e);
         let base = arena.len();
-        let (mut i, end) = top.might;
-        let mut j = 0;
-        let mut fresh = false;
-        while i < end && j < bound.len() {
-            let c = arena[i];
-            match c.cmp(&bound[j]) {
-                std::cmp::Ordering::Less => i += 1,
-                std::cmp::Ordering::Greater => j += 1,
-                std::cmp::Ordering::Equal => {
-                    fresh |= !get(&seen, c as usize);
-                    arena.push(c);
-                    i += 1;
-                    j += 1;
+        // The subtree's bound, `arena[base..]` when there is one; with
+        // none, every cell may be new.
+        let bounded = match (top.might, bound) {
+            (Some((mut i, end)), Some(bound)) => {
+                let mut j = 0;
+                while i < end && j < bound.len() {
+                    let c = arena[i];
+                    match c.cmp(&bound[j]) {
+                        std::cmp::Ordering::Less => i += 1,
+                        std::cmp::Ordering::Greater => j += 1,
+                        std::cmp::Ordering::Equal => {
+                            arena.push(c);
+                            i += 1;
+                            j += 1;
+                        }
+                    }
                 }
+                true
             }
-        }
+            (Some((i, end)), None) => {
+                arena.extend_from_within(i..end);
+                true
+            }
+            (None, Some(bound)) => {
+                arena.extend_from_slice(bound);
+                true
+            }
+            (None, None) => false,
+        };
+        let fresh = !bounded || arena[base..].iter().any(|&c| !get(&seen, c as usize));
         if !fresh && get(&seen, next) {
             // Nothing new to find (Quake's test).
             arena.truncate(base);
             continue;
         }
-        if arena[base..].binary_search(&(next as u32)).is_err() {
+        if bounded && arena[base..].binary_search(&(next as u32)).is_err() {
             // `next` itself is outside the bound: no line reaches it.
             arena.truncate(base);
             continue;
@@ -788,16 +831,17 @@ fn flood<'a>(
             last_new = sequences;
             stalls += 1;
         }
-        if path_dir.len() >= depth_cap {
+        if bounded && path_dir.len() >= depth_cap {
             // Not followed: every cell its subtree reaches is in its
-            // bound, which is taken as reached.
+            // bound, which is taken as reached. (A subtree with no bound
+            // is followed whatever the cap.)
             for &c in &arena[base..] {
                 set(&mut seen, c as usize);
             }
             arena.truncate(base);
             continue;
         }
-        if !arena[base..].iter().any(|&c| !get(&seen, c as usize)) {
+        if bounded && !arena[base..].iter().any(|&c| !get(&seen, c as usize)) {
             // Nothing beyond can be new: no need to go on (or to clip the
             // source).
             arena.truncate(base);
@@ -822,7 +866,7 @@ fn flood<'a>(
             cell: next,
             pass: Some(clipped),
             separation: None,
-            might: (base, top_end),
+            might: bounded.then_some((base, top_end)),
             next: 0,
         });
     }
