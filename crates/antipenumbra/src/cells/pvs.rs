@@ -401,7 +401,9 @@ fn stall_limit() -> u64 {
 }
 
 /// The conservative baseline PVS (see the [module documentation](self));
-/// `opts.method` is ignored.
+/// `opts.method` is ignored, and `opts.prune` only says whether the floods
+/// keep every `might` set ([`Prune::Might`]) or the capped ones (any other
+/// value).
 pub fn baseline_pvs(model: &Model, opts: &PvsOptions) -> Pvs {
     let start = Instant::now();
     let cap = (opts.prune != Prune::Might).then(auto_cap);
