@@ -32,7 +32,9 @@
 //! When every portal plane contains one line `L` (two portals; doorways in
 //! parallel walls) the rows have rank 5 and `C = C' ⊕ ℝ Π(L)`. The caller
 //! passes `Π(L)`, and the cone adds the artificial rows `±e_j` (with
-//! `Π(L)_j ≠ 0`) so that its rays are those of the pointed part `C'`.
+//! `Π(L)_j ≠ 0`) so that its rays are those of the pointed part `C'`. A
+//! later portal whose plane does not hold `L` extends such a cone without
+//! a new search ([`Cone::extended_past_lineality`]).
 //!
 //! # The decision ([`Cone::decide`])
 //!
@@ -531,6 +533,81 @@ impl Cone {
             }
         }
         c
+    }
+
+    /// A clone with `rows` (tagged `tag`) inserted, for a cone with a
+    /// lineality line `L` when some new row `h` has `h · L ≠ 0` (the
+    /// first two portals in parallel planes, say, and a third that is
+    /// not): the lineality goes, and `C ∩ {h ≥ 0}` is pointed with extreme
+    /// rays `|h · L| r − sgn(h · L) (h · r) L` for the rays `r` of the
+    /// pointed part (tight on `r`'s real rows and on `h`; their bases are
+    /// `r`'s with the artificial row replaced by `h`) and `sgn(h · L) L`
+    /// (tight on every earlier row). The other new rows are then inserted
+    /// as usual. `None` when every new row vanishes on `L` (the lineality
+    /// stays: build the cone again) or the pointed part is empty.
+    pub fn extended_past_lineality(&self, rows: &[Arc<Row>], tag: u16) -> Option<Cone> {
+        let l = self.lineality.as_ref()?;
+        if self.empty {
+            return None;
+        }
+        let hk = rows
+            .iter()
+            .position(|r| !num_traits::Zero::is_zero(&exact::dot(&r.exact, &l[..], 6)))?;
+        // the artificial rows are the last ones
+        let real = self
+            .tags
+            .iter()
+            .position(|&t| t == ARTIFICIAL)
+            .unwrap_or(self.rows.len());
+        debug_assert!(self.tags[real..].iter().all(|&t| t == ARTIFICIAL));
+        let mut c = Cone {
+            rows: self.rows[..real].to_vec(),
+            tags: self.tags[..real].to_vec(),
+            rays: Vec::with_capacity(self.rays.len() + 1),
+            lineality: None,
+            empty: false,
+        };
+        for r in rows {
+            c.rows.push(r.clone());
+            c.tags.push(tag);
+        }
+        let h = (real + hk) as u32;
+        for r in &self.rays {
+            // `h` comes after every earlier row: the set stays sorted
+            let mut tight: Tight = r
+                .tight
+                .iter()
+                .copied()
+                .filter(|&t| (t as usize) < real)
+                .collect();
+            tight.push(h);
+            let basis = r.basis.map(|b| if b as usize >= real { h } else { b });
+            let refs: SmallVec<[u32; 8]> = (0..real as u32)
+                .filter(|k| r.tight.binary_search(k).is_err())
+                .take(8)
+                .collect();
+            assert!(
+                !refs.is_empty(),
+                "a ray of the pointed part is tight on a real row of rank 5"
+            );
+            c.rays.push(c.make_ray(basis, &refs, tight, None));
+        }
+        let basis: [u32; 5] = c
+            .independent(0..real as u32, 5)
+            .expect("the rows of a cone with lineality have rank 5")
+            .try_into()
+            .expect("five");
+        c.rays
+            .push(c.make_ray(basis, &[h], (0..real as u32).collect(), None));
+        for k in 0..rows.len() {
+            if k != hk {
+                c.insert((real + k) as u32);
+                if c.empty {
+                    break;
+                }
+            }
+        }
+        Some(c)
     }
 
     /// Up to `want` independent rows among `cands` (guided by `f64`
@@ -1784,6 +1861,86 @@ mod tests {
         }
         // some cones shrank to a face of fewer rays (or to the origin)
         assert!(shrunk > 0);
+    }
+
+    /// A cone with a lineality line `L`, extended past it by rows with
+    /// `h · L ≠ 0` ([`Cone::extended_past_lineality`]), has exactly the
+    /// extreme rays and tight sets of brute force, as does the cone built
+    /// from all the rows; with new rows that all vanish on `L` there is no
+    /// such extension.
+    #[test]
+    fn cones_extended_past_their_lineality_keep_the_exact_rays() {
+        let mut next = stream(0x51_7cc1_b727_220a);
+        let mut extended = 0;
+        for case in 0..150 {
+            let bits = [4u32, 12, 30][case % 3];
+            let l: [BigInt; 6] = std::array::from_fn(|_| BigInt::from((next() % 9) as i64 - 4));
+            let ll = exact::dot(&l, &l, 6);
+            if num_traits::Zero::is_zero(&ll) {
+                continue;
+            }
+            let x0: [BigInt; 6] = std::array::from_fn(|i| BigInt::from(3 + i as i64));
+            // rows vanishing on `L` (projected: `(L·L) r − (r·L) L`), then
+            // new rows of either kind
+            let oriented = |r: Row| -> Option<Arc<Row>> {
+                match exact::sign(&exact::dot(&r.exact, &x0, 6)) {
+                    Sign::Zero => None,
+                    Sign::Negative => Some(Arc::new(r.negated())),
+                    Sign::Positive => Some(Arc::new(r)),
+                }
+            };
+            let mut old: Vec<Arc<Row>> = Vec::new();
+            while old.len() < 7 {
+                let r = row_of(&mut next, bits);
+                let rl = exact::dot(&r.exact, &l, 6);
+                let e: [BigInt; 6] = std::array::from_fn(|j| &ll * &r.exact[j] - &rl * &l[j]);
+                if let Some(r) = oriented(Row::of_real(e)) {
+                    old.push(r);
+                }
+            }
+            let mut new: Vec<Arc<Row>> = Vec::new();
+            while new.len() < 3 {
+                if let Some(r) = oriented(row_of(&mut next, bits)) {
+                    new.push(r);
+                }
+            }
+            let tags: Vec<u16> = vec![0; old.len()];
+            let Some(parent) = Cone::build(old.clone(), tags, Some(l.clone())) else {
+                continue;
+            };
+            // new rows on `L`: the lineality stays
+            let on_l: Vec<Arc<Row>> = old[..2].to_vec();
+            assert!(
+                parent.extended_past_lineality(&on_l, 1).is_none(),
+                "case {case}"
+            );
+            let Some(cone) = parent.extended_past_lineality(&new, 1) else {
+                assert!(parent.empty, "case {case}: a new row off `L`");
+                continue;
+            };
+            extended += 1;
+            let all: Vec<Arc<Row>> = old.iter().chain(&new).cloned().collect();
+            let want = brute_rays(&all);
+            let got: Vec<[BigInt; 6]> = if cone.empty {
+                Vec::new()
+            } else {
+                cone.rays.iter().map(|r| cone.ray_big(r).clone()).collect()
+            };
+            assert_eq!(got.len(), want.len(), "case {case}");
+            for (r, g) in cone.rays.iter().zip(&got) {
+                assert!(
+                    want.iter().any(|w| exact::proportional(w, g) == Some(true)),
+                    "case {case}: ray not extreme"
+                );
+                let tight: Vec<u32> = (0..all.len() as u32)
+                    .filter(|&k| {
+                        num_traits::Zero::is_zero(&exact::dot(&all[k as usize].exact, g, 6))
+                    })
+                    .collect();
+                assert_eq!(r.tight.to_vec(), tight, "case {case}");
+            }
+        }
+        assert!(extended > 50, "{extended} cones extended");
     }
 
     /// Rows of axis-aligned portals are sparse, and so are the rays they

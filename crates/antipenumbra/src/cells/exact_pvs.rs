@@ -119,8 +119,10 @@
 //!    beams are empty; built afresh, one clip per level), checked the
 //!    same way;
 //! 5. the cone of the sequence ([`super::cone::Cone`]): the parent's cone
-//!    with the new rows inserted (built from all rows when the parent's
-//!    has a lineality line), then [`super::cone::Cone::decide`]. Every
+//!    with the new rows inserted (past the parent's lineality line when a
+//!    new row is not zero on it, [`super::cone::Cone::extended_past_lineality`];
+//!    built from all rows when every new row is), then
+//!    [`super::cone::Cone::decide`]. Every
 //!    level keeps its cone, so a sequence's cone costs the insertion of
 //!    its last portal's rows; a level decided without one gets it on
 //!    demand, the same way from its parent's ([`Ctx::ensure_cone`]), so the
@@ -1008,10 +1010,15 @@ impl Ctx<'_> {
         } else {
             None
         };
-        let cone = match parent {
-            Some(parent) if !parent.has_lineality() => {
+        let past = parent.and_then(|p| p.extended_past_lineality(&step.rows, n as u16));
+        let cone = match (parent, past) {
+            (Some(parent), _) if !parent.has_lineality() => {
                 self.cones[0].fetch_add(1, Ordering::Relaxed);
                 parent.extended(&step.rows, n as u16)
+            }
+            (_, Some(past)) => {
+                self.cones[0].fetch_add(1, Ordering::Relaxed);
+                past
             }
             _ => {
                 self.cones[1].fetch_add(1, Ordering::Relaxed);
@@ -1103,10 +1110,15 @@ impl Ctx<'_> {
         } else {
             None
         };
+        let past = parent.and_then(|p| p.extended_past_lineality(&levels[i].step.rows, i as u16));
         let cone = match parent {
             Some(p) if !p.has_lineality() => {
                 self.cones[0].fetch_add(1, Ordering::Relaxed);
                 Some(p.extended(&levels[i].step.rows, i as u16))
+            }
+            _ if past.is_some() => {
+                self.cones[0].fetch_add(1, Ordering::Relaxed);
+                past
             }
             _ => {
                 self.cones[1].fetch_add(1, Ordering::Relaxed);
