@@ -1010,23 +1010,9 @@ impl Ctx<'_> {
         } else {
             None
         };
-        let past = parent.and_then(|p| p.extended_past_lineality(&step.rows, n as u16));
-        let cone = match (parent, past) {
-            (Some(parent), _) if !parent.has_lineality() => {
-                self.cones[0].fetch_add(1, Ordering::Relaxed);
-                parent.extended(&step.rows, n as u16)
-            }
-            (_, Some(past)) => {
-                self.cones[0].fetch_add(1, Ordering::Relaxed);
-                past
-            }
-            _ => {
-                self.cones[1].fetch_add(1, Ordering::Relaxed);
-                let mut steps: Vec<&Step> = levels.iter().map(|l| &l.step).collect();
-                steps.push(step);
-                build_cone(&steps, self.geom.grid)?
-            }
-        };
+        let cone = self.child_cone(parent, &step.rows, n as u16, || {
+            levels.iter().map(|l| &l.step).chain([step]).collect()
+        })?;
         let first = &levels[0].step;
         match cone.decide_with(self.lines, false) {
             Decision::Hidden => {
@@ -1093,6 +1079,31 @@ impl Ctx<'_> {
         Some((line, self.check_all(levels, step, line)?))
     }
 
+    /// The cone of a sequence whose last portal has `rows` (tagged `tag`),
+    /// from its parent's (`None`: none), made the same way wherever it is
+    /// needed: the parent's extended by `rows` (past its lineality line
+    /// when it has one and a new row is not zero on it), else built from
+    /// all rows of the sequence's `steps`; `None` when those lack the rank.
+    fn child_cone<'s>(
+        &self,
+        parent: Option<&Cone>,
+        rows: &[Arc<Row>],
+        tag: u16,
+        steps: impl FnOnce() -> Vec<&'s Step>,
+    ) -> Option<Cone> {
+        let extended = match parent {
+            Some(p) if !p.has_lineality() => Some(p.extended(rows, tag)),
+            Some(p) => p.extended_past_lineality(rows, tag),
+            None => None,
+        };
+        if extended.is_some() {
+            self.cones[0].fetch_add(1, Ordering::Relaxed);
+            return extended;
+        }
+        self.cones[1].fetch_add(1, Ordering::Relaxed);
+        build_cone(&steps(), self.geom.grid)
+    }
+
     /// Makes sure `levels[i].cone` is set (`i ≥ 1`): the cone of the
     /// sequence up to level `i`, always made the same way whatever was
     /// built before (so witnesses do not depend on the walk's history): the
@@ -1110,22 +1121,9 @@ impl Ctx<'_> {
         } else {
             None
         };
-        let past = parent.and_then(|p| p.extended_past_lineality(&levels[i].step.rows, i as u16));
-        let cone = match parent {
-            Some(p) if !p.has_lineality() => {
-                self.cones[0].fetch_add(1, Ordering::Relaxed);
-                Some(p.extended(&levels[i].step.rows, i as u16))
-            }
-            _ if past.is_some() => {
-                self.cones[0].fetch_add(1, Ordering::Relaxed);
-                past
-            }
-            _ => {
-                self.cones[1].fetch_add(1, Ordering::Relaxed);
-                let steps: Vec<&Step> = levels[..=i].iter().map(|l| &l.step).collect();
-                build_cone(&steps, self.geom.grid)
-            }
-        };
+        let cone = self.child_cone(parent, &levels[i].step.rows, i as u16, || {
+            levels[..=i].iter().map(|l| &l.step).collect()
+        });
         levels[i].cone = Some(cone);
     }
 
