@@ -1797,6 +1797,29 @@ mod tests {
         out
     }
 
+    /// Asserts that `cone` (of `rows`) has exactly the extreme rays of
+    /// brute force and their exact tight sets; the number of rays.
+    fn assert_brute_rays(cone: &Cone, rows: &[Arc<Row>], case: usize) -> usize {
+        let want = brute_rays(rows);
+        let got: Vec<[BigInt; 6]> = if cone.empty {
+            Vec::new()
+        } else {
+            cone.rays.iter().map(|r| cone.ray_big(r).clone()).collect()
+        };
+        assert_eq!(got.len(), want.len(), "case {case}");
+        for (r, g) in cone.rays.iter().zip(&got) {
+            assert!(
+                want.iter().any(|w| exact::proportional(w, g) == Some(true)),
+                "case {case}: ray not extreme"
+            );
+            let tight: Vec<u32> = (0..rows.len() as u32)
+                .filter(|&k| num_traits::Zero::is_zero(&exact::dot(&rows[k as usize].exact, g, 6)))
+                .collect();
+            assert_eq!(r.tight.to_vec(), tight, "case {case}");
+        }
+        want.len()
+    }
+
     /// Cones whose rows repeat earlier ones (positive multiples: the same
     /// half-space; negative multiples: the cone shrinks to a face) have
     /// exactly the extreme rays and tight sets of brute force, as do cones
@@ -1836,26 +1859,8 @@ mod tests {
             let Some(cone) = Cone::build(rows.clone(), tags, None) else {
                 panic!("case {case}: rows of full rank");
             };
-            let want = brute_rays(&rows);
-            let got: Vec<[BigInt; 6]> = if cone.empty {
-                Vec::new()
-            } else {
-                cone.rays.iter().map(|r| cone.ray_big(r).clone()).collect()
-            };
-            assert_eq!(got.len(), want.len(), "case {case}");
-            for (r, g) in cone.rays.iter().zip(&got) {
-                assert!(
-                    want.iter().any(|w| exact::proportional(w, g) == Some(true)),
-                    "case {case}: ray not extreme"
-                );
-                let tight: Vec<u32> = (0..rows.len() as u32)
-                    .filter(|&k| {
-                        num_traits::Zero::is_zero(&exact::dot(&rows[k as usize].exact, g, 6))
-                    })
-                    .collect();
-                assert_eq!(r.tight.to_vec(), tight, "case {case}");
-            }
-            if want.len() < 6 {
+            let want = assert_brute_rays(&cone, &rows, case);
+            if want < 6 {
                 shrunk += 1;
             }
         }
@@ -1920,25 +1925,7 @@ mod tests {
             };
             extended += 1;
             let all: Vec<Arc<Row>> = old.iter().chain(&new).cloned().collect();
-            let want = brute_rays(&all);
-            let got: Vec<[BigInt; 6]> = if cone.empty {
-                Vec::new()
-            } else {
-                cone.rays.iter().map(|r| cone.ray_big(r).clone()).collect()
-            };
-            assert_eq!(got.len(), want.len(), "case {case}");
-            for (r, g) in cone.rays.iter().zip(&got) {
-                assert!(
-                    want.iter().any(|w| exact::proportional(w, g) == Some(true)),
-                    "case {case}: ray not extreme"
-                );
-                let tight: Vec<u32> = (0..all.len() as u32)
-                    .filter(|&k| {
-                        num_traits::Zero::is_zero(&exact::dot(&all[k as usize].exact, g, 6))
-                    })
-                    .collect();
-                assert_eq!(r.tight.to_vec(), tight, "case {case}");
-            }
+            assert_brute_rays(&cone, &all, case);
         }
         assert!(extended > 50, "{extended} cones extended");
     }
