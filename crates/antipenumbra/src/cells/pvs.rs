@@ -759,36 +759,39 @@ fn flood<'a>(
         let e = directed_index(model, p, next);
         let bound = bound_of(e);
         let base = arena.len();
-        // The subtree's bound, `arena[base..]` when there is one; with
-        // none, every cell may be new.
-        let bounded = match (top.might, bound) {
+        // The subtree's bound, `arena[base..]` when there is one, and
+        // whether it holds a cell not yet seen (with none, every cell may
+        // be new).
+        let unseen = |cells: &[u32]| cells.iter().any(|&c| !get(&seen, c as usize));
+        let (bounded, fresh) = match (top.might, bound) {
             (Some((mut i, end)), Some(bound)) => {
                 let mut j = 0;
+                let mut fresh = false;
                 while i < end && j < bound.len() {
                     let c = arena[i];
                     match c.cmp(&bound[j]) {
                         std::cmp::Ordering::Less => i += 1,
                         std::cmp::Ordering::Greater => j += 1,
                         std::cmp::Ordering::Equal => {
+                            fresh |= !get(&seen, c as usize);
                             arena.push(c);
                             i += 1;
                             j += 1;
                         }
                     }
                 }
-                true
+                (true, fresh)
             }
             (Some((i, end)), None) => {
                 arena.extend_from_within(i..end);
-                true
+                (true, unseen(&arena[base..]))
             }
             (None, Some(bound)) => {
                 arena.extend_from_slice(bound);
-                true
+                (true, unseen(bound))
             }
-            (None, None) => false,
+            (None, None) => (false, true),
         };
-        let fresh = !bounded || arena[base..].iter().any(|&c| !get(&seen, c as usize));
         if !fresh && get(&seen, next) {
             // Nothing new to find (Quake's test).
             arena.truncate(base);
