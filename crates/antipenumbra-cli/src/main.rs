@@ -70,26 +70,26 @@ enum Command {
     /// polygon, the generator edges bounding it, the visible fraction, and
     /// whether the point is in the umbra, antipenumbra or antiumbra.
     View(view_cmd::ViewArgs),
-    /// Generate a cell/portal model ([`cells_cmd`]).
+    // Implemented in `cells_cmd`.
+    /// Generate a cell/portal model.
     Generate {
         #[command(subcommand)]
         what: cells_cmd::GenerateCommand,
     },
-    /// Potentially visible sets of a cell/portal model ([`cells_cmd`]).
+    // Implemented in `cells_cmd`.
+    /// Potentially visible sets of a cell/portal model.
     Pvs(cells_cmd::PvsArgs),
     /// Exact cell-to-region visibility: does a cell (or a box in it) see any
-    /// point of a box in another cell? ([`region_cmd`]).
+    /// point of a box in another cell?
     Region(region_cmd::RegionArgs),
     /// The traces of every extremal swath on a receiver plane beyond the last
     /// hole: segments (VE) and conic arcs (EEE), penumbral and internal.
     Receiver(receiver_cmd::ReceiverArgs),
     /// Write the polygons, extremal stabbing lines and swaths as a 3D model:
-    /// glTF 2.0 (.glb, .gltf) or Wavefront OBJ (.obj + .mtl)
-    /// ([`export_cmd`]).
+    /// glTF 2.0 (.glb, .gltf) or Wavefront OBJ (.obj + .mtl).
     Export(export_cmd::ExportArgs),
     /// The exact soft shadow on a receiver plane beyond the last hole, with
-    /// the illumination discontinuity curves, as PNG and/or SVG
-    /// ([`render_cmd`]).
+    /// the illumination discontinuity curves, as PNG and/or SVG.
     Render(render_cmd::RenderArgs),
 }
 
