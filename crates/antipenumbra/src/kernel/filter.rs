@@ -579,6 +579,27 @@ pub const TINY_DD: f64 = 1.0e-270; // about 2^-897
 /// low words and products far below every input can underflow, each by at
 /// most `2⁻¹⁰⁷⁴`).
 pub fn cross6_dd(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor has the FMA instructions.
+        return unsafe { cross6_dd_fma(hi, lo) };
+    }
+    cross6_dd_in(hi, lo)
+}
+
+/// [`cross6_dd`] compiled with the FMA instructions: `f64::mul_add` (the
+/// exact product's low word) is then one instruction instead of a call
+/// into the library's `fma`. Correctly rounded either way, so both give
+/// the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn cross6_dd_fma(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
+    cross6_dd_in(hi, lo)
+}
+
+/// The body of [`cross6_dd`], inlined into each of its compilations.
+#[inline(always)]
+fn cross6_dd_in(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
     let tab = &TABLES[6];
     let mut val = [[(0.0f64, 0.0f64); 20]; 2];
     for c in 0..6 {
@@ -632,6 +653,36 @@ fn level_dd<const T: usize>(
 /// scaled), and a ray from [`cross6_dd`] with the permanents `rp` that
 /// [`cross`] computed for it. `None`: undecided.
 pub fn sign_dot_dd(
+    hh: &[f64; 6],
+    hl: &[f64; 6],
+    hm: &[f64; 6],
+    r: &[(f64, f64); 6],
+    rp: &[f64; 6],
+) -> Option<Sign> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor has the FMA instructions.
+        return unsafe { sign_dot_dd_fma(hh, hl, hm, r, rp) };
+    }
+    sign_dot_dd_in(hh, hl, hm, r, rp)
+}
+
+/// [`sign_dot_dd`] compiled with the FMA instructions (as [`cross6_dd_fma`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn sign_dot_dd_fma(
+    hh: &[f64; 6],
+    hl: &[f64; 6],
+    hm: &[f64; 6],
+    r: &[(f64, f64); 6],
+    rp: &[f64; 6],
+) -> Option<Sign> {
+    sign_dot_dd_in(hh, hl, hm, r, rp)
+}
+
+/// The body of [`sign_dot_dd`].
+#[inline(always)]
+fn sign_dot_dd_in(
     hh: &[f64; 6],
     hl: &[f64; 6],
     hm: &[f64; 6],
