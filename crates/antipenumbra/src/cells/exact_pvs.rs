@@ -549,11 +549,44 @@ fn separators(a: &[[f64; 3]], b: &[[f64; 3]], planar: bool, lines: Lines) -> Vec
                 } else {
                     (&other_zero, &edge_zero)
                 };
-                let (a_pos, a_neg) = signs(&plane, a, zero_a);
+                // For exactly planar polygons (strictly convex, in cyclic
+                // order, no three vertices collinear) and a vertex off the
+                // edge's polygon's plane, each polygon's signs follow from
+                // one or two of its vertices: the edge's polygon lies in
+                // its plane on one side of the edge's line, which is where
+                // the candidate meets that plane, so its other vertices
+                // are all strictly on one side (the next one tells which);
+                // the vertex's polygon lies in the angle its two
+                // neighbours span at the vertex, so its other vertices
+                // take exactly the signs the neighbours take (a neighbour
+                // in the plane leaves the other strictly off it; both in
+                // it, the plane is that polygon's and all are zeros).
+                let quick = planar && !own;
+                let pattern = |poly: &[[f64; 3]], zero: &dyn Fn(usize) -> bool, edge: bool| {
+                    if !quick {
+                        return signs(&plane, poly, zero);
+                    }
+                    let n = poly.len();
+                    let ks = if edge {
+                        [(i + 2) % n, (i + 2) % n]
+                    } else {
+                        [(vi + n - 1) % n, (vi + 1) % n]
+                    };
+                    let (mut pos, mut neg) = (false, false);
+                    for k in ks {
+                        match plane.sign(poly[k]) {
+                            Sign::Positive => pos = true,
+                            Sign::Negative => neg = true,
+                            Sign::Zero => {}
+                        }
+                    }
+                    (pos, neg)
+                };
+                let (a_pos, a_neg) = pattern(a, zero_a, of_a);
                 if a_pos && a_neg {
                     continue;
                 }
-                let (b_pos, b_neg) = signs(&plane, b, zero_b);
+                let (b_pos, b_neg) = pattern(b, zero_b, !of_a);
                 // `a` on the closed back side (strictly, some vertex, for
                 // open lines), `b` on the closed front side and not in
                 // the plane.
@@ -1737,6 +1770,167 @@ mod tests {
     use crate::cells::building::{self, BuildingOptions};
     use crate::cells::Portal;
     use crate::kernel::exact;
+
+    /// The separating planes of exactly planar polygons, found from one or
+    /// two vertices of each polygon per candidate, are those of testing
+    /// every vertex with `orient3d`, on random strictly convex lattice
+    /// polygons in shared, parallel, axis-aligned and general planes,
+    /// sharing edges and vertices.
+    #[test]
+    fn separators_of_planar_polygons_agree_with_testing_every_vertex() {
+        use crate::kernel::predicates::orient3d;
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        // A strictly convex lattice octagon; every subset of it in order
+        // is strictly convex with no three vertices collinear.
+        const OCT: [(i64, i64); 8] = [
+            (1, 0),
+            (2, 0),
+            (3, 1),
+            (3, 2),
+            (2, 3),
+            (1, 3),
+            (0, 2),
+            (0, 1),
+        ];
+        let axes: [[i64; 3]; 3] = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+        let polygon = |next: &mut dyn FnMut() -> u64| -> Vec<[f64; 3]> {
+            let pick = |next: &mut dyn FnMut() -> u64| -> [i64; 3] {
+                if next() % 2 == 0 {
+                    axes[(next() % 3) as usize].map(|c| c * (1 + (next() % 2) as i64))
+                } else {
+                    std::array::from_fn(|_| (next() % 5) as i64 - 2)
+                }
+            };
+            loop {
+                let (u, w) = (pick(next), pick(next));
+                let n = [
+                    u[1] * w[2] - u[2] * w[1],
+                    u[2] * w[0] - u[0] * w[2],
+                    u[0] * w[1] - u[1] * w[0],
+                ];
+                if n == [0, 0, 0] {
+                    continue;
+                }
+                let o: [i64; 3] = std::array::from_fn(|_| (next() % 4) as i64 - 1);
+                let mut pts: Vec<[f64; 3]> = OCT
+                    .iter()
+                    .filter(|_| next() % 3 != 0)
+                    .map(|&(a, b)| std::array::from_fn(|k| (o[k] + a * u[k] + b * w[k]) as f64))
+                    .collect();
+                if pts.len() < 3 {
+                    continue;
+                }
+                if next() % 2 == 0 {
+                    pts.reverse();
+                }
+                let r = (next() as usize) % pts.len();
+                pts.rotate_left(r);
+                return pts;
+            }
+        };
+        let brute = |a: &[[f64; 3]], b: &[[f64; 3]], lines: Lines| -> Vec<(bool, u32, u32, Sign)> {
+            let mut out = Vec::new();
+            for (of_a, edge_of, other) in [(true, a, b), (false, b, a)] {
+                let m = edge_of.len();
+                for i in 0..m {
+                    for vi in 0..other.len() {
+                        let (e0, e1, v) = (edge_of[i], edge_of[(i + 1) % m], other[vi]);
+                        let pattern = |poly: &[[f64; 3]]| {
+                            let sg: Vec<Sign> =
+                                poly.iter().map(|&w| orient3d(e0, e1, v, w)).collect();
+                            (sg.contains(&Sign::Positive), sg.contains(&Sign::Negative))
+                        };
+                        let ((a_pos, a_neg), (b_pos, b_neg)) = (pattern(a), pattern(b));
+                        for (front, a_front, a_back, b_front, b_back) in [
+                            (Sign::Positive, a_pos, a_neg, b_pos, b_neg),
+                            (Sign::Negative, a_neg, a_pos, b_neg, b_pos),
+                        ] {
+                            if !a_front && !b_back && b_front && (lines == Lines::Closed || a_back)
+                            {
+                                out.push((of_a, i as u32, vi as u32, front));
+                            }
+                        }
+                    }
+                }
+            }
+            out
+        };
+        let key = |v: Vec<Sep>| -> Vec<(bool, u32, u32, Sign)> {
+            v.into_iter()
+                .map(|sp| (sp.of_a, sp.i, sp.v, sp.front))
+                .collect()
+        };
+        let (mut found, mut shared) = (0, 0);
+        for case in 0..3000 {
+            let a = polygon(&mut next);
+            let b = match case % 3 {
+                // the same plane, or sharing a vertex or an edge with `a`
+                0 => polygon(&mut next),
+                1 => {
+                    let mut b = polygon(&mut next);
+                    let d: [f64; 3] = std::array::from_fn(|k| a[0][k] - b[0][k]);
+                    b.iter_mut().for_each(|p| (0..3).for_each(|k| p[k] += d[k]));
+                    b
+                }
+                _ => {
+                    // `a` moved along a lattice vector, or an edge of `a`
+                    // with a point off it
+                    let t: [f64; 3] = std::array::from_fn(|_| (next() % 5) as f64 - 2.0);
+                    if next() % 2 == 0 {
+                        a.iter()
+                            .map(|p| std::array::from_fn(|k| p[k] + t[k]))
+                            .collect()
+                    } else {
+                        let c: [f64; 3] = std::array::from_fn(|k| a[1][k] + t[k]);
+                        if orient3d(a[0], a[1], a[2], c) == Sign::Zero
+                            && (0..3).all(|k| (a[1][k] - a[0][k]) * (c[k] - a[0][k]) == 0.0)
+                        {
+                            continue;
+                        }
+                        vec![a[1], a[0], c]
+                    }
+                }
+            };
+            if b.iter().any(|p| a.contains(p)) {
+                shared += 1;
+            }
+            // Only exactly planar, strictly convex polygons qualify.
+            let planar = |p: &[[f64; 3]]| {
+                let n = p.len();
+                (3..n).all(|k| orient3d(p[0], p[1], p[2], p[k]) == Sign::Zero)
+                    && (0..n).all(|k| {
+                        let (x, y, z) = (p[k], p[(k + 1) % n], p[(k + 2) % n]);
+                        (0..3).any(|c| {
+                            (y[c] - x[c]) * (z[(c + 1) % 3] - x[(c + 1) % 3])
+                                != (z[c] - x[c]) * (y[(c + 1) % 3] - x[(c + 1) % 3])
+                        })
+                    })
+            };
+            if !planar(&a) || !planar(&b) {
+                continue;
+            }
+            for lines in [Lines::Closed, Lines::Open] {
+                let want = brute(&a, &b, lines);
+                found += want.len();
+                assert_eq!(
+                    key(separators(&a, &b, true, lines)),
+                    want,
+                    "case {case}: {a:?} {b:?}"
+                );
+                assert_eq!(key(separators(&a, &b, false, lines)), want, "case {case}");
+            }
+        }
+        assert!(
+            found > 1000 && shared > 300,
+            "found {found}, shared {shared}"
+        );
+    }
 
     /// A shipped portal file of `../shared/data/librequake/`, parsed.
     fn shipped_prt(name: &str) -> Model {
