@@ -1839,8 +1839,8 @@ mod tests {
             for (of_a, edge_of, other) in [(true, a, b), (false, b, a)] {
                 let m = edge_of.len();
                 for i in 0..m {
-                    for vi in 0..other.len() {
-                        let (e0, e1, v) = (edge_of[i], edge_of[(i + 1) % m], other[vi]);
+                    for (vi, &v) in other.iter().enumerate() {
+                        let (e0, e1) = (edge_of[i], edge_of[(i + 1) % m]);
                         let pattern = |poly: &[[f64; 3]]| {
                             let sg: Vec<Sign> =
                                 poly.iter().map(|&w| orient3d(e0, e1, v, w)).collect();
