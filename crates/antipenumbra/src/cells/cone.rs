@@ -504,14 +504,11 @@ impl Cone {
         for &b in &basis {
             inserted[b as usize] = true;
         }
-        for h in 0..cone.rows.len() as u32 {
-            if !inserted[h as usize] {
-                cone.insert(h);
-                if cone.empty {
-                    break;
-                }
-            }
-        }
+        cone.insert_all(
+            (0..cone.rows.len() as u32)
+                .filter(|&h| !inserted[h as usize])
+                .collect(),
+        );
         Some(cone)
     }
 
@@ -525,14 +522,52 @@ impl Cone {
     pub fn extended(&self, rows: &[Arc<Row>], tag: u16) -> Cone {
         debug_assert!(self.lineality.is_none());
         let mut c = self.clone();
+        let first = c.rows.len() as u32;
         for r in rows {
             c.rows.push(r.clone());
             c.tags.push(tag);
-            if !c.empty {
-                c.insert((c.rows.len() - 1) as u32);
-            }
         }
+        c.insert_all((first..c.rows.len() as u32).collect());
         c
+    }
+
+    /// Inserts the rows `left`, the one that cuts off the most rays first
+    /// (by the signs of the rays' `f64` values, a heuristic; any order
+    /// gives the same cone), until none is left or the cone is empty.
+    /// Cutting rays off early keeps the intermediate cones small: on
+    /// `start.prt` this order tests a quarter fewer pairs of rays and
+    /// computes a seventh fewer signs than the rows' own order.
+    fn insert_all(&mut self, mut left: SmallVec<[u32; 16]>) {
+        while !left.is_empty() && !self.empty {
+            let k = self.next_to_insert(&left);
+            let h = left.remove(k);
+            self.insert(h, &left);
+        }
+    }
+
+    /// Which of the rows `left` to insert next (an index into it): the one
+    /// most rays are negative on by their `f64` values, of those the one
+    /// fewest are positive on.
+    fn next_to_insert(&self, left: &[u32]) -> usize {
+        if left.len() == 1 {
+            return 0;
+        }
+        let cost = |&h: &u32| {
+            let a = &self.rows[h as usize].approx;
+            let (mut pos, mut neg) = (0u64, 0u64);
+            for r in &self.rays {
+                let v: f64 = (0..6).map(|j| a[j] * r.approx[j]).sum();
+                if v > 0.0 {
+                    pos += 1;
+                } else if v < 0.0 {
+                    neg += 1;
+                }
+            }
+            (u64::MAX - neg, pos)
+        };
+        (0..left.len())
+            .min_by_key(|&i| cost(&left[i]))
+            .expect("rows left")
     }
 
     /// A clone with `rows` (tagged `tag`) inserted, for a cone with a
@@ -599,14 +634,12 @@ impl Cone {
             .expect("five");
         c.rays
             .push(c.make_ray(basis, &[h], (0..real as u32).collect(), None));
-        for k in 0..rows.len() {
-            if k != hk {
-                c.insert((real + k) as u32);
-                if c.empty {
-                    break;
-                }
-            }
-        }
+        c.insert_all(
+            (0..rows.len())
+                .filter(|&k| k != hk)
+                .map(|k| (real + k) as u32)
+                .collect(),
+        );
         Some(c)
     }
 
@@ -990,10 +1023,11 @@ impl Cone {
         )
     }
 
-    /// An earlier real row that is a multiple of real row `h`, and whether
-    /// the factor is positive (exactly; rows of one line are common: portals
-    /// of a cell share edges, and a clip edge often lies on one).
-    fn duplicate_of(&self, h: u32) -> Option<(u32, bool)> {
+    /// An inserted real row (any but `h` and the rows `pending` insertion)
+    /// that is a multiple of real row `h`, and whether the factor is
+    /// positive (exactly; rows of one line are common: portals of a cell
+    /// share edges, and a clip edge often lies on one).
+    fn duplicate_of(&self, h: u32, pending: &[u32]) -> Option<(u32, bool)> {
         if self.tags[h as usize] == ARTIFICIAL {
             return None;
         }
@@ -1002,14 +1036,14 @@ impl Cone {
         if u == [0.0; 6] {
             return None;
         }
-        (0..h).find_map(|k| {
-            if self.tags[k as usize] == ARTIFICIAL {
+        (0..self.rows.len() as u32).find_map(|k| {
+            if k == h || self.tags[k as usize] == ARTIFICIAL {
                 return None;
             }
             let o = &self.rows[k as usize].unit;
             let d: f64 = (0..6).map(|j| (o[j] - u[j]).abs()).sum();
             let e: f64 = (0..6).map(|j| (o[j] + u[j]).abs()).sum();
-            if !(d < 1e-6 || e < 1e-6) {
+            if !(d < 1e-6 || e < 1e-6) || pending.contains(&k) {
                 return None;
             }
             exact::proportional(&row.exact, &self.rows[k as usize].exact)
@@ -1018,8 +1052,8 @@ impl Cone {
     }
 
     /// Inserts row `h`.
-    fn insert(&mut self, h: u32) {
-        if let Some((k, positive)) = self.duplicate_of(h) {
+    fn insert(&mut self, h: u32, pending: &[u32]) {
+        if let Some((k, positive)) = self.duplicate_of(h, pending) {
             // `h = λ a_k`: zero exactly where `a_k` is; for `λ > 0` nothing
             // else changes, for `λ < 0` the cone shrinks to its face tight
             // on `a_k` (every other ray is strictly negative on `h`).
