@@ -184,7 +184,8 @@ pub enum LinesArg {
 }
 
 impl LinesArg {
-    fn lines(self) -> Lines {
+    /// The library's convention.
+    pub(crate) fn lines(self) -> Lines {
         match self {
             LinesArg::Closed => Lines::Closed,
             LinesArg::Open => Lines::Open,

@@ -3,7 +3,8 @@
 //! ```text
 //! antipenumbra region MODEL --from A --cell B --box X0,Y0,Z0,X1,Y1,Z1 [--from-box X0,Y0,Z0,X1,Y1,Z1]
 //! antipenumbra region MODEL --queries QUERIES.json
-//!                     [--prune none|auto|might|baseline] [--threads T] [--format text|json] [-o FILE]
+//!                     [--prune none|auto|might|baseline] [--lines closed|open] [--threads T]
+//!                     [--format text|json] [-o FILE]
 //! ```
 //!
 //! Does cell `A` (or the box `--from-box` in it) see any point of the box
@@ -13,7 +14,11 @@
 //! (`from_box` optional; a bare list of queries is accepted too). The
 //! boxes are `[min x, min y, min z, max x, max y, max z]`.
 //!
-//! `--format json` writes one line: `{"queries": [{"from", "cell", "box",
+//! `--lines open` counts only sight lines through the portals' relative
+//! interiors, strictly in order, that meet the interior of the box (and
+//! of the source box): no grazing contact.
+//!
+//! `--format json` writes one line: `{"lines": "closed" | "open", "queries": [{"from", "cell", "box",
 //! "from_box"?, "visible", "sequences", "witness"?}], "totals": {"queries",
 //! "visible", "hidden", "sequences", "bound_seconds", "seconds"}}`, where a
 //! witness is `{"portals": [ids in order], "line": [[x, y, z], [x, y, z]],
@@ -32,7 +37,7 @@ use antipenumbra::cells::region::{
     region_visibility, Aabb, Contact, RegionAnswer, RegionOptions, RegionQuery, RegionRun,
 };
 
-use crate::cells_cmd::{emit, load_model, PruneArg};
+use crate::cells_cmd::{emit, load_model, LinesArg, PruneArg};
 use crate::{Format, InputError};
 
 /// Options of `region`.
@@ -70,6 +75,13 @@ pub struct RegionArgs {
     /// many queries per target cell). The answers are the same.
     #[arg(long, value_enum, default_value_t = PruneArg::None)]
     pub prune: PruneArg,
+
+    /// Which sight lines count: `closed` (through the closed portal
+    /// polygons, meeting the closed boxes; grazing counts, the default) or
+    /// `open` (through the portals' relative interiors, strictly in order,
+    /// meeting the boxes' interiors: what a renderer sees).
+    #[arg(long, value_enum, default_value_t = LinesArg::Closed)]
+    pub lines: LinesArg,
 
     /// Worker threads (default: one per core).
     #[arg(long)]
@@ -162,6 +174,7 @@ fn read_queries(path: &std::path::Path) -> Result<Vec<RegionQuery>, InputError> 
 
 #[derive(Serialize)]
 struct Doc {
+    lines: &'static str,
     queries: Vec<AnswerDoc>,
     totals: TotalsDoc,
 }
@@ -209,7 +222,7 @@ fn contact_name(c: Contact) -> &'static str {
     }
 }
 
-fn doc(queries: &[RegionQuery], run: &RegionRun) -> Doc {
+fn doc(queries: &[RegionQuery], run: &RegionRun, lines: LinesArg) -> Doc {
     let answers: Vec<AnswerDoc> = queries
         .iter()
         .zip(&run.answers)
@@ -231,6 +244,7 @@ fn doc(queries: &[RegionQuery], run: &RegionRun) -> Doc {
         .collect();
     let visible = run.answers.iter().filter(|a| a.visible).count();
     Doc {
+        lines: lines.lines().name(),
         totals: TotalsDoc {
             queries: queries.len(),
             visible,
@@ -314,13 +328,14 @@ pub fn run(args: RegionArgs) -> anyhow::Result<Vec<u8>> {
             PruneArg::Baseline => Prune::Baseline,
             PruneArg::Auto => Prune::Auto,
         },
+        lines: args.lines.lines(),
     };
     let run = region_visibility(&model, &queries, &opts)
         .map_err(|e| InputError(format!("{name}: {e}")))?;
     let bytes = match args.format {
         Format::Json => {
-            let mut b =
-                serde_json::to_vec(&doc(&queries, &run)).context("cannot serialise the answers")?;
+            let mut b = serde_json::to_vec(&doc(&queries, &run, args.lines))
+                .context("cannot serialise the answers")?;
             b.push(b'\n');
             b
         }
@@ -331,8 +346,12 @@ pub fn run(args: RegionArgs) -> anyhow::Result<Vec<u8>> {
             }
             let visible = run.answers.iter().filter(|a| a.visible).count();
             s.push_str(&format!(
-                "{} queries: {visible} visible, {} hidden; {:.3} s ({:.3} s bounding)\n",
+                "{} queries{}: {visible} visible, {} hidden; {:.3} s ({:.3} s bounding)\n",
                 queries.len(),
+                match args.lines {
+                    LinesArg::Closed => "",
+                    LinesArg::Open => " (open lines)",
+                },
                 queries.len() - visible,
                 run.seconds,
                 run.bound_seconds

@@ -100,6 +100,32 @@ fn single_queries_in_text_and_json() {
     assert_eq!(d["totals"]["visible"], 1);
 }
 
+/// `--lines open`: the box that only the grazing line through the
+/// doorways' edges touches is hidden, a box with room to spare stays
+/// visible, and the JSON names the convention.
+#[test]
+fn open_lines_drop_grazing_contact() {
+    let m = model_file("open_lines_drop_grazing_contact");
+    let m = m.to_str().unwrap();
+    let ask = |bx: &str, lines: &str| -> Value {
+        let json = stdout(&run(&[
+            "region", m, "--from", "0", "--cell", "2", "--box", bx, "--lines", lines, "--format",
+            "json",
+        ]));
+        serde_json::from_str(&json).unwrap()
+    };
+    let graze = "25,8,0,26,9,10";
+    let closed = ask(graze, "closed");
+    assert_eq!(closed["lines"], "closed");
+    assert_eq!(closed["queries"][0]["visible"], true);
+    let open = ask(graze, "open");
+    assert_eq!(open["lines"], "open");
+    assert_eq!(open["queries"][0]["visible"], false);
+    let roomy = ask("21,8.5,4,23,9.8,6", "open");
+    assert_eq!(roomy["queries"][0]["visible"], true);
+    assert_eq!(roomy["queries"][0]["witness"]["exact"], true);
+}
+
 #[test]
 fn query_files_match_the_library() {
     let m = model_file("query_files_match_the_library");

@@ -69,6 +69,7 @@ fn region(c: &mut Criterion) {
         let opts = RegionOptions {
             threads: None,
             prune,
+            ..RegionOptions::default()
         };
         g.bench_with_input(BenchmarkId::new(name, rooms), &queries, |bch, qs| {
             bch.iter(|| black_box(region_visibility(&b.model, qs, &opts).expect("valid")))

@@ -30,7 +30,22 @@ fn opts(prune: Prune, threads: usize) -> RegionOptions {
     RegionOptions {
         threads: Some(threads),
         prune,
+        lines: Lines::Closed,
     }
+}
+
+/// [`opts`] for open sight lines.
+fn opts_open(prune: Prune, threads: usize) -> RegionOptions {
+    RegionOptions {
+        lines: Lines::Open,
+        ..opts(prune, threads)
+    }
+}
+
+fn run_open(m: &Model, qs: &[RegionQuery], prune: Prune) -> Vec<RegionAnswer> {
+    region_visibility(m, qs, &opts_open(prune, 2))
+        .unwrap()
+        .answers
 }
 
 fn run(m: &Model, qs: &[RegionQuery], prune: Prune) -> Vec<RegionAnswer> {
@@ -38,13 +53,17 @@ fn run(m: &Model, qs: &[RegionQuery], prune: Prune) -> Vec<RegionAnswer> {
 }
 
 fn exact_pvs_of_model(m: &Model) -> Pvs {
+    exact_pvs_with(m, Lines::Closed)
+}
+
+fn exact_pvs_with(m: &Model, lines: Lines) -> Pvs {
     exact_pvs(
         m,
         &PvsOptions {
             method: PvsMethod::Exact,
             threads: Some(2),
             prune: Prune::Might,
-            lines: Lines::Closed,
+            lines,
         },
     )
 }
@@ -279,6 +298,138 @@ fn corridor_boxes_hidden_and_visible_against_sampling() {
             "flush box entered at {entry:?}"
         );
     }
+}
+
+/// Open sight lines in the corridor: the box touched only by the grazing
+/// line is hidden, so is a box touching the doorway's wall from inside
+/// the source room only along a face, and every other answer is the
+/// closed one, with an exact witness.
+#[test]
+fn corridor_boxes_with_open_lines() {
+    let m = corridor();
+    let q = |from_box: Option<Aabb>, region: Aabb| RegionQuery {
+        from: 0,
+        from_box,
+        cell: 2,
+        region,
+    };
+    let visible = bx([21.0, 8.5, 4.0], [23.0, 9.8, 6.0]);
+    let graze = bx([25.0, 8.0, 0.0], [26.0, 9.0, 10.0]);
+    let cases = [
+        (q(None, bx([22.0, 0.5, 1.0], [29.0, 5.0, 9.0])), false),
+        (q(None, visible), true),
+        // Only the grazing line through (10, 3) and (20, 7) touches it.
+        (q(None, graze), false),
+        // Just past the grazing line: lines near it reach the box.
+        (q(None, bx([25.0, 8.0, 0.0], [26.0, 9.001, 10.0])), true),
+        (
+            q(Some(bx([0.5, 0.0, 0.0], [9.0, 2.0, 10.0])), visible),
+            true,
+        ),
+        (
+            q(Some(bx([1.0, 8.0, 4.0], [2.0, 9.0, 6.0])), visible),
+            false,
+        ),
+        // Flush against the second doorway, covering it.
+        (q(None, bx([20.0, 6.0, 0.0], [21.0, 10.0, 10.0])), true),
+        // Meeting the second doorway only along its edge `y = 7`: the box's
+        // interior starts past the doorway's.
+        (q(None, bx([20.0, 5.0, 0.0], [21.0, 7.0, 10.0])), false),
+        // A source box touching the first doorway's plane only at its
+        // face, beside the doorway.
+        (
+            q(Some(bx([9.0, 3.0, 0.0], [10.0, 5.0, 10.0])), visible),
+            false,
+        ),
+        // A source box meeting the first doorway only along its edge
+        // `y = 3` (closed lines leave it there).
+        (
+            q(Some(bx([9.0, 3.0, 2.0], [10.0, 4.0, 8.0])), visible),
+            false,
+        ),
+    ];
+    let qs: Vec<RegionQuery> = cases.iter().map(|c| c.0).collect();
+    let closed = run(&m, &qs, Prune::None);
+    for prune in [Prune::None, Prune::Might] {
+        let ans = run_open(&m, &qs, prune);
+        for (i, (qq, want)) in cases.iter().enumerate() {
+            assert_eq!(ans[i].visible, *want, "case {i}: {qq:?} ({prune:?})");
+            assert!(
+                !ans[i].visible || closed[i].visible,
+                "case {i}: open visible, closed hidden"
+            );
+            if *want {
+                assert!(check_witness(&m, qq, &ans[i]), "case {i}: inexact witness");
+            }
+        }
+    }
+    assert!(
+        closed[2].visible && closed[7].visible && closed[9].visible,
+        "closed lines graze"
+    );
+}
+
+/// Open sight lines on a building: whole-cell boxes agree with the open
+/// exact PVS, answers are a subset of the closed ones, sampled sight
+/// segments (through portal interiors) into boxes are visible, and
+/// neither pruning nor threads change an answer.
+#[test]
+fn open_lines_agree_with_the_open_pvs_and_sampling() {
+    let b = build(100, 2, 3);
+    let open_pvs = exact_pvs_with(&b.model, Lines::Open);
+    let closed_pvs = exact_pvs_of_model(&b.model);
+    let mut rng = SplitMix64::new(17);
+    let mut qs = Vec::new();
+    for _ in 0..200 {
+        let from = rng.range_inclusive(0, b.model.cells - 1);
+        let v = &closed_pvs.visible[from];
+        let cell = v[rng.range_inclusive(0, v.len() - 1)];
+        qs.push(RegionQuery {
+            from,
+            from_box: None,
+            cell,
+            region: cell_box(&b, cell),
+        });
+    }
+    let ans = run_open(&b.model, &qs, Prune::Might);
+    let one = region_visibility(&b.model, &qs, &opts_open(Prune::Baseline, 1))
+        .unwrap()
+        .answers;
+    assert_eq!(ans, one, "the bounds' pruning and threads change nothing");
+    let unpruned = run_open(&b.model, &qs, Prune::None);
+    let mut differ = 0;
+    for ((q, a), u) in qs.iter().zip(&ans).zip(&unpruned) {
+        assert_eq!(a.visible, u.visible, "{q:?}: pruning changes the answer");
+        assert_eq!(
+            a.visible,
+            open_pvs.sees(q.from, q.cell),
+            "the whole cell {} as a box from {}, open lines",
+            q.cell,
+            q.from
+        );
+        if a.visible {
+            assert!(check_witness(&b.model, q, a), "{q:?}: inexact witness");
+        }
+        if a.visible != closed_pvs.sees(q.from, q.cell) {
+            differ += 1;
+        }
+    }
+    let sampled = sampled_queries(&build(120, 2, 7), 99, 300);
+    let b7 = build(120, 2, 7);
+    let open = run_open(&b7.model, &sampled, Prune::None);
+    let closed = run(&b7.model, &sampled, Prune::None);
+    for (q, (o, c)) in sampled.iter().zip(open.iter().zip(&closed)) {
+        assert!(
+            o.visible,
+            "a sampled sight segment reaches {q:?}; open lines say hidden"
+        );
+        assert!(c.visible);
+        check_witness(&b7.model, q, o);
+    }
+    // Closed-only pairs exist in this building (doorways meeting at edges).
+    let pairs = |p: &Pvs| p.visible.iter().map(|v| v.len()).sum::<usize>();
+    assert!(pairs(&open_pvs) <= pairs(&closed_pvs));
+    assert!(differ > 0, "no whole-cell box seen by closed lines only");
 }
 
 #[test]

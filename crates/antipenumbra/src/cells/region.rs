@@ -19,6 +19,25 @@
 //! a line meets after entering `B` qualifies, so this is the plain question
 //! "does some sight line from `A` into `B` hit `R`".
 //!
+//! # Open sight lines ([`RegionOptions::lines`])
+//!
+//! With [`Lines::Open`] the line must cross the portals' *relative
+//! interiors*, each forward, strictly in order (the convention of
+//! `cells::exact_pvs`), and then meet the box's *interior* at points
+//! strictly after its crossing of `P_k` (with a source box, meet its
+//! interior strictly before the crossing of `P_1`). Those lines form an
+//! open set: grazing contact (a line along a box's face or a portal's
+//! edge, through a corner) does not count, and a visible answer has a
+//! full-dimensional family of sight lines. It is decided by the same
+//! alternatives with every inequality strict: a box face's relative
+//! interior strictly in front of `H` (a line of the open set can be moved
+//! to enter the box through a face's relative interior), or `P_k`'s
+//! crossing point in the box's interior; a one-plane sequence has an
+//! interior point iff the centroid of three feasible vertices not on one
+//! line satisfies every constraint strictly. A portal with no vertex
+//! strictly in front of the previous portal's plane is not passed. The
+//! answers are a subset of the closed ones.
+//!
 //! # The decision, exact
 //!
 //! A forward line meets the closed box after a point `x` of the plane `H`
@@ -41,7 +60,7 @@
 //! `P_1` clipped to the front of that face, or the constraints of `S` merged
 //! into `P_1`. Each alternative is a sequence of convex polygons decided
 //! exactly by the exact walk's machinery: the parent's witness line, cheap
-//! candidate lines checked exactly (`sight::passes`), then the
+//! candidate lines checked exactly (`sight::passes_in`), then the
 //! cone (`cone::Cone`). A sequence of one plane only (a merged
 //! first portal) is decided in the plane: the candidate vertices, where two
 //! constraint lines meet, are exact rational points, and the set is
@@ -86,7 +105,7 @@ use rayon::prelude::*;
 use super::cone::{Cone, Decision};
 use super::exact_pvs::build_cone;
 use super::pvs::{exact_pvs_of, Lines, Prune, PvsMethod, PvsOptions};
-use super::sight::{self, centroid, clip_step, line_points, passes, Geometry, Row, Step, V3};
+use super::sight::{self, centroid, clip_step, line_points, passes_in, Geometry, Row, Step, V3};
 use super::{Model, Portal};
 use crate::kernel::exact::{self, decompose};
 use crate::kernel::predicates::orient3d;
@@ -209,6 +228,9 @@ pub struct RegionOptions {
     /// box only; otherwise first compute the exact PVS of every distinct
     /// target cell, pruned this way, and keep the walks inside it.
     pub prune: Prune,
+    /// Which sight lines count ([`Lines::Closed`], the default, or
+    /// [`Lines::Open`]: see the module documentation).
+    pub lines: Lines,
 }
 
 impl Default for RegionOptions {
@@ -216,6 +238,7 @@ impl Default for RegionOptions {
         RegionOptions {
             threads: None,
             prune: Prune::None,
+            lines: Lines::Closed,
         }
     }
 }
@@ -383,7 +406,7 @@ pub fn region_visibility(
 ) -> Result<RegionRun, RegionError> {
     validate(model, queries)?;
     let start = Instant::now();
-    let run = || answer_all(model, queries, opts.prune);
+    let run = || answer_all(model, queries, opts.prune, opts.lines);
     let (answers, bound_seconds) = match opts.threads {
         Some(t) => match rayon::ThreadPoolBuilder::new()
             .num_threads(t.max(1))
@@ -436,7 +459,12 @@ fn augmented(model: &Model, queries: &[RegionQuery]) -> (Model, Vec<(usize, Opti
     (m, firsts)
 }
 
-fn answer_all(model: &Model, queries: &[RegionQuery], prune: Prune) -> (Vec<RegionAnswer>, f64) {
+fn answer_all(
+    model: &Model,
+    queries: &[RegionQuery],
+    prune: Prune,
+    lines: Lines,
+) -> (Vec<RegionAnswer>, f64) {
     let t = Instant::now();
     // Bounds: the exact PVS of every distinct target cell.
     let mut allowed: Vec<Option<Arc<Vec<bool>>>> = vec![None; queries.len()];
@@ -453,7 +481,7 @@ fn answer_all(model: &Model, queries: &[RegionQuery], prune: Prune) -> (Vec<Regi
                 method: PvsMethod::Exact,
                 threads: None,
                 prune,
-                lines: Lines::Closed,
+                lines,
             };
             let (p, _) = exact_pvs_of(model, &opts, &targets);
             let sets: Vec<Arc<Vec<bool>>> = p
@@ -481,6 +509,7 @@ fn answer_all(model: &Model, queries: &[RegionQuery], prune: Prune) -> (Vec<Regi
         model,
         aug: &aug,
         geom: &geom,
+        lines,
     };
     let answers = queries
         .par_iter()
@@ -546,22 +575,29 @@ impl GridBox {
         GridBox { planes, corners }
     }
 
-    /// Whether the box meets the plane of `step`.
-    fn meets_plane(&self, step: &Step) -> bool {
+    /// Whether the box meets the plane of `step` (for [`Lines::Open`],
+    /// its interior does: corners strictly on both sides).
+    fn meets_plane(&self, step: &Step, lines: Lines) -> bool {
         let s: Vec<Sign> = self
             .corners
             .iter()
             .map(|v| exact::sign(&(sight::dot3(&step.n, v) - &step.c)))
             .collect();
-        !s.iter().all(|&x| x == Sign::Positive) && !s.iter().all(|&x| x == Sign::Negative)
+        match lines {
+            Lines::Closed => {
+                !s.iter().all(|&x| x == Sign::Positive) && !s.iter().all(|&x| x == Sign::Negative)
+            }
+            Lines::Open => s.contains(&Sign::Positive) && s.contains(&Sign::Negative),
+        }
     }
 }
 
 /// `step` with the box's constraints on its crossing point added (the line
-/// crosses the step's polygon at a point of the box); `None` when the
-/// plane misses the box.
-fn merge(step: &Step, b: &GridBox, grid: i64) -> Option<Step> {
-    if !b.meets_plane(step) {
+/// crosses the step's polygon at a point of the box, for [`Lines::Open`]
+/// of its interior: the decision then takes every row strictly); `None`
+/// when the plane misses the box (its interior).
+fn merge(step: &Step, b: &GridBox, grid: i64, lines: Lines) -> Option<Step> {
+    if !b.meets_plane(step, lines) {
         return None;
     }
     let (n, c) = (&step.n, &step.c);
@@ -572,7 +608,7 @@ fn merge(step: &Step, b: &GridBox, grid: i64) -> Option<Step> {
         if a.iter().all(Zero::is_zero) {
             // Parallel: n_G · X − c_G is constant on the plane.
             let v = sight::dot3(ng, n) * c - cg * &nn;
-            if v.is_negative() {
+            if v.is_negative() || (lines == Lines::Open && v.is_zero()) {
                 return None;
             }
             continue;
@@ -607,8 +643,13 @@ fn det3(m: &[V3; 3]) -> BigInt {
 /// The exact decision for a sequence of one step: the rows as affine
 /// constraints on the crossing point; a point satisfying all of them, as
 /// exact homogeneous grid coordinates, at a vertex of the feasible polygon,
-/// for every vertex found (empty: no line).
-fn plane_vertices(step: &Step, grid: i64) -> Vec<(V3, BigInt)> {
+/// for every vertex found (empty: no line). For [`Lines::Open`] one point
+/// satisfying all of them strictly, or none: the centroid of three
+/// feasible vertices not on one line lies inside the feasible polygon,
+/// where every constraint that does not vanish on the whole plane is
+/// strictly positive, and without three such vertices the polygon has no
+/// interior.
+fn plane_vertices(step: &Step, grid: i64, lines: Lines) -> Vec<(V3, BigInt)> {
     let n = &step.n;
     let zero = || BigInt::zero();
     // Row · Π(probe through X/w along n) = α · X + β w.
@@ -661,7 +702,35 @@ fn plane_vertices(step: &Step, grid: i64) -> Vec<(V3, BigInt)> {
             }
         }
     }
-    out
+    if lines == Lines::Closed {
+        return out;
+    }
+    let strict = |(x, d): &(V3, BigInt)| {
+        forms
+            .iter()
+            .all(|(a, b)| (sight::dot3(a, x) + b * d).is_positive())
+    };
+    // Differences `p_j − p_0` scaled by `d_0 d_j > 0`.
+    let diff = |j: usize| -> V3 {
+        let ((x0, d0), (xj, dj)) = (&out[0], &out[j]);
+        std::array::from_fn(|k| &xj[k] * d0 - &x0[k] * dj)
+    };
+    for j in 1..out.len() {
+        let u = diff(j);
+        for k in j + 1..out.len() {
+            if cross(&u, &diff(k)).iter().all(Zero::is_zero) {
+                continue;
+            }
+            let (x0, d0) = &out[0];
+            let (xj, dj) = &out[j];
+            let (xk, dk) = &out[k];
+            let x: V3 =
+                std::array::from_fn(|c| &x0[c] * dj * dk + &xj[c] * d0 * dk + &xk[c] * d0 * dj);
+            let p = (x, BigInt::from(3) * d0 * dj * dk);
+            return if strict(&p) { vec![p] } else { Vec::new() };
+        }
+    }
+    Vec::new()
 }
 
 /// Whether every line through the closed polygons `first` then `cur` (in
@@ -737,6 +806,7 @@ struct Ctx<'a> {
     model: &'a Model,
     aug: &'a Model,
     geom: &'a Geometry,
+    lines: Lines,
 }
 
 /// A query's boxes on the grid and their face steps.
@@ -750,16 +820,17 @@ struct Prepared {
 
 impl Ctx<'_> {
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
-        sight::line_through(
+        sight::line_through_in(
             self.geom,
             levels.iter().map(|l| &l.step).chain([step]),
             line,
+            self.lines,
         )
     }
 
     /// A sequence of the single step `step`.
     fn single(&self, step: &Step) -> Option<Found> {
-        let verts = plane_vertices(step, self.geom.grid);
+        let verts = plane_vertices(step, self.geom.grid, self.lines);
         if verts.is_empty() {
             return None;
         }
@@ -800,7 +871,7 @@ impl Ctx<'_> {
             return self.single(step);
         }
         let last = levels.last().expect("non-empty");
-        if last.exact && passes(&last.pi, step) {
+        if last.exact && passes_in(&last.pi, step, self.lines) {
             return Some((last.line, last.pi.clone(), true));
         }
         let c_new = centroid(&step.verts);
@@ -824,7 +895,7 @@ impl Ctx<'_> {
                 build_cone(&steps, self.geom.grid)?
             }
         };
-        match cone.decide(Lines::Closed) {
+        match cone.decide(self.lines) {
             Decision::Hidden => None,
             Decision::Visible(points, _) => {
                 let first = &levels[0].step;
@@ -975,7 +1046,7 @@ impl Ctx<'_> {
                             ]);
                         }
                     }
-                    if let Some(m) = merge(base, gb, self.geom.grid) {
+                    if let Some(m) = merge(base, gb, self.geom.grid, self.lines) {
                         starts.push(vec![(m, Some(p0), Some(Contact::AtPortal))]);
                     }
                 }
@@ -1052,6 +1123,17 @@ impl Ctx<'_> {
                 continue;
             };
             let prev = &levels.last().expect("level").step;
+            // Open lines cross each portal strictly after the previous
+            // one, so some of it must lie strictly in front of that
+            // plane (a portal in the plane is kept whole by the clip).
+            if self.lines == Lines::Open
+                && !self.geom.portals[p]
+                    .verts
+                    .iter()
+                    .any(|v| (sight::dot3(&prev.n, v) - &prev.c).is_positive())
+            {
+                continue;
+            }
             let Some(step) = clip_step(self.geom, prev, base) else {
                 continue;
             };
@@ -1119,7 +1201,12 @@ impl Ctx<'_> {
                 });
             }
         }
-        let merged = merge(&levels[n - 1].step, &prep.target, self.geom.grid)?;
+        let merged = merge(
+            &levels[n - 1].step,
+            &prep.target,
+            self.geom.grid,
+            self.lines,
+        )?;
         *count += 1;
         let (line, _, exact) = self.extend(&mut levels[..n - 1], &merged)?;
         Some(RegionWitness {

@@ -941,14 +941,10 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
 }
 
 /// Whether the line with exact Plücker vector `pi` (real units) crosses
-/// `step`'s plane forward at a point of its closed polygon.
-pub(crate) fn passes(pi: &[BigInt; 6], step: &Step) -> bool {
-    passes_in(pi, step, Lines::Closed)
-}
-
-/// [`passes`] under the convention `lines`: for [`Lines::Open`], at a
-/// point of the open polygon (every row strictly positive; for a clipped
-/// step, strictly in front of the previous portal's plane too).
+/// `step`'s plane forward at a point of its closed polygon
+/// ([`Lines::Closed`]), or for [`Lines::Open`] of the open polygon (every
+/// row strictly positive; for a clipped step, strictly in front of the
+/// previous portal's plane too).
 pub(crate) fn passes_in(pi: &[BigInt; 6], step: &Step, lines: Lines) -> bool {
     passes_with(pi, entries(pi).as_ref(), step, lines)
 }
@@ -1069,8 +1065,9 @@ pub(crate) fn centroid(pts: &[[f64; 3]]) -> [f64; 3] {
 }
 
 /// The exact Plücker vector of the real line `a → b` if it is a proper line
-/// that [`passes`] every one of `steps`; `None` otherwise (also for equal or
-/// non-finite points). The one exact check of every candidate witness line.
+/// that passes every one of `steps` with closed polygons ([`passes_in`]);
+/// `None` otherwise (also for equal or non-finite points).
+#[cfg(test)]
 pub(crate) fn line_through<'s>(
     geom: &Geometry,
     steps: impl IntoIterator<Item = &'s Step>,
@@ -1079,7 +1076,10 @@ pub(crate) fn line_through<'s>(
     line_through_in(geom, steps, line, Lines::Closed)
 }
 
-/// [`line_through`] under the convention `lines` ([`passes_in`]).
+/// The exact Plücker vector of the real line `a → b` if it is a proper line
+/// that passes every one of `steps` under the convention `lines`
+/// ([`passes_in`]); `None` otherwise (also for equal or non-finite
+/// points). The one exact check of every candidate witness line.
 pub(crate) fn line_through_in<'s>(
     geom: &Geometry,
     steps: impl IntoIterator<Item = &'s Step>,
