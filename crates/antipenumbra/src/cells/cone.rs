@@ -5,8 +5,10 @@
 //! `C = {x ∈ R⁶ : x · a_k ≥ 0}` for the rows `a_k` of a sequence's (clipped)
 //! portals ([`super::sight`]): extreme rays with exact tight sets, built by
 //! inserting rows one at a time into a simplicial start cone, with the
-//! combinatorial adjacency test. A row that is an exact multiple of an
-//! earlier one (portals of a cell share edges, and clip edges often lie on
+//! combinatorial adjacency test; of the rows left, the one that the most
+//! rays are negative on (by their `f64` values) goes first, which keeps
+//! the intermediate cones small (`Cone::insert_all`). A row that is an
+//! exact multiple of an inserted one (portals of a cell share edges, and clip edges often lie on
 //! them: half the exact signs on `start.prt` came from such rows) is
 //! inserted without arithmetic: it is zero exactly where the earlier row
 //! is, and a negative multiple cuts the cone down to that row's face. A new
