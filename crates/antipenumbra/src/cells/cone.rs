@@ -537,8 +537,9 @@ impl Cone {
     /// (by the signs of the rays' `f64` values, a heuristic; any order
     /// gives the same cone), until none is left or the cone is empty.
     /// Cutting rays off early keeps the intermediate cones small: on
-    /// `start.prt` this order tests a quarter fewer pairs of rays and
-    /// computes a seventh fewer signs than the rows' own order.
+    /// shards of the shipped portal files this order tests 25–30% fewer
+    /// pairs of rays and computes 14–17% fewer signs than the rows' own
+    /// order (sorting once by the first cone's rays saves less).
     fn insert_all(&mut self, mut left: SmallVec<[u32; 16]>) {
         while !left.is_empty() && !self.empty {
             let k = self.next_to_insert(&left);

@@ -1880,7 +1880,8 @@ mod tests {
                 }
                 _ => {
                     // `a` moved along a lattice vector, or an edge of `a`
-                    // with a point off it
+                    // with a point off it (degenerate triangles are
+                    // dropped below)
                     let t: [f64; 3] = std::array::from_fn(|_| (next() % 5) as f64 - 2.0);
                     if next() % 2 == 0 {
                         a.iter()
@@ -1888,11 +1889,6 @@ mod tests {
                             .collect()
                     } else {
                         let c: [f64; 3] = std::array::from_fn(|k| a[1][k] + t[k]);
-                        if orient3d(a[0], a[1], a[2], c) == Sign::Zero
-                            && (0..3).all(|k| (a[1][k] - a[0][k]) * (c[k] - a[0][k]) == 0.0)
-                        {
-                            continue;
-                        }
                         vec![a[1], a[0], c]
                     }
                 }
