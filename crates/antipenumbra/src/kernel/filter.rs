@@ -579,25 +579,32 @@ pub const TINY_DD: f64 = 1.0e-270; // about 2^-897
 /// low words and products far below every input can underflow, each by at
 /// most `2⁻¹⁰⁷⁴`).
 pub fn cross6_dd(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
+    with_fma(
+        #[inline(always)]
+        || cross6_dd_in(hi, lo),
+    )
+}
+
+/// Runs `f` compiled with the FMA instructions when the processor has
+/// them: `f64::mul_add` (the exact low word of a product, in [`dd`]) is
+/// then one instruction instead of a call into the library's `fma`.
+/// Correctly rounded either way, so both give the same bits. `f` should
+/// be `#[inline(always)]` so that its body is compiled into each branch.
+#[inline(always)]
+fn with_fma<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "fma")]
+        unsafe fn run<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
         // SAFETY: the processor has the FMA instructions.
-        return unsafe { cross6_dd_fma(hi, lo) };
+        return unsafe { run(f) };
     }
-    cross6_dd_in(hi, lo)
+    f()
 }
 
-/// [`cross6_dd`] compiled with the FMA instructions: `f64::mul_add` (the
-/// exact product's low word) is then one instruction instead of a call
-/// into the library's `fma`. Correctly rounded either way, so both give
-/// the same bits.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn cross6_dd_fma(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
-    cross6_dd_in(hi, lo)
-}
-
-/// The body of [`cross6_dd`], inlined into each of its compilations.
+/// The body of [`cross6_dd`].
 #[inline(always)]
 fn cross6_dd_in(hi: &[&[f64; 6]; 5], lo: &[&[f64; 6]; 5]) -> [dd::Dd; 6] {
     let tab = &TABLES[6];
@@ -659,25 +666,10 @@ pub fn sign_dot_dd(
     r: &[(f64, f64); 6],
     rp: &[f64; 6],
 ) -> Option<Sign> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the processor has the FMA instructions.
-        return unsafe { sign_dot_dd_fma(hh, hl, hm, r, rp) };
-    }
-    sign_dot_dd_in(hh, hl, hm, r, rp)
-}
-
-/// [`sign_dot_dd`] compiled with the FMA instructions (as [`cross6_dd_fma`]).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn sign_dot_dd_fma(
-    hh: &[f64; 6],
-    hl: &[f64; 6],
-    hm: &[f64; 6],
-    r: &[(f64, f64); 6],
-    rp: &[f64; 6],
-) -> Option<Sign> {
-    sign_dot_dd_in(hh, hl, hm, r, rp)
+    with_fma(
+        #[inline(always)]
+        || sign_dot_dd_in(hh, hl, hm, r, rp),
+    )
 }
 
 /// The body of [`sign_dot_dd`].
