@@ -2189,7 +2189,9 @@ mod tests {
         let mut next = stream(0x9e37_79b9_7f4a_7c15);
         let mut kinds = [0usize; 10];
         for case in 0..900 {
-            let bits = [3u32, 25, 40, 64, 100, 130, 190, 250, 300, 340, 384, 385][case % 12];
+            // even cases have five rows this long (340 bits: 28 limbs),
+            // odd ones one (the row bound then narrows the width)
+            let bits = [3u32, 25, 340, 64, 100, 130, 190, 250, 300, 40, 384, 385][case % 12];
             let mut rows: Vec<Row> = (0..5)
                 .map(|k| {
                     let b = if k == case % 5 || case % 2 == 0 {

@@ -347,14 +347,26 @@ fn column_bits(rows: &[&[Entry; 6]; 5]) -> [u32; 6] {
     std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0))
 }
 
+/// The row bound of a row: `b` with every `|a_c| < 2^b`.
+fn row_bits(r: &[Entry; 6]) -> u32 {
+    r.iter().map(|e| e.bits as u32).max().unwrap_or(0)
+}
+
 /// A bound `B` on the generalised cross product of five rows (as
 /// [`super::exact::cross`], `d = 6`): every entry is below `2^B` in
-/// magnitude. With `|a_ic| < 2^(b_c)` for column `c`, an entry is a 5×5
-/// minor on five columns `S`, whose Laplace expansion has `5!` terms each
-/// below `Π_S 2^(b_c)`; so `B = 7 + Σ_c b_c − min_c b_c` (`5! < 2^7`).
+/// magnitude. An entry is a 5×5 minor, whose Laplace expansion has `5!`
+/// terms (`5! < 2^7`), each a product of one entry per row and per column.
+/// With `|a_ic| < 2^(b_c)` for column `c` a term on the columns `S` is
+/// below `Π_S 2^(b_c)`, and with `|a_ic| < 2^(r_i)` for row `i` below
+/// `Π_i 2^(r_i)`: `B = 7 + min(Σ_c b_c − min_c b_c, Σ_i r_i)`. The row
+/// bound is the smaller one when one row is much longer than the others
+/// (a clipped portal's edge among short ones): it charges the long row
+/// once, the column bound once per column.
 pub fn cross_bits(rows: &[&[Entry; 6]; 5]) -> u32 {
     let bits = column_bits(rows);
-    bits.iter().sum::<u32>() - bits.iter().min().copied().unwrap_or(0) + LOG_FACT[5]
+    let by_columns = bits.iter().sum::<u32>() - bits.iter().min().copied().unwrap_or(0);
+    let by_rows = rows.iter().map(|r| row_bits(r)).sum::<u32>();
+    by_columns.min(by_rows) + LOG_FACT[5]
 }
 
 /// The mask lists of the Laplace expansion: subsets of the six columns by
@@ -384,11 +396,11 @@ const MASKS: [[u8; 20]; 7] = [
 ];
 const COUNTS: [usize; 7] = [1, 6, 15, 20, 15, 6, 1];
 
-/// `⌈log2 t!⌉` bits plus the `t` largest column bounds, plus the sign
-/// bit: the limbs a `t`-row minor of rows with column bounds `bits`
-/// needs (capped at `N`).
-fn level_width<const N: usize>(sorted: &[u32; 6], t: usize) -> usize {
-    limbs_for(LOG_FACT[t] + sorted[..t].iter().sum::<u32>() + 1).min(N)
+/// `⌈log2 t!⌉` bits plus the smaller of the `t` largest column bounds
+/// `sorted` and the sum `rows` of the `t` rows' bounds, plus the sign bit:
+/// the limbs a `t`-row minor needs (capped at `N`; see [`cross_bits`]).
+fn level_width<const N: usize>(sorted: &[u32; 6], rows: u32, t: usize) -> usize {
+    limbs_for(LOG_FACT[t] + sorted[..t].iter().sum::<u32>().min(rows) + 1).min(N)
 }
 
 /// The minors of the last `|mask|` rows on the columns of `mask`, for every
@@ -400,16 +412,20 @@ fn minors<const N: usize>(rows: &[&[Entry; 6]], minors: &mut [Fixed<N>; 64]) {
     let mut sorted: [u32; 6] =
         std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
     sorted.sort_unstable_by(|a, b| b.cmp(a));
+    let all_rows = rows.iter().map(|r| row_bits(r)).sum::<u32>();
     debug_assert!(
-        limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>() + 1) <= N,
+        limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>().min(all_rows) + 1) <= N,
         "too narrow"
     );
     for c in 0..6 {
         minors[1 << c] = Fixed::from_entry(&rows[k - 1][c]);
     }
+    // the bounds of the last `t` rows, summed
+    let mut last = row_bits(rows[k - 1]);
     for t in 2..=k {
         let r = rows[k - t];
-        let n = level_width::<N>(&sorted, t);
+        last += row_bits(r);
+        let n = level_width::<N>(&sorted, last, t);
         for &mask in &MASKS[t][..COUNTS[t]] {
             let mask = mask as usize;
             minors[mask] = level_minor(r, minors, mask, n);
@@ -475,7 +491,8 @@ pub fn independent(rows: &[&[Entry; 6]]) -> Option<bool> {
     let mut sorted: [u32; 6] =
         std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
     sorted.sort_unstable_by(|a, b| b.cmp(a));
-    let need = limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>() + 1);
+    let by_rows = rows.iter().map(|r| row_bits(r)).sum::<u32>();
+    let need = limbs_for(LOG_FACT[k] + sorted[..k].iter().sum::<u32>().min(by_rows) + 1);
     fn any_top<const N: usize>(rows: &[&[Entry; 6]]) -> bool {
         let mut m = [Fixed::<N>::ZERO; 64];
         minors(rows, &mut m);
@@ -515,7 +532,11 @@ pub fn greedy_independent(
     let mut top: [u32; 6] =
         std::array::from_fn(|c| rows.iter().map(|r| r[c].bits as u32).max().unwrap_or(0));
     top.sort_unstable_by(|a, b| b.cmp(a));
-    let need = limbs_for(LOG_FACT[want] + top[..want].iter().sum::<u32>() + 1);
+    // any `want` rows: the bound of the `want` longest
+    let mut by_rows: Vec<u32> = rows.iter().map(|r| row_bits(r)).collect();
+    by_rows.sort_unstable_by(|a, b| b.cmp(a));
+    let longest = by_rows.iter().take(want).sum::<u32>();
+    let need = limbs_for(LOG_FACT[want] + top[..want].iter().sum::<u32>().min(longest) + 1);
     Some(match need {
         0..=4 => greedy::<4>(rows, forced, want),
         5..=8 => greedy::<8>(rows, forced, want),
@@ -535,6 +556,8 @@ fn greedy<const N: usize>(
     let mut minors = [Fixed::<N>::ZERO; 64];
     let mut kept: Vec<usize> = Vec::with_capacity(want);
     let mut bits = [0u32; 6];
+    // the kept rows' bounds, summed
+    let mut kept_rows = 0u32;
     for (idx, r) in rows.iter().enumerate() {
         if kept.len() == want {
             break;
@@ -550,7 +573,7 @@ fn greedy<const N: usize>(
         } else {
             let mut sorted = nb;
             sorted.sort_unstable_by(|a, b| b.cmp(a));
-            let n = level_width::<N>(&sorted, t);
+            let n = level_width::<N>(&sorted, kept_rows + row_bits(r), t);
             // level t is written in place: it is read only once a row of
             // level t is kept
             for &mask in &MASKS[t][..COUNTS[t]] {
@@ -563,6 +586,7 @@ fn greedy<const N: usize>(
         if idx < forced || nonzero {
             kept.push(idx);
             bits = nb;
+            kept_rows += row_bits(r);
         }
     }
     let cross = (want == 5 && kept.len() == 5 && N <= 32).then(|| {
@@ -915,6 +939,95 @@ mod tests {
             check!(40, 2);
         }
         assert!(checked.iter().all(|&c| c > 100), "{checked:?}");
+    }
+
+    /// One long row among short ones (a clipped portal's edge among its
+    /// neighbours'): the row bound of [`cross_bits`] and of the Laplace
+    /// levels is then the smaller, and the cross product computed in the
+    /// narrowest width it allows, the rank and the greedy choice all agree
+    /// with the big integers. Entries are all ones in a quarter of the
+    /// rows, so products come near the bound.
+    #[test]
+    fn one_long_row_among_short_ones_uses_the_row_bound() {
+        let mut next = stream(0x005e_ed0f_1a2b_3c4d);
+        let (mut by_rows, mut dependent) = (0, 0);
+        for case in 0..600 {
+            let long = [130u32, 200, 300, 384][case % 4];
+            let short = [1u32, 20, 40, 64][(case / 4) % 4];
+            let at = (next() % 5) as usize;
+            let mut rows: Vec<[BigInt; 6]> = (0..5)
+                .map(|i| {
+                    let b = if i == at { long } else { short };
+                    std::array::from_fn(|_| {
+                        if next() % 5 == 0 {
+                            BigInt::from(0)
+                        } else {
+                            value(&mut next, b)
+                        }
+                    })
+                })
+                .collect();
+            if case % 5 == 0 {
+                // a short row repeated: every 5×5 minor vanishes
+                let (i, j) = ((at + 1) % 5, (at + 2) % 5);
+                rows[j] = rows[i].clone();
+            }
+            let refs: Vec<&[BigInt; 6]> = rows.iter().collect();
+            let want = exact::cross(&refs, 6);
+            let rank = exact::rank(&refs, 6);
+            if rank < 5 {
+                dependent += 1;
+            }
+            let ents: Vec<[Entry; 6]> = rows
+                .iter()
+                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
+                .collect();
+            let er: [&[Entry; 6]; 5] = std::array::from_fn(|i| &ents[i]);
+            let bound = cross_bits(&er);
+            let cols = column_bits(&er);
+            if bound < cols.iter().sum::<u32>() - cols.iter().min().expect("six") + LOG_FACT[5] {
+                by_rows += 1;
+            }
+            for w in &want {
+                assert!(w.bits() <= bound as u64, "case {case}: bound {bound}");
+            }
+            macro_rules! narrowest {
+                ($($n:literal),*) => {{
+                    let mut done = false;
+                    $(
+                        if !done && bound < 64 * $n {
+                            let x = cross::<$n>(&er);
+                            for j in 0..6 {
+                                assert_eq!(x[j].to_bigint(), want[j], "case {case} N {}", $n);
+                            }
+                            done = true;
+                        }
+                    )*
+                    assert!(done, "case {case}: bound {bound}");
+                }};
+            }
+            narrowest!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 16, 20, 24, 28, 32);
+            let all: Vec<&[Entry; 6]> = er.to_vec();
+            assert_eq!(independent(&all), Some(rank == 5), "case {case}");
+            for k in 1..5 {
+                let sub: Vec<&[BigInt; 6]> = rows[5 - k..].iter().collect();
+                let ind = exact::rank(&sub, 6) == k;
+                assert_eq!(
+                    independent(&all[5 - k..]),
+                    Some(ind),
+                    "case {case}, {k} rows"
+                );
+            }
+            let (kept, x) = greedy_independent(&all, 0, 5).expect("fits");
+            assert_eq!(kept.len(), rank, "case {case}");
+            if let Some(x) = x {
+                for j in 0..6 {
+                    assert_eq!(x[j].to_bigint(), want[j], "case {case}");
+                }
+            }
+        }
+        assert!(by_rows > 300, "{by_rows}");
+        assert!(dependent > 60, "{dependent}");
     }
 
     /// Values at the edge of each width: a two-row minor `2xy` with
