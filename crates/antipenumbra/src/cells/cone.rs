@@ -189,6 +189,41 @@ type Tight = SmallVec<[u32; 12]>;
 const BITS_WORDS: usize = 4;
 type Bits = [u64; BITS_WORDS];
 
+/// Which pairs of the cone's extreme rays span an edge (a 2-face): rays
+/// `a`, `b` whose common tight rows lie in no other ray's tight set
+/// (the combinatorial test), with a shortcut: four common rows from either
+/// ray's basis are independent, so the common rows have rank 4, the most
+/// two distinct rays allow, and the face they cut out is the edge. The
+/// rays' tight sets and bases as bit sets, for cones whose rows fit
+/// (below `64 · BITS_WORDS`; [`Cone::adjacent_sorted`] otherwise).
+struct Adjacency {
+    /// Words of the bit sets in use.
+    words: usize,
+    tight: SmallVec<[Bits; 64]>,
+    bases: SmallVec<[Bits; 64]>,
+}
+
+impl Adjacency {
+    /// Whether rays `a` and `b` are adjacent.
+    #[inline(always)]
+    fn test(&self, a: usize, b: usize) -> bool {
+        let (nw, tight, bases) = (self.words, &self.tight, &self.bases);
+        let c: Bits = std::array::from_fn(|w| tight[a][w] & tight[b][w]);
+        let count =
+            |x: &Bits, y: &Bits| -> u32 { (0..nw).map(|w| (x[w] & y[w]).count_ones()).sum() };
+        if count(&c, &c) < 4 {
+            return false;
+        }
+        if count(&c, &bases[a]) >= 4 || count(&c, &bases[b]) >= 4 {
+            return true;
+        }
+        !tight
+            .iter()
+            .enumerate()
+            .any(|(i, r)| i != a && i != b && (0..nw).all(|w| c[w] & !r[w] == 0))
+    }
+}
+
 /// The tag of the artificial rows.
 pub(crate) const ARTIFICIAL: u16 = u16::MAX;
 
@@ -1089,61 +1124,13 @@ impl Cone {
             .filter(|&i| signs[i] == Sign::Negative)
             .collect();
         let mut created = Vec::new();
-        // The tight sets and the bases (five independent rows each) as bit
-        // sets, when the rows fit, for the combinatorial adjacency test.
-        type Sets = Option<SmallVec<[Bits; 64]>>;
-        let (bitsets, bases): (Sets, Sets) = if self.rows.len() <= 64 * BITS_WORDS {
-            let tight = self.rays.iter().map(|r| bits_of(&r.tight)).collect();
-            let bases = self.rays.iter().map(|r| bits_of(&r.basis)).collect();
-            (Some(tight), Some(bases))
-        } else {
-            (None, None)
-        };
-        // Words of the bit sets in use.
-        let nw = self.rows.len().div_ceil(64).max(1);
+        let adjacent = self.adjacency();
         for &p in &pos {
             for &m in &neg {
-                if let Some(bs) = &bitsets {
-                    let c: Bits = std::array::from_fn(|w| bs[p][w] & bs[m][w]);
-                    if c[..nw].iter().map(|w| w.count_ones()).sum::<u32>() < 4 {
-                        continue;
-                    }
-                    // Four common rows from either ray's basis (independent)
-                    // give the common rows rank 4, the most two distinct
-                    // rays allow: the face they cut out lies in a plane,
-                    // it is two-dimensional with `p` and `m` its two
-                    // extreme rays, and no other ray can block them.
-                    let bases = bases.as_ref().expect("with the bit sets");
-                    let in_basis = |a: usize| {
-                        (0..nw)
-                            .map(|w| (c[w] & bases[a][w]).count_ones())
-                            .sum::<u32>()
-                            >= 4
-                    };
-                    let blocked = !in_basis(p)
-                        && !in_basis(m)
-                        && bs
-                            .iter()
-                            .enumerate()
-                            .any(|(i, r)| i != p && i != m && (0..nw).all(|w| c[w] & !r[w] == 0));
-                    if blocked {
-                        continue;
-                    }
+                if !self.adjacent(&adjacent, p, m) {
+                    continue;
                 }
                 let common = intersect(&self.rays[p].tight, &self.rays[m].tight);
-                if bitsets.is_none() {
-                    if common.len() < 4 {
-                        continue;
-                    }
-                    let blocked = self
-                        .rays
-                        .iter()
-                        .enumerate()
-                        .any(|(i, r)| i != p && i != m && is_subset(&common, &r.tight));
-                    if blocked {
-                        continue;
-                    }
-                }
                 // Rows tight on exactly one of the two rays are strictly
                 // positive on the new one (`α p + β m`, `α, β > 0`).
                 let mut refs: SmallVec<[u32; 8]> = SmallVec::new();
@@ -1425,20 +1412,13 @@ impl Cone {
         let mut pos_at: Option<(usize, usize, TOf)> = None;
         let mut neg_at: Option<(usize, usize, TOf)> = None;
         let n = self.rays.len();
+        let adjacent = self.adjacency();
         for a in 0..n {
             for b in a + 1..n {
+                if !self.adjacent(&adjacent, a, b) {
+                    continue;
+                }
                 let common = intersect(&self.rays[a].tight, &self.rays[b].tight);
-                if common.len() < 4 {
-                    continue;
-                }
-                if self
-                    .rays
-                    .iter()
-                    .enumerate()
-                    .any(|(i, r)| i != a && i != b && is_subset(&common, &r.tight))
-                {
-                    continue;
-                }
                 let (ra, rb) = (&self.rays[a], &self.rays[b]);
                 let bs = self.rays_side(ra, rb);
                 // q(u + t w) = q(u) + 2 t (u⊙w) + t² q(w) for t > 0: which
@@ -1528,6 +1508,37 @@ impl Cone {
             let (xs, ts): (Vec<[f64; 6]>, Vec<Tight2>) = zeros.into_iter().unzip();
             Decision::Visible(xs, ts)
         }
+    }
+
+    /// The bit sets of the combinatorial adjacency test ([`Adjacency`]),
+    /// `None` when the rows do not fit.
+    fn adjacency(&self) -> Option<Adjacency> {
+        (self.rows.len() <= 64 * BITS_WORDS).then(|| Adjacency {
+            words: self.rows.len().div_ceil(64).max(1),
+            tight: self.rays.iter().map(|r| bits_of(&r.tight)).collect(),
+            bases: self.rays.iter().map(|r| bits_of(&r.basis)).collect(),
+        })
+    }
+
+    /// Whether rays `a` and `b` are adjacent ([`Adjacency`]), by `bits`
+    /// when given, else by the sorted tight sets.
+    #[inline(always)]
+    fn adjacent(&self, bits: &Option<Adjacency>, a: usize, b: usize) -> bool {
+        match bits {
+            Some(bits) => bits.test(a, b),
+            None => self.adjacent_sorted(a, b),
+        }
+    }
+
+    /// [`Cone::adjacent`] by the sorted tight sets.
+    fn adjacent_sorted(&self, a: usize, b: usize) -> bool {
+        let common = intersect(&self.rays[a].tight, &self.rays[b].tight);
+        common.len() >= 4
+            && !self
+                .rays
+                .iter()
+                .enumerate()
+                .any(|(i, r)| i != a && i != b && is_subset(&common, &r.tight))
     }
 
     /// The ray's `f64` cross product as a unit vector, however many digits
