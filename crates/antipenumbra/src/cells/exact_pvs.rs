@@ -391,7 +391,7 @@ impl<'a> Ctx<'a> {
             (Some(st), Some(_), Some(pb)) => pb.iter().all(|&w| {
                 let side = match &st.plane {
                     Some(pl) => pl.side(w),
-                    None => sight::side_of_point(&st.n, &st.c, w, self.geom.grid),
+                    None => sight::side_of_step(st, w, self.geom.grid),
                 };
                 side == Sign::Positive
             }),
@@ -880,8 +880,8 @@ impl Ctx<'_> {
                 Some(pl) if g.exact_f64 => pl.all_behind(&g.approx, lines),
                 // Polygons without exact `f64` vertices: the same test on
                 // the grid, in big integers.
-                _ => g.verts.iter().all(|w| {
-                    let s = crate::kernel::exact::sign(&(sight::dot3(&l.step.n, w) - &l.step.c));
+                _ => g.verts.iter().zip(&g.verts_f).all(|(w, wf)| {
+                    let s = sight::side_grid(&l.step, w, wf);
                     s == Sign::Negative || (s == Sign::Zero && lines == Lines::Open)
                 }),
             };
@@ -2205,11 +2205,53 @@ mod tests {
                 for &w in &pts {
                     let s = sight::side_of_point(&st.n, &st.c, w, geom.grid);
                     assert_eq!(s, pl.side(w), "{name}: portal {} at {w:?}", st.portal);
+                    let f = sight::side_of_step(st, w, geom.grid);
+                    assert_eq!(f, s, "{name}: portal {} at {w:?} (filtered)", st.portal);
                     tested += 1;
                     zero += usize::from(s == Sign::Zero);
                 }
             }
             assert!(zero > 0 && zero < tested, "{name}: {zero} of {tested}");
+        }
+    }
+
+    /// The filtered side of grid points ([`sight::side_grid`]) agrees with
+    /// big integers on every portal's grid vertices against every fifth
+    /// step's plane (vertices in the plane, on either side, and portals
+    /// without exact `f64` vertices, whose grid points are long), and on
+    /// points one grid unit off those vertices (the filter must decline).
+    #[test]
+    fn filtered_grid_sides_agree_with_big_integers() {
+        for name in ["start.prt", "lqdm13_a3.prt"] {
+            let m = shipped_prt(name);
+            let geom = Geometry::new(&m);
+            let (mut zero, mut near, mut tested) = (0, 0, 0);
+            for st in geom.steps.iter().flatten().step_by(5) {
+                for g in geom.portals.iter().step_by(3) {
+                    for w in &g.verts {
+                        let want = exact::sign(&(sight::dot3(&st.n, w) - &st.c));
+                        let wf = w.clone().map(|x| sight::scaled_f64(&x, 0));
+                        assert_eq!(sight::side_grid(st, w, &wf), want, "{name}: {w:?}");
+                        zero += usize::from(want == Sign::Zero);
+                        tested += 1;
+                        if want == Sign::Zero {
+                            // one grid unit off the plane along each axis
+                            for k in 0..3 {
+                                let mut u = w.clone();
+                                u[k] += 1;
+                                let want = exact::sign(&(sight::dot3(&st.n, &u) - &st.c));
+                                let uf = u.clone().map(|x| sight::scaled_f64(&x, 0));
+                                assert_eq!(sight::side_grid(st, &u, &uf), want, "{name}: {u:?}");
+                                near += usize::from(want != Sign::Zero);
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(
+                zero > 100 && near > 100 && tested > 10 * zero,
+                "{name}: {zero}, {near} of {tested}"
+            );
         }
     }
 

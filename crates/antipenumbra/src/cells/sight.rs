@@ -387,6 +387,8 @@ pub(crate) struct Geom {
     pub n0: V3,
     /// Whether the portal has positive area (and an orientation).
     pub usable: bool,
+    /// `verts` rounded to `f64` ([`scaled_f64`]), for [`side_grid`].
+    pub verts_f: Vec<[f64; 3]>,
 }
 
 /// A portal crossed in one direction, possibly clipped: the polygon a
@@ -413,6 +415,9 @@ pub(crate) struct Step {
     /// The plane, filtered, when the portal has exact `f64` vertices: its
     /// [`Plane3::side`] is the sign of `n · X − c`.
     pub plane: Option<Plane3>,
+    /// `n` and `c` rounded to `f64` ([`scaled_f64`]), for [`side_grid`].
+    pub n_f: [f64; 3],
+    pub c_f: f64,
 }
 
 /// The exact geometry of a model.
@@ -676,7 +681,8 @@ fn make_geom(
     grid: i64,
 ) -> Geom {
     let zero = || [BigInt::zero(), BigInt::zero(), BigInt::zero()];
-    let unusable = |verts, approx| Geom {
+    let unusable = |verts: Vec<V3>, approx| Geom {
+        verts_f: rounded(&verts),
         verts,
         approx,
         exact_f64,
@@ -709,12 +715,71 @@ fn make_geom(
     }
     let n0 = if s.is_negative() { nh } else { neg3(&nh) };
     Geom {
+        verts_f: rounded(&verts),
         verts,
         approx,
         exact_f64,
         n0,
         usable: true,
     }
+}
+
+/// Grid points rounded to `f64` (relative error below `2⁻⁵²` per
+/// coordinate; infinite past the `f64` range).
+fn rounded(verts: &[V3]) -> Vec<[f64; 3]> {
+    verts
+        .iter()
+        .map(|v| std::array::from_fn(|k| scaled_f64(&v[k], 0)))
+        .collect()
+}
+
+/// The exact sign of `n · w − c` for the plane of `step` and the grid point
+/// `w` (`wf` its rounding, [`Geom::verts_f`]): an `f64` filter on the
+/// roundings, else big integers. With every rounding within `ε = 2⁻⁵²`
+/// of its value, each product is within `2.6 ε` of the exact one, and the
+/// three additions add at most `1.5 ε` of `Σ |tᵢ| + |c|`: `2⁻⁴⁸ (Σ |tᵢ| +
+/// |c|)` bounds the error with room. Exact zeros (a vertex in the plane)
+/// and non-finite roundings take the big integers.
+pub(crate) fn side_grid(step: &Step, w: &V3, wf: &[f64; 3]) -> Sign {
+    filtered_side(step, wf).unwrap_or_else(|| exact::sign(&(dot3(&step.n, w) - &step.c)))
+}
+
+/// The filter of [`side_grid`]: the sign of `n · w − c` from the
+/// roundings of `step`'s plane and of the grid point `w` (each within
+/// `2⁻⁵²` of its value, or exact), `None` when it is too close to call.
+fn filtered_side(step: &Step, wf: &[f64; 3]) -> Option<Sign> {
+    let (nf, cf) = (&step.n_f, step.c_f);
+    let t = [nf[0] * wf[0], nf[1] * wf[1], nf[2] * wf[2]];
+    let v = t[0] + t[1] + t[2] - cf;
+    let bound = (t[0].abs() + t[1].abs() + t[2].abs() + cf.abs()) * (1.0 / (1u64 << 48) as f64);
+    if !bound.is_finite() {
+        return None;
+    }
+    if v > bound {
+        Some(Sign::Positive)
+    } else if v < -bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
+/// [`side_of_point`] for the plane of `step`: [`side_grid`]'s filter on
+/// the grid point `w · 2^grid` (exact in `f64` when the scaling neither
+/// overflows nor loses bits, else the big integers decide).
+pub(crate) fn side_of_step(step: &Step, w: [f64; 3], grid: i64) -> Sign {
+    let k = pow2(grid);
+    let wf = w.map(|x| x * k);
+    if wf
+        .iter()
+        .zip(&w)
+        .all(|(&g, &x)| g.is_finite() && g / k == x)
+    {
+        if let Some(s) = filtered_side(step, &wf) {
+            return s;
+        }
+    }
+    side_of_point(&step.n, &step.c, w, grid)
 }
 
 /// Approximate real plane of a grid plane.
@@ -824,6 +889,8 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
     let c = dot3(&n, &g.verts[0]);
     let (nf, cf) = real_plane(&n, &c, grid);
     let plane = portal_plane(g, &n);
+    let n_f = std::array::from_fn(|k| scaled_f64(&n[k], 0));
+    let c_f = scaled_f64(&c, 0);
     Step {
         portal,
         into,
@@ -837,6 +904,8 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
         nf,
         cf,
         plane,
+        n_f,
+        c_f,
     }
 }
 
@@ -861,7 +930,8 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
         _ => g
             .verts
             .iter()
-            .map(|v| exact::sign(&(dot3(&prev.n, v) - &prev.c)))
+            .zip(&g.verts_f)
+            .map(|(v, vf)| side_grid(prev, v, vf))
             .collect(),
     };
     let touching = !s.contains(&Sign::Positive);
