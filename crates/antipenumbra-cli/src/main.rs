@@ -143,6 +143,12 @@ impl std::fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
+/// The global allocator: the exact PVS allocates and frees small vectors
+/// (tight sets, rays, bounds) by the million, and glibc's `malloc` took
+/// about 6% of its instructions (see ARCHITECTURE.md, Dependencies).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
