@@ -755,13 +755,7 @@ fn filtered_side(step: &Step, wf: &[f64; 3]) -> Option<Sign> {
     if !bound.is_finite() {
         return None;
     }
-    if v > bound {
-        Some(Sign::Positive)
-    } else if v < -bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    crate::kernel::filter::beyond(v, bound)
 }
 
 /// [`side_of_point`] for the plane of `step`: [`side_grid`]'s filter on

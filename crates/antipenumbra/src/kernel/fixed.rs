@@ -766,6 +766,13 @@ mod tests {
         }
     }
 
+    /// Big-integer rows as fixed-width entries (each must fit).
+    fn entries_of(rows: &[[BigInt; 6]]) -> Vec<[Entry; 6]> {
+        rows.iter()
+            .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
+            .collect()
+    }
+
     /// A value of exactly `bits` bits (or zero), of either sign; every
     /// fourth one all ones (carries through every limb).
     fn value(next: &mut impl FnMut() -> u64, bits: u32) -> BigInt {
@@ -897,10 +904,7 @@ mod tests {
             }
             let refs: Vec<&[BigInt; 6]> = rows.iter().collect();
             let want = exact::cross(&refs, 6);
-            let ents: Vec<[Entry; 6]> = rows
-                .iter()
-                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
-                .collect();
+            let ents = entries_of(&rows);
             let er: [&[Entry; 6]; 5] = std::array::from_fn(|i| &ents[i]);
             let bound = cross_bits(&er);
             for w in &want {
@@ -978,10 +982,7 @@ mod tests {
             if rank < 5 {
                 dependent += 1;
             }
-            let ents: Vec<[Entry; 6]> = rows
-                .iter()
-                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
-                .collect();
+            let ents = entries_of(&rows);
             let er: [&[Entry; 6]; 5] = std::array::from_fn(|i| &ents[i]);
             let bound = cross_bits(&er);
             let cols = column_bits(&er);
@@ -1198,10 +1199,7 @@ mod tests {
             if !want {
                 dependent += 1;
             }
-            let ents: Vec<[Entry; 6]> = rows
-                .iter()
-                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
-                .collect();
+            let ents = entries_of(&rows);
             let er: Vec<&[Entry; 6]> = ents.iter().collect();
             assert_eq!(independent(&er), Some(want), "case {case}, {k} rows");
         }
@@ -1242,10 +1240,7 @@ mod tests {
                     chosen.pop();
                 }
             }
-            let ents: Vec<[Entry; 6]> = rows
-                .iter()
-                .map(|r| std::array::from_fn(|c| Entry::of(&r[c]).expect("fits")))
-                .collect();
+            let ents = entries_of(&rows);
             let er: Vec<&[Entry; 6]> = ents.iter().collect();
             let (kept, cross) = greedy_independent(&er, forced, want).expect("fits");
             assert_eq!(kept, chosen, "case {case}");
