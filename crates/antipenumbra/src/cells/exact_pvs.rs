@@ -1768,6 +1768,7 @@ fn run_with(
 mod tests {
     use super::*;
     use crate::cells::building::{self, BuildingOptions};
+    use crate::cells::shipped_prt;
     use crate::cells::Portal;
     use crate::kernel::exact;
 
@@ -1926,17 +1927,6 @@ mod tests {
             found > 1000 && shared > 300,
             "found {found}, shared {shared}"
         );
-    }
-
-    /// A shipped portal file of `../shared/data/librequake/`, parsed.
-    fn shipped_prt(name: &str) -> Model {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../../shared/data/librequake/{name}",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .or_else(|_| std::fs::read_to_string(format!("/work/shared/data/librequake/{name}")))
-        .expect("the shipped portal file");
-        Model::from_prt(&text).unwrap()
     }
 
     /// The first `count` cells of `m` in breadth-first order from cell

@@ -708,6 +708,18 @@ pub(crate) fn hull_2d(poly: &[[f64; 3]], axis: usize) -> Vec<usize> {
     hull
 }
 
+/// A shipped portal file of `../shared/data/librequake/`, parsed (tests).
+#[cfg(test)]
+pub(crate) fn shipped_prt(name: &str) -> Model {
+    let text = std::fs::read_to_string(format!(
+        "{}/../../../shared/data/librequake/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .or_else(|_| std::fs::read_to_string(format!("/work/shared/data/librequake/{name}")))
+    .expect("the shipped portal file");
+    Model::from_prt(&text).unwrap()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -185,6 +185,22 @@ fn reduce2(x: [BigInt; 6]) -> [BigInt; 6] {
     }
 }
 
+/// `x` divided by the greatest common divisor of its entries (`x` when
+/// that is 0 or 1). An edge's row is a multiple of its direction's
+/// content, and on the shipped maps 25,000 of `start.prt`'s 32,000 rows
+/// had an odd common factor (64 of their 156 bits on average), which the
+/// exact rays' widths pay for five times over.
+pub(crate) fn primitive<const N: usize>(x: [BigInt; N]) -> [BigInt; N] {
+    use num_integer::Integer;
+    use num_traits::One;
+    let g = x.iter().fold(BigInt::zero(), |g, v| g.gcd(v));
+    if g.is_zero() || g.is_one() {
+        x
+    } else {
+        x.map(|v| v / &g)
+    }
+}
+
 /// The entries as fixed-width [`Entry`]s when each is below
 /// `2^ENTRY_BITS` in magnitude.
 pub(crate) fn entries(x: &[BigInt; 6]) -> Option<[Entry; 6]> {
@@ -208,7 +224,8 @@ impl Row {
         Row::of_pi(&jmap(&exact), grid)
     }
 
-    /// A row in real units.
+    /// A row in real units, divided by the greatest common divisor of its
+    /// entries (a positive factor: the same half-space, shorter integers).
     pub(crate) fn of_real(exact: [BigInt; 6]) -> Row {
         let top = (0..6)
             .filter(|&i| !exact[i].is_zero())
@@ -713,6 +730,10 @@ fn make_geom(
     if s.is_zero() {
         return unusable(verts, approx);
     }
+    // Only the normal's direction counts: divided by the entries' common
+    // divisor, the planes' `c` and the clip rows built from them are
+    // shorter (an axis-aligned portal's normal becomes a unit vector).
+    let nh = primitive(nh);
     let n0 = if s.is_negative() { nh } else { neg3(&nh) };
     Geom {
         verts_f: rounded(&verts),
@@ -866,7 +887,12 @@ fn portal_plane(g: &Geom, n: &V3) -> Option<Plane3> {
 fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
     let m = g.verts.len();
     let mut rows: Vec<Row> = (0..m)
-        .map(|i| Row::of_pi(&pi_points(&g.verts[i], &g.verts[(i + 1) % m]), grid))
+        .map(|i| {
+            Row::of_real(primitive(jmap(&real_units(
+                &pi_points(&g.verts[i], &g.verts[(i + 1) % m]),
+                grid,
+            ))))
+        })
         .collect();
     // Orient: a forward line through the centroid of the first three
     // vertices (strictly inside the polygon) is positive on every edge.
@@ -1218,5 +1244,77 @@ pub(crate) fn line_points(x: &[f64; 6], first: &Step, last: &Step) -> Option<[[f
         Some([a, b])
     } else {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_integer::Integer;
+    use num_traits::One;
+
+    fn content<const N: usize>(x: &[BigInt; N]) -> BigInt {
+        x.iter().fold(BigInt::zero(), |g, v| g.gcd(v))
+    }
+
+    /// `primitive` divides by the entries' greatest common divisor, keeps
+    /// every sign (a positive factor) and leaves zero and primitive vectors
+    /// alone.
+    #[test]
+    fn primitive_divides_by_the_content() {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        for case in 0..2000 {
+            let v: [BigInt; 6] = std::array::from_fn(|_| {
+                let x = BigInt::from(next() % 1000) - 500;
+                if case % 3 == 0 {
+                    x * BigInt::from(next() >> 1) // long entries
+                } else {
+                    x
+                }
+            });
+            let g = (BigInt::from(next() % 100_000 + 1) << (next() % 70) as usize)
+                * BigInt::from(next() % 7 + 1);
+            let scaled: [BigInt; 6] = std::array::from_fn(|i| &v[i] * &g);
+            let p = primitive(scaled.clone());
+            let c = content(&scaled);
+            if c.is_zero() {
+                assert!(p.iter().all(Zero::is_zero), "case {case}");
+                continue;
+            }
+            assert!(content(&p).is_one(), "case {case}: not primitive");
+            for i in 0..6 {
+                assert_eq!(&p[i] * &c, scaled[i], "case {case}: not a division");
+                assert_eq!(p[i].sign(), scaled[i].sign(), "case {case}: a sign moved");
+            }
+            assert_eq!(primitive(p.clone()), p, "case {case}: not idempotent");
+        }
+    }
+
+    /// On both shipped maps every portal's normal and every unclipped
+    /// edge row is primitive (`base_step` orients the rows afterwards and
+    /// checks them on a forward line; the walk's tests check the rest).
+    #[test]
+    fn portal_normals_and_edge_rows_are_primitive() {
+        for name in ["start.prt", "lqdm13_a3.prt"] {
+            let model = crate::cells::shipped_prt(name);
+            let geom = Geometry::new(&model);
+            let mut rows = 0;
+            for (d, st) in geom.steps.iter().enumerate() {
+                let Some(st) = st else { continue };
+                let g = &geom.portals[d / 2];
+                assert!(content(&g.n0).is_one(), "{name}: portal {} normal", d / 2);
+                for r in &st.rows {
+                    assert!(content(&r.exact).is_one(), "{name}: portal {} row", d / 2);
+                    rows += 1;
+                }
+            }
+            assert!(rows > 1000, "{name}: {rows} rows");
+        }
     }
 }
