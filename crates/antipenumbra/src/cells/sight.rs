@@ -224,8 +224,8 @@ impl Row {
         Row::of_pi(&jmap(&exact), grid)
     }
 
-    /// A row in real units, divided by the greatest common divisor of its
-    /// entries (a positive factor: the same half-space, shorter integers).
+    /// A row in real units (as given: [`primitive`] shortens rows that
+    /// are built once, such as a portal's edges).
     pub(crate) fn of_real(exact: [BigInt; 6]) -> Row {
         let top = (0..6)
             .filter(|&i| !exact[i].is_zero())
