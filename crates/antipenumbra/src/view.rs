@@ -713,7 +713,7 @@ fn signed_area(poly: &[[f64; 3]], n: [f64; 3]) -> f64 {
     0.5 * dot(s, n).abs()
 }
 
-/// Exact integer helpers shared with [`crate::antiumbra`].
+/// Exact integer helpers shared with [`crate::antiumbra`](mod@crate::antiumbra).
 pub(crate) mod arith {
     use num_bigint::BigInt;
     use num_traits::{Signed, ToPrimitive, Zero};

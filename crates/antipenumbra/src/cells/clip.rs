@@ -224,8 +224,10 @@ impl Plane {
         self.clip_owned(w.clone(), theta)
     }
 
-    /// [`Plane::clip`] taking the winding by value, so that a winding kept
-    /// whole is returned without a copy.
+    /// A winding whose region contains the part of `w`'s region where
+    /// `g ≥ theta` (see the tests' `clip`, which borrows); `None` if that
+    /// part is certainly empty. Takes the winding by value, so that a
+    /// winding kept whole is returned without a copy.
     pub fn clip_owned(&self, w: Winding, theta: f64) -> Option<Winding> {
         let theta = if w.thick == 0.0 {
             theta

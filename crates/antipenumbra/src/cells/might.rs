@@ -8,7 +8,7 @@
 //! # In front
 //!
 //! Portals stand for the polygons of the exact PVS ([`super::sight`]): a
-//! [`Portal::convex`] winding itself, any other winding its *ideal polygon*
+//! [`convex`](super::Portal::convex) winding itself, any other winding its *ideal polygon*
 //! (its 2-D hull along the dominant axis, projected onto the fitted plane;
 //! [`super::clip`]). A sight line crosses every portal of its chain
 //! forward, at a point of the closed polygon, at non-decreasing parameters
@@ -92,7 +92,7 @@ enum Points {
     Balls(Vec<[Ball; 3]>),
 }
 
-/// What [`front`] needs of one portal.
+/// What [`fronts`] needs of one portal.
 #[derive(Debug, Clone)]
 pub(crate) struct PortalFront {
     plane: PlaneOf,
