@@ -67,3 +67,15 @@ pub use stabbing::{
 };
 pub use swath::{Component, Swath, SwathArc, SwathClass, SwathKind};
 pub use view::{view_from, AspectEdge, Corner, Region, View, ViewError};
+
+/// A deterministic pseudo-random stream for tests (xorshift64 from seed
+/// `s`, which must not be zero).
+#[cfg(test)]
+pub(crate) fn test_stream(mut s: u64) -> impl FnMut() -> u64 {
+    move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        s
+    }
+}

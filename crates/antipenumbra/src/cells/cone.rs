@@ -1786,15 +1786,7 @@ fn edge_root(u: &[f64; 6], w: &[f64; 6]) -> [f64; 6] {
 mod tests {
     use super::*;
 
-    /// A deterministic pseudo-random stream (xorshift).
-    fn stream(mut s: u64) -> impl FnMut() -> u64 {
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        }
-    }
+    use crate::test_stream as stream;
 
     /// A random big-integer row with entries of `bits` bits (or zero).
     fn row_of(next: &mut impl FnMut() -> u64, bits: u32) -> Row {

@@ -1780,13 +1780,7 @@ mod tests {
     #[test]
     fn separators_of_planar_polygons_agree_with_testing_every_vertex() {
         use crate::kernel::predicates::orient3d;
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        };
+        let mut next = crate::test_stream(0x2545_f491_4f6c_dd1d);
         // A strictly convex lattice octagon; every subset of it in order
         // is strictly convex with no three vertices collinear.
         const OCT: [(i64, i64); 8] = [

@@ -1262,13 +1262,7 @@ mod tests {
     /// alone.
     #[test]
     fn primitive_divides_by_the_content() {
-        let mut s = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        };
+        let mut next = crate::test_stream(0x9e37_79b9_7f4a_7c15);
         for case in 0..2000 {
             let v: [BigInt; 6] = std::array::from_fn(|_| {
                 let x = BigInt::from(next() % 1000) - 500;

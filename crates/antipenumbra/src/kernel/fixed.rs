@@ -719,14 +719,7 @@ mod tests {
     use super::*;
     use crate::kernel::exact;
 
-    fn stream(mut s: u64) -> impl FnMut() -> u64 {
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        }
-    }
+    use crate::test_stream as stream;
 
     /// `top64` is a big integer's right shift by the excess over 64 bits,
     /// at the edges (powers of two and their neighbours, both signs, one
