@@ -89,7 +89,7 @@ fn check_open_witnesses(m: &Model, p: &Pvs, what: &str) -> (usize, usize, usize)
 }
 
 /// open ⊆ closed ⊆ baseline (exact runs unpruned, so that they do not
-/// depend on the bounds checked against), pruning changes nothing, the
+/// depend on the bounds checked against), pruning changes no visible set, the
 /// open PVS is symmetric and its witnesses strict. Returns (open, closed)
 /// and the witness counts of the open run.
 fn check_nesting(m: &Model, what: &str) -> (Pvs, Pvs, (usize, usize, usize)) {
@@ -100,10 +100,9 @@ fn check_nesting(m: &Model, what: &str) -> (Pvs, Pvs, (usize, usize, usize)) {
     assert_contains(&base, &closed, &format!("{what}: baseline ⊇ closed"));
     let pruned = exact_pvs(m, &opts(Lines::Open, 2, true));
     assert_eq!(pruned.visible, open.visible, "{what}: pruning changes open");
-    assert_eq!(
-        pruned.witnesses, open.witnesses,
-        "{what}: pruning changes witnesses"
-    );
+    // (The witnesses may differ: the walks' sampled lines are aimed at
+    // their bounds' cells. Both sets are checked.)
+    check_open_witnesses(m, &pruned, &format!("{what}, pruned"));
     check_symmetric(m, &open, what);
     let counts = check_open_witnesses(m, &open, what);
     (open, closed, counts)

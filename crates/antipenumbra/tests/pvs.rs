@@ -147,8 +147,9 @@ fn exact_is_inside_the_baseline_without_pruning() {
     assert!(p.totals().pairs < base.totals().pairs);
 }
 
-/// Every `--prune` choice gives the same visible sets and witnesses; the
-/// default is `Auto`.
+/// Every `--prune` choice gives the same visible sets, and witnesses that
+/// pass the independent check (they may differ: each walk's sampled lines
+/// are aimed at the cells of its bound); the default is `Auto`.
 fn check_prune_choices(m: &Model, name: &str) {
     assert_eq!(PvsOptions::default().prune, Prune::Auto);
     let all: Vec<usize> = (0..m.cells).collect();
@@ -160,8 +161,14 @@ fn check_prune_choices(m: &Model, name: &str) {
         };
         let (p, base) = exact_pvs_of(m, &opts, &all);
         assert_eq!(p.visible, none.visible, "{name}: {prune:?}");
-        for (a, b) in p.witnesses.iter().zip(&none.witnesses) {
-            assert_eq!(a, b, "{name}: {prune:?} (left), none (right)");
+        // (Windings that are not exactly convex stand for their hull,
+        // which the independent check does not know.)
+        for w in p.witnesses.iter().filter(|w| w.exact) {
+            if w.portals.iter().all(|&q| m.portals[q].convex) {
+                if let Err(e) = line_passes(m, &w.portals, w.line) {
+                    panic!("{name}: {prune:?}: witness {} -> {}: {e}", w.from, w.to);
+                }
+            }
         }
         assert_eq!(p.witnesses.len(), none.witnesses.len(), "{name}: {prune:?}");
         assert_eq!(base.is_some(), prune == Prune::Baseline);
@@ -169,7 +176,7 @@ fn check_prune_choices(m: &Model, name: &str) {
 }
 
 #[test]
-fn every_prune_choice_gives_the_same_pvs_and_witnesses() {
+fn every_prune_choice_gives_the_same_pvs() {
     let b = build(150, 2, 8);
     check_prune_choices(&b.model, "building 150/2/8");
     // (Around cell 300 of lqdm13_a3.prt the witnesses differ: a known cone

@@ -73,7 +73,19 @@
 //! *reach* `R(d)`, every cell some line through `d` gets to, with a witness
 //! each. A source cell `A` sees itself and `⋃ R(d)` over its portals; the
 //! witness of a pair is the first exact one over `A`'s portals in
-//! neighbour order (else the first). A sequence is extended through each
+//! neighbour order (else the first).
+//!
+//! Before it searches, the walk follows *sampled lines* ([`super::trace`]):
+//! two lines from random points of `d` to random points of every portal
+//! into every cell of its bound (far cells first), each taken through the
+//! cells exactly for as long as it leaves one through a portal. Every cell
+//! such a line enters is settled with it as the witness, so the search
+//! below only has to find the rest and prove the hidden ones hidden: on
+//! `start.prt` the lines settle 87% of what the walks reach and the
+//! sequences explored fall from 217,139 to 97,739; on `lqdm13_a3.prt`
+//! from 4.62 M to 3.80 M.
+//!
+//! A sequence is extended through each
 //! portal of its last cell into a cell not yet on it, while a line passes
 //! every portal so far in order. The decision for an extension, cheapest
 //! first:
@@ -153,9 +165,13 @@
 //! when its whole root bound has exact witnesses. Every bound contains
 //! everything truly reachable, so this prunes only hidden cells or cells
 //! already witnessed, and the walk discovers every cell first at the same
-//! sequence as without any bound: visible sets *and witnesses* do not
-//! depend on the bounds, the schedule, the sources asked for or the
-//! number of threads. Only the count of sequences explored does. (This
+//! sequence as without any bound below its root (the sampled lines, aimed
+//! at the root bound's cells, settle the same cells first): visible sets
+//! do not depend on the bounds, the schedule, the sources asked for or the
+//! number of threads, and the witnesses depend on none of them but the
+//! root bounds, through the sampled lines' targets (tests that compare
+//! witnesses across root bounds turn the lines off). Only the count of
+//! sequences explored depends on more. (This
 //! relies on every decision being right: a cone that says hidden where a
 //! line passes makes a walk's reach miss a cell, and then the bounds can
 //! change which witness comes first — as a case on a piece of
@@ -237,6 +253,7 @@ use super::cone::{Cone, Decision};
 use super::pvs::Lines;
 use super::sight::Plane3;
 use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
+use super::trace::{Sink, Tracer};
 use super::window;
 use super::Model;
 use crate::kernel::predicates::Orient3dPlane;
@@ -316,6 +333,10 @@ struct Ctx<'a> {
     /// Whether walks drop cells out of reach from their bounds (on; tests
     /// compare with walks that do not).
     drop_cells: bool,
+    /// Whether walks first follow sampled lines ([`super::trace`]; on;
+    /// tests that compare witnesses across bounds turn it off, as the
+    /// lines are aimed at the bounds' cells).
+    sample: bool,
 }
 
 /// One directed portal's cached separating planes, by later portal
@@ -376,6 +397,7 @@ impl<'a> Ctx<'a> {
                 .collect(),
             pts,
             drop_cells: true,
+            sample: true,
         }
     }
 
@@ -816,9 +838,10 @@ impl PortalRun {
 /// the extensions dropped with no test by a suffix's node in a finished
 /// walk's tree, and by the reversal's ([`Ctx::reversal_hidden`]); by a
 /// beam's line ([`beam`]); the cells dropped from subtrees' bounds as
-/// out of reach ([`Ctx::out_of_reach`]); and by the line of the beam from
-/// the parent witness's point ([`Ctx::witness_beam`]).
-type Stats = [u64; 12];
+/// out of reach ([`Ctx::out_of_reach`]); by the line of the beam from
+/// the parent witness's point ([`Ctx::witness_beam`]); and the sampled
+/// lines followed and the cells they found ([`super::trace`]).
+type Stats = [u64; 14];
 
 /// The walks of finished directed portals (`None`: not available to this
 /// walk).
@@ -1246,53 +1269,36 @@ impl Ctx<'_> {
             reach: Vec::new(),
             witnesses: Vec::new(),
             sequences: 0,
-            stats: [0; 12],
+            stats: [0; 14],
             pairs: Vec::new(),
             trie: Trie::default(),
         };
         let Some(step0) = self.geom.steps[d].as_ref() else {
             return out;
         };
-        let mut found: FxHashMap<u32, Witness> = FxHashMap::default();
-        // Cells that need no further search, as a bit set: the source, and
-        // cells with an exact witness (inexact ones may still be improved).
         let words = self.model.cells.div_ceil(64);
-        let mut sbits = vec![0u64; words];
-        sbits[a / 64] |= 1u64 << (a % 64);
-        let settled = |sbits: &[u64], c: u32| sbits[c as usize / 64] >> (c % 64) & 1 == 1;
         let root_bound: Option<Rc<[u32]>> = self.bounds.and_then(|b| b.of(d)).map(Rc::from);
-        let mut remaining = root_bound
-            .as_ref()
-            .map(|b| b.iter().filter(|&&c| c as usize != a).count());
-        let note = |found: &mut FxHashMap<u32, Witness>,
-                    sbits: &mut [u64],
-                    remaining: &mut Option<usize>,
-                    c: usize,
-                    portals: &[usize],
-                    line: [[f64; 3]; 2],
-                    exact: bool| {
-            let was = settled(sbits, c as u32);
-            record(found, a, c, portals, line, exact);
-            if !was && exact {
-                sbits[c / 64] |= 1u64 << (c % 64);
-                if let Some(r) = remaining.as_mut() {
-                    *r = r.saturating_sub(1);
-                }
-            }
-        };
+        let mut found = Found::new(a, words, root_bound.as_deref());
         let mut count = 1u64;
         let (line, pi) = first_line(self.geom, step0);
         let w_exact = passes_in(&pi, step0, self.lines);
         let mut path_portals: Vec<usize> = vec![p0];
-        note(
-            &mut found,
-            &mut sbits,
-            &mut remaining,
-            c1,
-            &path_portals,
-            line,
-            w_exact,
-        );
+        found.note(c1, &path_portals, line, w_exact);
+        // Sampled lines first: the cells they reach need no search.
+        if self.sample {
+            let all: Vec<u32>;
+            let targets = match &root_bound {
+                Some(b) => &b[..],
+                None => {
+                    all = (0..self.model.cells as u32).collect();
+                    &all[..]
+                }
+            };
+            let before = found.map.len();
+            let mut tracer = Tracer::new(self.model, self.geom, self.lines);
+            out.stats[12] += tracer.aim(d, targets, &mut found) as u64;
+            out.stats[13] += (found.map.len() - before) as u64;
+        }
         let mut path_cells: Vec<usize> = vec![a, c1];
         let mut levels = vec![Level {
             step: step0.clone(),
@@ -1321,7 +1327,7 @@ impl Ctx<'_> {
         // Explicit stack of neighbour cursors.
         let mut cursor: Vec<usize> = vec![0];
         while let Some(top) = cursor.last_mut() {
-            if remaining == Some(0) {
+            if found.remaining == Some(0) {
                 break;
             }
             let cur = levels.last().expect("in step").step.into;
@@ -1427,7 +1433,7 @@ impl Ctx<'_> {
                 t.cells(c)
             });
             if let Some(cells) = known {
-                if cells.iter().all(|&c| settled(&sbits, c)) && settled(&sbits, next as u32) {
+                if cells.iter().all(|&c| found.settled(c)) && found.settled(next as u32) {
                     skip_in(&mut trie, &tnode, index);
                     skip_reach(cells, &mut pairs, &mut child);
                     continue;
@@ -1452,7 +1458,7 @@ impl Ctx<'_> {
                 });
             }
             if let Some(b) = &bound {
-                if settled(&sbits, next as u32) && b.iter().all(|&c| settled(&sbits, c)) {
+                if found.settled(next as u32) && b.iter().all(|&c| found.settled(c)) {
                     skip_in(&mut trie, &tnode, index);
                     skip_reach(b, &mut pairs, &mut child);
                     continue;
@@ -1488,15 +1494,7 @@ impl Ctx<'_> {
             let k = trie.push_node(*tnode.last().expect("node"), dn as u32, next as u32);
             tnode.push(k);
             cursors.push(below);
-            note(
-                &mut found,
-                &mut sbits,
-                &mut remaining,
-                next,
-                &path_portals,
-                line,
-                exact,
-            );
+            found.note(next, &path_portals, line, exact);
             path_cells.push(next);
             levels.push(Level {
                 step,
@@ -1515,13 +1513,12 @@ impl Ctx<'_> {
             // still enter them to get further).
             let j = levels.len() - 1;
             let bound = levels[j].bound.clone();
-            let sought = |b: &[u32]| b.iter().any(|&c| !settled(&sbits, c));
+            let sought = |b: &[u32]| b.iter().any(|&c| !found.settled(c));
             if let Some(b) = bound.filter(|b| self.drop_cells && j >= 1 && sought(b)) {
                 self.ensure_seps(&mut levels, j);
                 let (plane, seps) = (levels[j].step.plane.as_ref(), levels[j].seps.as_deref());
                 let seps = seps.expect("built");
-                let out_of_reach =
-                    |c: u32| !settled(&sbits, c) && self.out_of_reach(plane, seps, c);
+                let out_of_reach = |c: u32| !found.settled(c) && self.out_of_reach(plane, seps, c);
                 if let Some(first) = b.iter().position(|&c| out_of_reach(c)) {
                     let mut keep: Vec<u32> = b[..first].to_vec();
                     keep.extend(b[first + 1..].iter().copied().filter(|&c| !out_of_reach(c)));
@@ -1542,12 +1539,66 @@ impl Ctx<'_> {
             n.cells_hold = false;
         }
         out.trie = trie;
-        let mut ws: Vec<Witness> = found.into_values().collect();
+        let mut ws: Vec<Witness> = found.map.into_values().collect();
         ws.sort_by_key(|w| w.to);
         out.reach = ws.iter().map(|w| w.to as u32).collect();
         out.witnesses = ws;
         out.sequences = count;
         out
+    }
+}
+
+/// The cells a walk has found, with their witnesses, and which of them
+/// need no further search.
+struct Found {
+    /// The walk's source cell.
+    source: usize,
+    /// The first witness of each cell found, or the first exact one.
+    map: FxHashMap<u32, Witness>,
+    /// Cells that need no further search, as a bit set: the source, and
+    /// cells with an exact witness (inexact ones may still be improved).
+    settled: Vec<u64>,
+    /// How many cells of the root bound are not settled (`None`: no bound).
+    remaining: Option<usize>,
+}
+
+impl Found {
+    fn new(source: usize, words: usize, root_bound: Option<&[u32]>) -> Found {
+        let mut settled = vec![0u64; words];
+        settled[source / 64] |= 1u64 << (source % 64);
+        Found {
+            source,
+            map: FxHashMap::default(),
+            settled,
+            remaining: root_bound.map(|b| b.iter().filter(|&&c| c as usize != source).count()),
+        }
+    }
+
+    fn settled(&self, c: u32) -> bool {
+        self.settled[c as usize / 64] >> (c % 64) & 1 == 1
+    }
+
+    /// Records a witness of cell `c` (portals crossed, line; whether the
+    /// line was checked exactly).
+    fn note(&mut self, c: usize, portals: &[usize], line: [[f64; 3]; 2], exact: bool) {
+        let was = self.settled(c as u32);
+        record(&mut self.map, self.source, c, portals, line, exact);
+        if !was && exact {
+            self.settled[c / 64] |= 1u64 << (c % 64);
+            if let Some(r) = self.remaining.as_mut() {
+                *r = r.saturating_sub(1);
+            }
+        }
+    }
+}
+
+impl Sink for Found {
+    fn sought(&self, cell: usize) -> bool {
+        !self.settled(cell as u32)
+    }
+
+    fn found(&mut self, cell: usize, portals: &[usize], line: [[f64; 3]; 2]) {
+        self.note(cell, portals, line, true);
     }
 }
 
@@ -1611,12 +1662,37 @@ pub(crate) fn run(
     progress: Option<&(dyn Fn() + Sync)>,
     lines: Lines,
 ) -> ExactRun {
-    run_with(model, bounds, sources, progress, Some(WINDOW), lines, true)
+    run_with(
+        model,
+        bounds,
+        sources,
+        progress,
+        Some(WINDOW),
+        lines,
+        Tweaks::ALL,
+    )
+}
+
+/// Parts of the walk that tests turn off to compare with.
+#[derive(Debug, Clone, Copy)]
+struct Tweaks {
+    /// Drop cells out of reach from the bounds ([`Ctx::out_of_reach`]).
+    drop_cells: bool,
+    /// Follow sampled lines first ([`super::trace`]).
+    sample: bool,
+}
+
+impl Tweaks {
+    /// Everything on, as [`run`] has it.
+    const ALL: Tweaks = Tweaks {
+        drop_cells: true,
+        sample: true,
+    };
 }
 
 /// [`run`] with the reuse of finished walks' reach behind `window`
-/// positions, or without any reuse (`None`), and with cells out of reach
-/// dropped from the bounds ([`Ctx::out_of_reach`]) or not.
+/// positions, or without any reuse (`None`), and with the parts of the
+/// walk that `tweaks` names on or off.
 fn run_with(
     model: &Model,
     bounds: Option<&Bounds>,
@@ -1624,11 +1700,12 @@ fn run_with(
     progress: Option<&(dyn Fn() + Sync)>,
     window: Option<usize>,
     lines: Lines,
-    drop_cells: bool,
+    tweaks: Tweaks,
 ) -> ExactRun {
     let geom = Geometry::new(model);
     let mut ctx = Ctx::new(model, &geom, bounds, lines);
-    ctx.drop_cells = drop_cells;
+    ctx.drop_cells = tweaks.drop_cells;
+    ctx.sample = tweaks.sample;
     // The directed portals out of the sources, small bounds first (so that
     // the walks with large ones can prune with finished reach).
     let mut wanted = vec![false; 2 * model.portals.len()];
@@ -1686,7 +1763,7 @@ fn run_with(
     );
     let sequences = runs.iter().map(|r| r.sequences).sum();
     if std::env::var_os("AP_EXACT_STATS").is_some() {
-        let mut t: Stats = [0; 12];
+        let mut t: Stats = [0; 14];
         for r in &runs {
             for (a, b) in t.iter_mut().zip(&r.stats) {
                 *a += b;
@@ -1706,6 +1783,10 @@ fn run_with(
         eprintln!(
             "exact walk: cells dropped from subtrees' bounds as out of reach: {}",
             t[10]
+        );
+        eprintln!(
+            "exact walk: sampled lines followed {}, cells they found {}",
+            t[12], t[13]
         );
         let nodes: usize = runs.iter().map(|r| r.trie.nodes.len()).sum();
         eprintln!("exact walk: {nodes} visible sequences kept for later walks");
@@ -1959,9 +2040,9 @@ mod tests {
             .num_threads(2)
             .build()
             .unwrap();
-        let none = pool.install(|| run_with(m, None, &all, None, None, lines, true));
-        let some = pool.install(|| run_with(m, None, &all, None, Some(WINDOW), lines, true));
-        let most = pool.install(|| run_with(m, None, &all, None, Some(0), lines, true));
+        let go =
+            |window| pool.install(|| run_with(m, None, &all, None, window, lines, Tweaks::ALL));
+        let (none, some, most) = (go(None), go(Some(WINDOW)), go(Some(0)));
         for r in [&some, &most] {
             assert_eq!(r.visible, none.visible);
             assert_eq!(r.witnesses, none.witnesses);
@@ -1982,17 +2063,42 @@ mod tests {
         }
     }
 
+    /// Whether witness `w`'s line crosses its portals forward in order,
+    /// each clipped to the front of the one before, checked exactly.
+    fn passes_exactly(m: &Model, geom: &Geometry, w: &Witness, lines: Lines) -> bool {
+        let mut cell = w.from;
+        let mut steps: Vec<Step> = Vec::new();
+        for &p in &w.portals {
+            let next = m.portals[p].other(cell);
+            let Some(base) = geom.step(m, p, next) else {
+                return false;
+            };
+            let step = match steps.last() {
+                None => base.clone(),
+                Some(prev) => match sight::clip_step(geom, prev, base) {
+                    Some(s) => s,
+                    None => return false,
+                },
+            };
+            steps.push(step);
+            cell = next;
+        }
+        cell == w.to && sight::line_through_in(geom, &steps, w.line, lines).is_some()
+    }
+
     /// The pair reach ([`PortalRun::pairs`]) and trees ([`check_trie`]) of walks that reuse finished
     /// walks (their reach and their own pair reach) holds the exact pair
-    /// reach of walks on their own, and the reuse changes neither reach nor
-    /// witnesses. The walks on their own split their reach exactly: the
+    /// reach of walks on their own, and the reuse changes no reach (nor
+    /// witnesses, but for cells that the reusing walks' sampled lines,
+    /// aimed at their bounds' cells, reach first). The walks on their own split their reach exactly: the
     /// cell behind the portal and the union of their pair reach. Walks run
     /// in increasing and then decreasing portal order, so that each finds
     /// the other's finished walks. Returns the sequences explored on their
     /// own and with reuse.
     fn check_pairs(m: &Model, lines: Lines) -> (u64, u64) {
         let geom = Geometry::new(m);
-        let ctx = Ctx::new(m, &geom, None, lines);
+        let mut ctx = Ctx::new(m, &geom, None, lines);
+        ctx.sample = false;
         let n = 2 * m.portals.len();
         let truth: Vec<PortalRun> = (0..n).map(|d| ctx.portal_walk(d, &|_| None)).collect();
         for (d, t) in truth.iter().enumerate() {
@@ -2029,7 +2135,12 @@ mod tests {
             };
             let t = &truth[d];
             assert_eq!(r.reach, t.reach, "portal {d}");
-            assert_eq!(r.witnesses, t.witnesses, "portal {d}");
+            for (w, tw) in r.witnesses.iter().zip(&t.witnesses) {
+                assert!(
+                    w == tw || passes_exactly(m, &geom, w, lines),
+                    "portal {d}: {w:?}"
+                );
+            }
             check_trie(m, &t.trie, &r.trie);
             for (e, cells) in &t.pairs {
                 if let Some(b) = r.pair(*e as usize) {
@@ -2248,7 +2359,15 @@ mod tests {
             let might = super::super::pvs::might_bounds(&m);
             let all: Vec<usize> = (0..m.cells).collect();
             for lines in [Lines::Closed, Lines::Open] {
-                let go = |drop| run_with(&m, Some(&might), &all, None, Some(WINDOW), lines, drop);
+                // (Without sampled lines, which leave these pieces little
+                // to search.)
+                let go = |drop_cells| {
+                    let tweaks = Tweaks {
+                        drop_cells,
+                        sample: false,
+                    };
+                    run_with(&m, Some(&might), &all, None, Some(WINDOW), lines, tweaks)
+                };
                 let (on, off) = (go(true), go(false));
                 assert_eq!(on.visible, off.visible, "{name}, {lines:?}");
                 assert_eq!(on.witnesses, off.witnesses, "{name}, {lines:?}");
@@ -2406,8 +2525,14 @@ mod tests {
             .num_threads(2)
             .build()
             .unwrap();
+        // Sampled lines are aimed at the bounds' cells, so their witnesses
+        // differ with the bounds: compare without them.
+        let tweaks = Tweaks {
+            sample: false,
+            ..Tweaks::ALL
+        };
         let plain =
-            pool.install(|| run_with(m, None, &all, None, Some(WINDOW), Lines::Closed, true));
+            pool.install(|| run_with(m, None, &all, None, Some(WINDOW), Lines::Closed, tweaks));
         // The exact PVS of a cell, from the independent walks.
         let pvs_of = |a: usize| -> Vec<u32> {
             let mut v = vec![a as u32];
@@ -2460,7 +2585,7 @@ mod tests {
                 counts = (bounded, b.reach.len() - bounded);
             }
             let pruned = pool
-                .install(|| run_with(m, Some(&b), &all, None, Some(WINDOW), Lines::Closed, true));
+                .install(|| run_with(m, Some(&b), &all, None, Some(WINDOW), Lines::Closed, tweaks));
             assert_eq!(pruned.visible, plain.visible, "cap {cap}");
             assert_eq!(pruned.witnesses, plain.witnesses, "cap {cap}");
         }
@@ -2479,10 +2604,31 @@ mod tests {
                 None,
                 Some(WINDOW),
                 Lines::Closed,
-                true,
+                tweaks,
             )
         });
         assert_eq!(pruned.visible, plain.visible, "full might");
+        let sampled = pool.install(|| {
+            let all_on = Tweaks::ALL;
+            run_with(
+                m,
+                Some(&full),
+                &all,
+                None,
+                Some(WINDOW),
+                Lines::Closed,
+                all_on,
+            )
+        });
+        assert_eq!(sampled.visible, plain.visible, "full might, sampled lines");
+        assert!(
+            sampled.witnesses.iter().flatten().all(|w| w.exact || {
+                plain.witnesses[w.from]
+                    .iter()
+                    .any(|p| p.to == w.to && !p.exact)
+            }),
+            "sampled lines lose no exact witness"
+        );
         for (a, b) in pruned.witnesses.iter().zip(&plain.witnesses) {
             assert_eq!(a, b, "full might (left), none (right)");
         }
@@ -2529,7 +2675,16 @@ mod tests {
         let piece = sub_model(&shipped_prt("start.prt"), 40, 30);
         for (name, m) in [("building", &b.model), ("start.prt piece", &piece)] {
             let all: Vec<usize> = (0..m.cells).collect();
-            let exact = run_with(m, None, &all, None, Some(WINDOW), Lines::Closed, true).visible;
+            let exact = run_with(
+                m,
+                None,
+                &all,
+                None,
+                Some(WINDOW),
+                Lines::Closed,
+                Tweaks::ALL,
+            )
+            .visible;
             for cap in [Some(4), Some(16), None] {
                 if let Some(cap) = cap {
                     let r = super::super::pvs::capped_might_bounds(m, cap).reach;

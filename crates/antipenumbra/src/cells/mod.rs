@@ -85,6 +85,7 @@ mod prt;
 pub mod pvs;
 pub mod region;
 mod sight;
+mod trace;
 mod window;
 
 use std::fmt;

@@ -1,0 +1,371 @@
+//! Sampled sight lines, followed through the cells exactly.
+//!
+//! The exact walk ([`super::exact_pvs`]) from a directed portal `d` stops
+//! searching once every cell its bound allows has an exact witness, so
+//! the sooner the reachable cells have one, the less it searches: on
+//! `lqdm13_a3.prt`, with every reachable cell known in advance, it explores
+//! 37% fewer sequences, and on `start.prt` 76% fewer. Before the walk
+//! starts, [`Tracer::aim`] draws lines from random points of `d` to random
+//! points of every portal into every cell still sought (far ones first, as
+//! a line to a far cell passes near ones), and [`Tracer::follow`] takes each
+//! line through the cells: in each cell it finds the portal the line leaves
+//! by, forward, at a point of its polygon clipped to the front of the
+//! previous portal's plane (the walk's [`sight::clip_step`], so the
+//! crossings come in order), decided exactly (the `f64` filter
+//! [`sight::passes_filtered`], then [`sight::passes_in`] in big integers). A
+//! cell is convex, so a line leaves it once: the first portal that passes
+//! is the only one (real portal files are not exactly convex; any portal
+//! that passes gives a valid sequence all the same). Every cell entered gets
+//! an exact witness: the portals so far and the line.
+//!
+//! The lines depend only on `d`, the targets (the cells of the walk's root
+//! bound) and a seed from `d`, so the witnesses they give do not depend on
+//! threads, schedule or shards.
+
+use std::rc::Rc;
+
+use num_bigint::BigInt;
+use rustc_hash::FxHashMap;
+
+use super::pvs::Lines;
+use super::sight::{self, passes_in, Geometry, LineF, Step};
+use super::Model;
+use crate::generate::SplitMix64;
+
+/// What the tracer reports to, and asks of, the walk it serves.
+pub(crate) trait Sink {
+    /// Whether `cell` still wants a witness.
+    fn sought(&self, cell: usize) -> bool;
+    /// `cell` is entered by the line through `line`, crossing `portals`
+    /// (ids, in order) forward in order (checked exactly).
+    fn found(&mut self, cell: usize, portals: &[usize], line: [[f64; 3]; 2]);
+}
+
+/// Lines drawn to each portal of each cell sought.
+pub(crate) const LINES_PER_PORTAL: usize = 2;
+
+/// Follows sampled lines through a model's cells (one per walk: it caches
+/// clipped portals).
+pub(crate) struct Tracer<'a> {
+    model: &'a Model,
+    geom: &'a Geometry,
+    lines: Lines,
+    /// The clipped portal of each pair (previous directed portal, directed
+    /// portal) met so far: the clip depends only on the previous portal's
+    /// plane (`None`: no line crosses the two in order).
+    clips: FxHashMap<(u32, u32), Option<Rc<Step>>>,
+    portals: Vec<usize>,
+    cells: Vec<usize>,
+}
+
+/// The directed portal of `p` entered into `into` (`2 p`: into
+/// `cells[1]`; `2 p + 1`: into `cells[0]`).
+fn directed(model: &Model, p: usize, into: usize) -> usize {
+    if model.portals[p].cells[1] == into {
+        2 * p
+    } else {
+        2 * p + 1
+    }
+}
+
+/// A random point of the convex polygon `verts` (a random convex
+/// combination of its vertices, weights from the exponential
+/// distribution).
+fn point_in(verts: &[[f64; 3]], rng: &mut SplitMix64) -> [f64; 3] {
+    let w: smallvec::SmallVec<[f64; 8]> =
+        verts.iter().map(|_| -(1.0 - rng.next_f64()).ln()).collect();
+    let total: f64 = w.iter().sum();
+    let mut p = [0.0; 3];
+    for (v, &wi) in verts.iter().zip(&w) {
+        for k in 0..3 {
+            p[k] += v[k] * (wi / total);
+        }
+    }
+    p
+}
+
+fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]) * (a[k] - b[k])).sum()
+}
+
+impl<'a> Tracer<'a> {
+    pub(crate) fn new(model: &'a Model, geom: &'a Geometry, lines: Lines) -> Tracer<'a> {
+        Tracer {
+            model,
+            geom,
+            lines,
+            clips: FxHashMap::default(),
+            portals: Vec::new(),
+            cells: Vec::new(),
+        }
+    }
+
+    /// Draws [`LINES_PER_PORTAL`] lines from random points of directed
+    /// portal `d` to random points of each usable portal into each of
+    /// `targets` (cells far from `d` first) and follows them
+    /// ([`Tracer::follow`]). A target that `sink` no longer seeks when its
+    /// turn comes is skipped. Returns how many lines were followed.
+    pub(crate) fn aim(&mut self, d: usize, targets: &[u32], sink: &mut dyn Sink) -> usize {
+        let geom = self.geom;
+        let Some(first) = geom.steps[d].as_ref() else {
+            return 0;
+        };
+        let from = sight::centroid(&first.verts);
+        let (into, behind) = {
+            let c = self.model.portals[d / 2].cells;
+            if d % 2 == 0 {
+                (c[1], c[0])
+            } else {
+                (c[0], c[1])
+            }
+        };
+        let mut aims: Vec<(f64, u32, usize)> = Vec::new();
+        for &c in targets {
+            if c as usize == into || c as usize == behind {
+                continue;
+            }
+            for &(q, _) in self.model.neighbors(c as usize) {
+                let dq = directed(self.model, q, c as usize);
+                if let Some(s) = geom.steps[dq].as_ref() {
+                    aims.push((dist2(from, sight::centroid(&s.verts)), c, dq));
+                }
+            }
+        }
+        aims.sort_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+        let mut rng = SplitMix64::new(0xA076_1D64_78BD_642F ^ d as u64);
+        let nf = first.nf;
+        let mut followed = 0;
+        for &(_, c, dq) in &aims {
+            let to = &geom.steps[dq].as_ref().expect("usable").verts;
+            for _ in 0..LINES_PER_PORTAL {
+                if !sink.sought(c as usize) {
+                    break;
+                }
+                let a = point_in(&first.verts, &mut rng);
+                let b = point_in(to, &mut rng);
+                let forward = (0..3).map(|k| (b[k] - a[k]) * nf[k]).sum::<f64>() > 0.0;
+                if forward {
+                    followed += 1;
+                    self.follow(d, [a, b], sink);
+                }
+            }
+        }
+        followed
+    }
+
+    /// Follows the line through `line` (two distinct finite points) from
+    /// directed portal `d` through the cells, while it passes a portal of
+    /// the cell it is in into a cell not yet on its path, and reports each
+    /// cell entered after `d`'s to `sink` ([`Sink::found`]).
+    pub(crate) fn follow(&mut self, d: usize, line: [[f64; 3]; 2], sink: &mut dyn Sink) {
+        let (geom, lines) = (self.geom, self.lines);
+        let Some(first) = geom.steps[d].as_ref() else {
+            return;
+        };
+        let Some(lf) = LineF::of(line[0], line[1]) else {
+            return;
+        };
+        let mut pi: Option<[BigInt; 6]> = None;
+        let passes =
+            |step: &Step, pi: &mut Option<[BigInt; 6]>| match sight::passes_filtered(&lf, step) {
+                Some(v) => v,
+                None => passes_in(
+                    pi.get_or_insert_with(|| geom.pi_real(line[0], line[1])),
+                    step,
+                    lines,
+                ),
+            };
+        if !passes(first, &mut pi) {
+            return;
+        }
+        let behind = self.model.portals[d / 2].other(first.into);
+        self.portals.clear();
+        self.portals.push(d / 2);
+        self.cells.clear();
+        self.cells.extend([behind, first.into]);
+        let mut prev_d = d;
+        let mut prev: Rc<Step> = Rc::new(first.clone());
+        loop {
+            let cur = *self.cells.last().expect("a cell");
+            let mut next = None;
+            for &(p, c) in self.model.neighbors(cur) {
+                if self.cells.contains(&c) {
+                    continue;
+                }
+                let dn = directed(self.model, p, c);
+                let Some(base) = geom.steps[dn].as_ref() else {
+                    continue;
+                };
+                // The clipped polygon lies in the portal's.
+                if sight::passes_filtered(&lf, base) == Some(false) {
+                    continue;
+                }
+                let clipped = self
+                    .clips
+                    .entry((prev_d as u32, dn as u32))
+                    .or_insert_with(|| sight::clip_step(geom, &prev, base).map(Rc::new))
+                    .clone();
+                let Some(step) = clipped else {
+                    continue;
+                };
+                if passes(&step, &mut pi) {
+                    next = Some((p, c, dn, step));
+                    break;
+                }
+            }
+            let Some((p, c, dn, step)) = next else {
+                return;
+            };
+            self.portals.push(p);
+            self.cells.push(c);
+            sink.found(c, &self.portals, line);
+            prev_d = dn;
+            prev = step;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cells::building::{self, Building, BuildingOptions};
+
+    /// Collects what a tracer reports.
+    #[derive(Default)]
+    struct Log(Vec<(usize, Vec<usize>)>);
+
+    impl Sink for Log {
+        fn sought(&self, _: usize) -> bool {
+            true
+        }
+        fn found(&mut self, cell: usize, portals: &[usize], _: [[f64; 3]; 2]) {
+            self.0.push((cell, portals.to_vec()));
+        }
+    }
+
+    /// The cells the ray from `a` along `u` enters after `start`, through
+    /// portal interiors, walking the building's boxes; `None` when it comes
+    /// within `1e-9` of a box edge or a portal's edge.
+    fn box_walk(b: &Building, start: usize, mut a: [f64; 3], u: [f64; 3]) -> Option<Vec<usize>> {
+        const EPS: f64 = 1e-9;
+        let mut cur = start;
+        let mut out = Vec::new();
+        loop {
+            let bx = b.boxes[cur];
+            let mut ts: Vec<(f64, usize)> = (0..3)
+                .filter(|&k| u[k] != 0.0)
+                .map(|k| {
+                    let face = if u[k] > 0.0 { bx[1][k] } else { bx[0][k] };
+                    ((face - a[k]) / u[k], k)
+                })
+                .collect();
+            ts.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let (t, axis) = ts[0];
+            if ts.len() > 1 && ts[1].0 - t < EPS {
+                return None;
+            }
+            let q = [a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]];
+            let mut next = None;
+            for &(p, c) in b.model.neighbors(cur) {
+                let poly = &b.model.portals[p].polygon;
+                if poly.iter().any(|v| v[axis] != q[axis]) && (poly[0][axis] - q[axis]).abs() > EPS
+                {
+                    continue;
+                }
+                let inside = (0..3).filter(|&k| k != axis).all(|k| {
+                    let lo = poly.iter().map(|v| v[k]).fold(f64::INFINITY, f64::min);
+                    let hi = poly.iter().map(|v| v[k]).fold(f64::NEG_INFINITY, f64::max);
+                    q[k] > lo && q[k] < hi
+                });
+                let near = (0..3)
+                    .filter(|&k| k != axis)
+                    .any(|k| poly.iter().any(|v| (v[k] - q[k]).abs() < EPS));
+                if near {
+                    return None;
+                }
+                if inside && !out.contains(&c) && c != start {
+                    next = Some(c);
+                }
+            }
+            let Some(c) = next else {
+                return Some(out);
+            };
+            out.push(c);
+            cur = c;
+            a = q;
+        }
+    }
+
+    /// Lines followed through a generated building enter exactly the cells
+    /// that walking its boxes finds, and every one is reported with the
+    /// portals it crossed. (Random lines miss portal edges, so both
+    /// conventions agree with the boxes.)
+    #[test]
+    fn followed_lines_enter_the_cells_the_boxes_give() {
+        let b = building::generate(&BuildingOptions {
+            rooms: 40,
+            floors: 2,
+            seed: 11,
+        })
+        .unwrap();
+        let m = &b.model;
+        let geom = Geometry::new(m);
+        let mut rng = SplitMix64::new(3);
+        let (mut compared, mut long) = (0, 0);
+        for d in 0..2 * m.portals.len() {
+            let Some(first) = geom.steps[d].as_ref() else {
+                continue;
+            };
+            let lines = if d % 2 == 0 {
+                Lines::Closed
+            } else {
+                Lines::Open
+            };
+            let mut tracer = Tracer::new(m, &geom, lines);
+            // Portals two cells on, to aim at.
+            let mut aims = Vec::new();
+            for &(_, c) in m.neighbors(first.into) {
+                aims.extend(m.neighbors(c).iter().map(|&(q, _)| q));
+            }
+            for i in 0..40 {
+                let a = point_in(&first.verts, &mut rng);
+                let mut u = [0.0; 3];
+                if i % 2 == 0 {
+                    let q = aims[rng.range_inclusive(0, aims.len() - 1)];
+                    let t = point_in(&m.portals[q].polygon, &mut rng);
+                    u = [t[0] - a[0], t[1] - a[1], t[2] - a[2]];
+                } else {
+                    for x in &mut u {
+                        *x = rng.uniform(-1.0, 1.0);
+                    }
+                }
+                if (0..3).map(|k| u[k] * first.nf[k]).sum::<f64>() < 0.0 {
+                    u = u.map(|x| -x);
+                }
+                let Some(truth) = box_walk(&b, first.into, a, u) else {
+                    continue;
+                };
+                let mut log = Log::default();
+                let far = [
+                    a[0] + 100.0 * u[0],
+                    a[1] + 100.0 * u[1],
+                    a[2] + 100.0 * u[2],
+                ];
+                tracer.follow(d, [a, far], &mut log);
+                let cells: Vec<usize> = log.0.iter().map(|(c, _)| *c).collect();
+                assert_eq!(cells, truth, "portal {d}, line {a:?} {u:?}");
+                for (i, (c, portals)) in log.0.iter().enumerate() {
+                    assert_eq!(portals.len(), i + 2);
+                    assert_eq!(portals[0], d / 2);
+                    assert!(m.portals[*portals.last().unwrap()].cells.contains(c));
+                }
+                compared += 1;
+                long += usize::from(cells.len() >= 2);
+            }
+        }
+        assert!(
+            compared > 300 && long > 100,
+            "{compared} lines, {long} long"
+        );
+    }
+}
