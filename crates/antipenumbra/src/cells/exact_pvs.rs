@@ -75,15 +75,15 @@
 //! witness of a pair is the first exact one over `A`'s portals in
 //! neighbour order (else the first).
 //!
-//! Before it searches, the walk follows *sampled lines* ([`super::trace`]):
-//! two lines from random points of `d` to random points of every portal
-//! into every cell of its bound (far cells first), each taken through the
-//! cells exactly for as long as it leaves one through a portal. Every cell
-//! such a line enters is settled with it as the witness, so the search
-//! below only has to find the rest and prove the hidden ones hidden: on
-//! `start.prt` the lines settle 87% of what the walks reach and the
-//! sequences explored fall from 217,139 to 97,739; on `lqdm13_a3.prt`
-//! from 4.62 M to 3.80 M.
+//! Before it searches, a walk with a bound follows *sampled lines*
+//! ([`super::trace`]): two lines from random points of `d` to random
+//! points of every portal into every cell of its bound (near cells first,
+//! until too many lines in a row of them find nothing), each taken through
+//! the cells exactly for as long as it leaves one through a portal. Every
+//! cell such a line enters is settled with it as the witness, so the
+//! search below only has to find the rest and prove the hidden ones
+//! hidden: on `start.prt` the lines settle 88% of what the walks reach and
+//! the sequences explored fall from 217,139 to 96,623.
 //!
 //! A sequence is extended through each
 //! portal of its last cell into a cell not yet on it, while a line passes
@@ -253,7 +253,7 @@ use super::cone::{Cone, Decision};
 use super::pvs::Lines;
 use super::sight::Plane3;
 use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
-use super::trace::{Sink, Tracer};
+use super::trace::{self, Sink, Tracer};
 use super::window;
 use super::Model;
 use crate::kernel::predicates::Orient3dPlane;
@@ -337,6 +337,9 @@ struct Ctx<'a> {
     /// tests that compare witnesses across bounds turn it off, as the
     /// lines are aimed at the bounds' cells).
     sample: bool,
+    /// Per cell, where the sampled lines take it to be
+    /// ([`trace::cell_centres`]).
+    centres: Vec<[f64; 3]>,
 }
 
 /// One directed portal's cached separating planes, by later portal
@@ -398,6 +401,7 @@ impl<'a> Ctx<'a> {
             pts,
             drop_cells: true,
             sample: true,
+            centres: trace::cell_centres(model),
         }
     }
 
@@ -1284,18 +1288,12 @@ impl Ctx<'_> {
         let w_exact = passes_in(&pi, step0, self.lines);
         let mut path_portals: Vec<usize> = vec![p0];
         found.note(c1, &path_portals, line, w_exact);
-        // Sampled lines first: the cells they reach need no search.
-        if self.sample {
-            let all: Vec<u32>;
-            let targets = match &root_bound {
-                Some(b) => &b[..],
-                None => {
-                    all = (0..self.model.cells as u32).collect();
-                    &all[..]
-                }
-            };
+        // Sampled lines first: the cells they reach need no search. (Not
+        // for walks without a bound: aimed at every cell, the lines would
+        // cost more than the search they save.)
+        if let Some(targets) = root_bound.as_deref().filter(|_| self.sample) {
             let before = found.map.len();
-            let mut tracer = Tracer::new(self.model, self.geom, self.lines);
+            let mut tracer = Tracer::new(self.model, self.geom, self.lines, &self.centres);
             out.stats[12] += tracer.aim(d, targets, &mut found) as u64;
             out.stats[13] += (found.map.len() - before) as u64;
         }
@@ -1597,8 +1595,10 @@ impl Sink for Found {
         !self.settled(cell as u32)
     }
 
-    fn found(&mut self, cell: usize, portals: &[usize], line: [[f64; 3]; 2]) {
+    fn found(&mut self, cell: usize, portals: &[usize], line: [[f64; 3]; 2]) -> bool {
+        let sought = !self.settled(cell as u32);
         self.note(cell, portals, line, true);
+        sought
     }
 }
 

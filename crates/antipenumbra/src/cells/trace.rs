@@ -6,8 +6,8 @@
 //! `lqdm13_a3.prt`, with every reachable cell known in advance, it explores
 //! 37% fewer sequences, and on `start.prt` 76% fewer. Before the walk
 //! starts, [`Tracer::aim`] draws lines from random points of `d` to random
-//! points of every portal into every cell still sought (far ones first, as
-//! a line to a far cell passes near ones), and [`Tracer::follow`] takes each
+//! points of every portal into every cell still sought (near ones first,
+//! until too many lines find nothing: [`MISSES`]), and [`Tracer::follow`] takes each
 //! line through the cells: in each cell it finds the portal the line leaves
 //! by, forward, at a point of its polygon clipped to the front of the
 //! previous portal's plane (the walk's [`sight::clip_step`], so the
@@ -22,6 +22,8 @@
 //! bound) and a seed from `d`, so the witnesses they give do not depend on
 //! threads, schedule or shards.
 
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::rc::Rc;
 
 use num_bigint::BigInt;
@@ -37,12 +39,23 @@ pub(crate) trait Sink {
     /// Whether `cell` still wants a witness.
     fn sought(&self, cell: usize) -> bool;
     /// `cell` is entered by the line through `line`, crossing `portals`
-    /// (ids, in order) forward in order (checked exactly).
-    fn found(&mut self, cell: usize, portals: &[usize], line: [[f64; 3]; 2]);
+    /// (ids, in order) forward in order (checked exactly). Returns whether
+    /// the cell was sought.
+    fn found(&mut self, cell: usize, portals: &[usize], line: [[f64; 3]; 2]) -> bool;
 }
 
 /// Lines drawn to each portal of each cell sought.
 pub(crate) const LINES_PER_PORTAL: usize = 2;
+
+/// A walk stops drawing lines once more than `MISSES + MISSES_PER_HIT ·
+/// hits` of them found no cell sought (`hits`: those that did). Near
+/// targets come first and are mostly visible; where the bounds are loose
+/// (generated buildings: 230 cells bound a reach of 25 on average), most
+/// far targets are hidden, and the lines would cost more than the search
+/// they save.
+const MISSES: usize = 32;
+/// See [`MISSES`].
+const MISSES_PER_HIT: usize = 32;
 
 /// Follows sampled lines through a model's cells (one per walk: it caches
 /// clipped portals).
@@ -50,10 +63,14 @@ pub(crate) struct Tracer<'a> {
     model: &'a Model,
     geom: &'a Geometry,
     lines: Lines,
+    /// Per cell, a point to order targets by ([`cell_centres`]).
+    centres: &'a [[f64; 3]],
     /// The clipped portal of each pair (previous directed portal, directed
     /// portal) met so far: the clip depends only on the previous portal's
     /// plane (`None`: no line crosses the two in order).
     clips: FxHashMap<(u32, u32), Option<Rc<Step>>>,
+    /// The last first portal followed from, shared.
+    first: Option<(usize, Rc<Step>)>,
     portals: Vec<usize>,
     cells: Vec<usize>,
 }
@@ -68,20 +85,40 @@ fn directed(model: &Model, p: usize, into: usize) -> usize {
     }
 }
 
-/// A random point of the convex polygon `verts` (a random convex
-/// combination of its vertices, weights from the exponential
-/// distribution).
+/// A random point of the convex polygon `verts`: uniform in a random
+/// triangle of the fan from the first vertex (so uniform over
+/// rectangles); the centroid of fewer than three vertices.
 fn point_in(verts: &[[f64; 3]], rng: &mut SplitMix64) -> [f64; 3] {
-    let w: smallvec::SmallVec<[f64; 8]> =
-        verts.iter().map(|_| -(1.0 - rng.next_f64()).ln()).collect();
-    let total: f64 = w.iter().sum();
-    let mut p = [0.0; 3];
-    for (v, &wi) in verts.iter().zip(&w) {
-        for k in 0..3 {
-            p[k] += v[k] * (wi / total);
+    let n = verts.len();
+    if n < 3 {
+        return sight::centroid(verts);
+    }
+    let i = rng.range_inclusive(1, n - 2);
+    let (mut s, mut t) = (rng.next_f64(), rng.next_f64());
+    if s + t > 1.0 {
+        (s, t) = (1.0 - s, 1.0 - t);
+    }
+    let (o, a, b) = (verts[0], verts[i], verts[i + 1]);
+    [0, 1, 2].map(|k| o[k] + s * (a[k] - o[k]) + t * (b[k] - o[k]))
+}
+
+/// Per cell, the mean of its portals' vertex means (the origin for a cell
+/// without portals): where [`Tracer::aim`] takes a cell to be.
+pub(crate) fn cell_centres(model: &Model) -> Vec<[f64; 3]> {
+    let mut sum = vec![([0.0; 3], 0usize); model.cells];
+    for p in &model.portals {
+        let c = sight::centroid(&p.polygon);
+        for &cell in &p.cells {
+            let (s, n) = &mut sum[cell];
+            for k in 0..3 {
+                s[k] += c[k];
+            }
+            *n += 1;
         }
     }
-    p
+    sum.into_iter()
+        .map(|(s, n)| s.map(|x| x / n.max(1) as f64))
+        .collect()
 }
 
 fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -89,12 +126,21 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 impl<'a> Tracer<'a> {
-    pub(crate) fn new(model: &'a Model, geom: &'a Geometry, lines: Lines) -> Tracer<'a> {
+    /// A tracer for walks on `model` under convention `lines`; `centres`
+    /// are the cells' [`cell_centres`].
+    pub(crate) fn new(
+        model: &'a Model,
+        geom: &'a Geometry,
+        lines: Lines,
+        centres: &'a [[f64; 3]],
+    ) -> Tracer<'a> {
         Tracer {
             model,
             geom,
             lines,
+            centres,
             clips: FxHashMap::default(),
+            first: None,
             portals: Vec::new(),
             cells: Vec::new(),
         }
@@ -102,8 +148,9 @@ impl<'a> Tracer<'a> {
 
     /// Draws [`LINES_PER_PORTAL`] lines from random points of directed
     /// portal `d` to random points of each usable portal into each of
-    /// `targets` (cells far from `d` first) and follows them
-    /// ([`Tracer::follow`]). A target that `sink` no longer seeks when its
+    /// `targets` (cells near `d` first) and follows them
+    /// ([`Tracer::follow`]), until the budget of lines that find nothing
+    /// ([`MISSES`]) is spent. A target that `sink` no longer seeks when its
     /// turn comes is skipped. Returns how many lines were followed.
     pub(crate) fn aim(&mut self, d: usize, targets: &[u32], sink: &mut dyn Sink) -> usize {
         let geom = self.geom;
@@ -119,34 +166,37 @@ impl<'a> Tracer<'a> {
                 (c[0], c[1])
             }
         };
-        let mut aims: Vec<(f64, u32, usize)> = Vec::new();
-        for &c in targets {
-            if c as usize == into || c as usize == behind {
-                continue;
-            }
-            for &(q, _) in self.model.neighbors(c as usize) {
-                let dq = directed(self.model, q, c as usize);
-                if let Some(s) = geom.steps[dq].as_ref() {
-                    aims.push((dist2(from, sight::centroid(&s.verts)), c, dq));
-                }
-            }
-        }
-        aims.sort_by(|x, y| y.0.total_cmp(&x.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+        // Nearest first, by the squared distance to the cells' centres (as
+        // bits: the order of non-negative `f64`s), then by cell: a total
+        // order. A heap, as the budget often ends the lines early.
+        let mut near: BinaryHeap<Reverse<(u64, u32)>> = targets
+            .iter()
+            .filter(|&&c| c as usize != into && c as usize != behind)
+            .map(|&c| Reverse((dist2(from, self.centres[c as usize]).to_bits(), c)))
+            .collect();
         let mut rng = SplitMix64::new(0xA076_1D64_78BD_642F ^ d as u64);
         let nf = first.nf;
-        let mut followed = 0;
-        for &(_, c, dq) in &aims {
-            let to = &geom.steps[dq].as_ref().expect("usable").verts;
-            for _ in 0..LINES_PER_PORTAL {
-                if !sink.sought(c as usize) {
-                    break;
-                }
-                let a = point_in(&first.verts, &mut rng);
-                let b = point_in(to, &mut rng);
-                let forward = (0..3).map(|k| (b[k] - a[k]) * nf[k]).sum::<f64>() > 0.0;
-                if forward {
-                    followed += 1;
-                    self.follow(d, [a, b], sink);
+        let (mut followed, mut hits) = (0, 0);
+        while let Some(Reverse((_, c))) = near.pop() {
+            for &(q, _) in self.model.neighbors(c as usize) {
+                let Some(to) = geom.steps[directed(self.model, q, c as usize)].as_ref() else {
+                    continue;
+                };
+                let to = &to.verts;
+                for _ in 0..LINES_PER_PORTAL {
+                    if !sink.sought(c as usize) {
+                        break;
+                    }
+                    if followed - hits > MISSES + MISSES_PER_HIT * hits {
+                        return followed;
+                    }
+                    let a = point_in(&first.verts, &mut rng);
+                    let b = point_in(to, &mut rng);
+                    let forward = (0..3).map(|k| (b[k] - a[k]) * nf[k]).sum::<f64>() > 0.0;
+                    if forward {
+                        followed += 1;
+                        hits += usize::from(self.follow(d, [a, b], sink) > 0);
+                    }
                 }
             }
         }
@@ -156,14 +206,15 @@ impl<'a> Tracer<'a> {
     /// Follows the line through `line` (two distinct finite points) from
     /// directed portal `d` through the cells, while it passes a portal of
     /// the cell it is in into a cell not yet on its path, and reports each
-    /// cell entered after `d`'s to `sink` ([`Sink::found`]).
-    pub(crate) fn follow(&mut self, d: usize, line: [[f64; 3]; 2], sink: &mut dyn Sink) {
+    /// cell entered after `d`'s to `sink` ([`Sink::found`]). Returns how
+    /// many of them `sink` sought.
+    pub(crate) fn follow(&mut self, d: usize, line: [[f64; 3]; 2], sink: &mut dyn Sink) -> usize {
         let (geom, lines) = (self.geom, self.lines);
         let Some(first) = geom.steps[d].as_ref() else {
-            return;
+            return 0;
         };
         let Some(lf) = LineF::of(line[0], line[1]) else {
-            return;
+            return 0;
         };
         let mut pi: Option<[BigInt; 6]> = None;
         let passes =
@@ -176,7 +227,7 @@ impl<'a> Tracer<'a> {
                 ),
             };
         if !passes(first, &mut pi) {
-            return;
+            return 0;
         }
         let behind = self.model.portals[d / 2].other(first.into);
         self.portals.clear();
@@ -184,7 +235,15 @@ impl<'a> Tracer<'a> {
         self.cells.clear();
         self.cells.extend([behind, first.into]);
         let mut prev_d = d;
-        let mut prev: Rc<Step> = Rc::new(first.clone());
+        let mut prev: Rc<Step> = match &self.first {
+            Some((k, s)) if *k == d => s.clone(),
+            _ => {
+                let s = Rc::new(first.clone());
+                self.first = Some((d, s.clone()));
+                s
+            }
+        };
+        let mut sought = 0;
         loop {
             let cur = *self.cells.last().expect("a cell");
             let mut next = None;
@@ -214,11 +273,11 @@ impl<'a> Tracer<'a> {
                 }
             }
             let Some((p, c, dn, step)) = next else {
-                return;
+                return sought;
             };
             self.portals.push(p);
             self.cells.push(c);
-            sink.found(c, &self.portals, line);
+            sought += usize::from(sink.found(c, &self.portals, line));
             prev_d = dn;
             prev = step;
         }
@@ -238,8 +297,9 @@ mod tests {
         fn sought(&self, _: usize) -> bool {
             true
         }
-        fn found(&mut self, cell: usize, portals: &[usize], _: [[f64; 3]; 2]) {
+        fn found(&mut self, cell: usize, portals: &[usize], _: [[f64; 3]; 2]) -> bool {
             self.0.push((cell, portals.to_vec()));
+            true
         }
     }
 
@@ -310,6 +370,7 @@ mod tests {
         .unwrap();
         let m = &b.model;
         let geom = Geometry::new(m);
+        let centres = cell_centres(m);
         let mut rng = SplitMix64::new(3);
         let (mut compared, mut long) = (0, 0);
         for d in 0..2 * m.portals.len() {
@@ -321,7 +382,7 @@ mod tests {
             } else {
                 Lines::Open
             };
-            let mut tracer = Tracer::new(m, &geom, lines);
+            let mut tracer = Tracer::new(m, &geom, lines, &centres);
             // Portals two cells on, to aim at.
             let mut aims = Vec::new();
             for &(_, c) in m.neighbors(first.into) {
