@@ -82,8 +82,8 @@
 //! the cells exactly for as long as it leaves one through a portal. Every
 //! cell such a line enters is settled with it as the witness, so the
 //! search below only has to find the rest and prove the hidden ones
-//! hidden: on `start.prt` the lines settle 88% of what the walks reach and
-//! the sequences explored fall from 217,139 to 96,623.
+//! hidden: on `start.prt` the lines settle 87% of what the walks reach and
+//! the sequences explored fall from 217,139 to 98,630.
 //!
 //! A sequence is extended through each
 //! portal of its last cell into a cell not yet on it, while a line passes
