@@ -684,7 +684,7 @@ pub(crate) fn build_cone(steps: &[&Step], grid: i64) -> Option<Cone> {
 
 /// A directed portal: `2 p` is portal `p` entered into `cells[1]`, `2 p + 1`
 /// into `cells[0]` (the order of [`Bounds::reach`] and [`Geometry::steps`]).
-fn directed(model: &Model, p: usize, into: usize) -> usize {
+pub(super) fn directed(model: &Model, p: usize, into: usize) -> usize {
     if model.portals[p].cells[1] == into {
         2 * p
     } else {

@@ -29,6 +29,7 @@ use std::rc::Rc;
 use num_bigint::BigInt;
 use rustc_hash::FxHashMap;
 
+use super::exact_pvs::directed;
 use super::pvs::Lines;
 use super::sight::{self, passes_in, Geometry, LineF, Step};
 use super::Model;
@@ -45,7 +46,7 @@ pub(crate) trait Sink {
 }
 
 /// Lines drawn to each portal of each cell sought.
-pub(crate) const LINES_PER_PORTAL: usize = 2;
+const LINES_PER_PORTAL: usize = 2;
 
 /// A walk stops drawing lines once more than `MISSES + MISSES_PER_HIT ·
 /// hits` of them found no cell sought (`hits`: those that did). Near
@@ -73,16 +74,6 @@ pub(crate) struct Tracer<'a> {
     first: Option<(usize, Rc<Step>)>,
     portals: Vec<usize>,
     cells: Vec<usize>,
-}
-
-/// The directed portal of `p` entered into `into` (`2 p`: into
-/// `cells[1]`; `2 p + 1`: into `cells[0]`).
-fn directed(model: &Model, p: usize, into: usize) -> usize {
-    if model.portals[p].cells[1] == into {
-        2 * p
-    } else {
-        2 * p + 1
-    }
 }
 
 /// A random point of the convex polygon `verts`: uniform in a random
