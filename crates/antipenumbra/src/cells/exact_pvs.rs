@@ -78,7 +78,7 @@
 //! Before it searches, a walk with a bound follows *sampled lines*
 //! ([`super::trace`]): two lines from random points of `d` to random
 //! points of every portal into every cell of its bound (near cells first,
-//! until too many lines in a row of them find nothing), each taken through
+//! until too many of the lines have found nothing), each taken through
 //! the cells exactly for as long as it leaves one through a portal. Every
 //! cell such a line enters is settled with it as the witness, so the
 //! search below only has to find the rest and prove the hidden ones
