@@ -2596,30 +2596,15 @@ mod tests {
             let f = full.of(d).expect("the full might bounds every portal");
             assert!(contained(t, f), "might of {d}: {t:?} not in {f:?}");
         }
-        let pruned = pool.install(|| {
-            run_with(
-                m,
-                Some(&full),
-                &all,
-                None,
-                Some(WINDOW),
-                Lines::Closed,
-                tweaks,
-            )
-        });
+        let with_full = |tweaks| {
+            pool.install(|| {
+                let closed = Lines::Closed;
+                run_with(m, Some(&full), &all, None, Some(WINDOW), closed, tweaks)
+            })
+        };
+        let pruned = with_full(tweaks);
         assert_eq!(pruned.visible, plain.visible, "full might");
-        let sampled = pool.install(|| {
-            let all_on = Tweaks::ALL;
-            run_with(
-                m,
-                Some(&full),
-                &all,
-                None,
-                Some(WINDOW),
-                Lines::Closed,
-                all_on,
-            )
-        });
+        let sampled = with_full(Tweaks::ALL);
         assert_eq!(sampled.visible, plain.visible, "full might, sampled lines");
         assert!(
             sampled.witnesses.iter().flatten().all(|w| w.exact || {
