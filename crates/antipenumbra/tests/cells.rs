@@ -104,6 +104,56 @@ fn portal_files_round_trip() {
     assert_eq!(norm(&written), norm(&text));
 }
 
+/// `tools/bench/tile-prt.sh` (the stand-in for a larger map in
+/// BENCHMARKS.md): three copies of `start.prt` parse as one model of three
+/// times the size, each copy a bit-identical, renumbered `start.prt`, and
+/// the `might` PVS of each copy is the original's, renumbered.
+#[test]
+fn tiled_portal_files_are_renumbered_copies() {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tools/bench/tile-prt.sh");
+    let src = std::env::temp_dir().join(format!("ap-tile-{}.prt", std::process::id()));
+    std::fs::write(&src, real("start.prt")).unwrap();
+    let out = std::process::Command::new("bash")
+        .args([script, src.to_str().unwrap(), "3"])
+        .output()
+        .expect("bash runs");
+    std::fs::remove_file(&src).ok();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m = Model::from_prt(&real("start.prt")).unwrap();
+    let t = Model::from_prt(std::str::from_utf8(&out.stdout).unwrap()).unwrap();
+    let (n, l) = (m.cells, m.leaf_to_cell.as_ref().unwrap().len());
+    assert_eq!((t.cells, t.portals.len()), (3 * n, 3 * m.portals.len()));
+    let tmap = t.leaf_to_cell.as_ref().unwrap();
+    assert_eq!(tmap.len(), 3 * l);
+    for k in 0..3 {
+        for (i, p) in m.portals.iter().enumerate() {
+            let q = &t.portals[k * m.portals.len() + i];
+            assert_eq!(q.cells, p.cells.map(|c| c + k * n));
+            let bits = |v: &[[f64; 3]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&q.polygon), bits(&p.polygon));
+        }
+        for (leaf, &c) in m.leaf_to_cell.as_ref().unwrap().iter().enumerate() {
+            assert_eq!(tmap[k * l + leaf], c + k * n);
+        }
+    }
+    let opts = PvsOptions {
+        method: PvsMethod::Might,
+        threads: Some(2),
+        ..PvsOptions::default()
+    };
+    let (a, b) = (pvs(&m, &opts), pvs(&t, &opts));
+    for k in 0..3 {
+        for c in 0..n {
+            let moved: Vec<usize> = a.visible[c].iter().map(|&x| x + k * n).collect();
+            assert_eq!(b.visible[k * n + c], moved, "copy {k}, cell {c}");
+        }
+    }
+}
+
 #[test]
 fn portal_file_errors_name_the_line() {
     let text = real("start.prt");

@@ -49,8 +49,10 @@
 //! `P_(i+1)` comes at or after its crossing `x_i` of `P_i` iff `x_(i+1)` lies
 //! in the closed front half-space of `P_i`'s plane (the plane's function is
 //! zero at `x_i` and grows along the line). So each new portal is clipped to
-//! the front of the previous portal's plane ([`super::sight::clip_step`]);
-//! consecutive crossings are then ordered, hence all of them. The clip adds
+//! the front of the previous portal's plane ([`super::sight::clip_step`];
+//! the clip depends only on the two directed portals, so a run computes it
+//! once per pair: [`super::sight::ClipCache`]); consecutive crossings are
+//! then ordered, hence all of them. The clip adds
 //! one edge on the line where the two planes meet, whose Plücker row is
 //! exact in big integers from the two planes. (A cell is convex and both
 //! portals lie on its boundary, so for exact input the clip removes
@@ -252,7 +254,7 @@ use super::beam::{self, Beam, Chart};
 use super::cone::{Cone, Decision};
 use super::pvs::Lines;
 use super::sight::Plane3;
-use super::sight::{self, centroid, line_points, passes_in, Geometry, Row, Step, V3};
+use super::sight::{self, centroid, line_points, passes_in, ClipCache, Geometry, Row, Step, V3};
 use super::trace::{self, Sink, Tracer};
 use super::window;
 use super::Model;
@@ -340,6 +342,9 @@ struct Ctx<'a> {
     /// Per cell, where the sampled lines take it to be
     /// ([`trace::cell_centres`]).
     centres: Vec<[f64; 3]>,
+    /// The clipped steps of pairs of directed portals, shared by the
+    /// walks and their sampled lines.
+    clips: ClipCache,
 }
 
 /// One directed portal's cached separating planes, by later portal
@@ -402,6 +407,7 @@ impl<'a> Ctx<'a> {
             drop_cells: true,
             sample: true,
             centres: trace::cell_centres(model),
+            clips: ClipCache::new(geom),
         }
     }
 
@@ -462,7 +468,7 @@ type Beams = SmallVec<[Option<Beam>; beam::SAMPLES]>;
 
 /// One level of the walk.
 struct Level {
-    step: Step,
+    step: Arc<Step>,
     /// The witness line through the sequence up to here, and its exact
     /// Plücker vector, and whether it was verified.
     line: [[f64; 3]; 2],
@@ -946,7 +952,7 @@ impl Ctx<'_> {
         if levels[j].seps.is_some() {
             return;
         }
-        let seps = self.seps_before(levels[..j].iter().map(|l| &l.step), levels[j].step.portal);
+        let seps = self.seps_before(levels[..j].iter().map(|l| &*l.step), levels[j].step.portal);
         levels[j].seps = Some(seps);
     }
 
@@ -997,7 +1003,7 @@ impl Ctx<'_> {
     fn check_all(&self, levels: &[Level], step: &Step, line: [[f64; 3]; 2]) -> Option<[BigInt; 6]> {
         sight::line_through_in(
             self.geom,
-            levels.iter().map(|l| &l.step).chain([step]),
+            levels.iter().map(|l| &*l.step).chain([step]),
             line,
             self.lines,
         )
@@ -1071,7 +1077,7 @@ impl Ctx<'_> {
             None
         };
         let cone = self.child_cone(parent, &step.rows, n as u16, || {
-            levels.iter().map(|l| &l.step).chain([step]).collect()
+            levels.iter().map(|l| &*l.step).chain([step]).collect()
         })?;
         let first = &levels[0].step;
         match cone.decide_with(self.lines, false) {
@@ -1132,7 +1138,7 @@ impl Ctx<'_> {
         }
         let chart = beam::chart_at(&levels[0].step, last.line[0])?;
         let mut b: Option<Beam> = None;
-        for st in levels[1..].iter().map(|l| &l.step).chain([step]) {
+        for st in levels[1..].iter().map(|l| &*l.step).chain([step]) {
             b = Some(chart.through(b.as_ref(), &st.verts)?);
         }
         let line = chart.line(b.as_ref()?, &step.verts);
@@ -1182,7 +1188,7 @@ impl Ctx<'_> {
             None
         };
         let cone = self.child_cone(parent, &levels[i].step.rows, i as u16, || {
-            levels[..=i].iter().map(|l| &l.step).collect()
+            levels[..=i].iter().map(|l| &*l.step).collect()
         });
         levels[i].cone = Some(cone);
     }
@@ -1229,7 +1235,7 @@ impl Ctx<'_> {
     fn snap(&self, levels: &[Level], step: &Step, tight: &[u32]) -> Option<[[f64; 3]; 2]> {
         let mut pts: Vec<[f64; 3]> = Vec::new();
         let mut offset = 0u32;
-        let steps = levels.iter().map(|l| &l.step).chain(std::iter::once(step));
+        let steps = levels.iter().map(|l| &*l.step).chain(std::iter::once(step));
         for s in steps {
             let m = s.rows.len();
             let is_tight = |i: usize| tight.binary_search(&(offset + i as u32)).is_ok();
@@ -1293,7 +1299,13 @@ impl Ctx<'_> {
         // cost more than the search they save.)
         if let Some(targets) = root_bound.as_deref().filter(|_| self.sample) {
             let before = found.map.len();
-            let mut tracer = Tracer::new(self.model, self.geom, self.lines, &self.centres);
+            let mut tracer = Tracer::new(
+                self.model,
+                self.geom,
+                &self.clips,
+                self.lines,
+                &self.centres,
+            );
             out.stats[12] += tracer.aim(d, targets, &mut found) as u64;
             out.stats[13] += (found.map.len() - before) as u64;
         }
@@ -1467,11 +1479,8 @@ impl Ctx<'_> {
                 none_here(&mut pairs);
                 continue;
             }
-            let Some(base) = self.geom.step(self.model, p, next) else {
-                none_here(&mut pairs);
-                continue;
-            };
-            let Some(step) = sight::clip_step(self.geom, &parent.step, base) else {
+            let prev_d = directed(self.model, parent.step.portal, parent.step.into);
+            let Some(step) = self.clips.get(self.geom, prev_d, &parent.step, dn) else {
                 none_here(&mut pairs);
                 continue;
             };

@@ -45,10 +45,12 @@
 //! (the grid is for points and planes). Rows below `2^384` also carry a
 //! fixed-width copy for the cone's exact path ([`crate::kernel::fixed`]).
 
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use num_bigint::BigInt;
 use num_traits::{Signed, ToPrimitive, Zero};
+use rustc_hash::FxHashMap;
 
 use super::clip::fitted_plane;
 use super::pvs::Lines;
@@ -445,7 +447,7 @@ pub(crate) struct Geometry {
     pub portals: Vec<Geom>,
     /// The unclipped steps: `steps[2 p]` into `cells[1]`, `steps[2 p + 1]`
     /// into `cells[0]` (`None` for unusable portals).
-    pub steps: Vec<Option<Step>>,
+    pub steps: Vec<Option<Arc<Step>>>,
 }
 
 /// A polygon's exact dyadic vertices, their `f64` values, and whether those are exact.
@@ -634,7 +636,7 @@ impl Geometry {
             let cells = model.portals[i].cells;
             for (into, n) in [(cells[1], neg3(&g.n0)), (cells[0], g.n0.clone())] {
                 steps.push(if g.usable {
-                    Some(base_step(g, i, into, n, grid))
+                    Some(Arc::new(base_step(g, i, into, n, grid)))
                 } else {
                     None
                 });
@@ -654,7 +656,7 @@ impl Geometry {
         } else {
             2 * p + 1
         };
-        self.steps[k].as_ref()
+        self.steps[k].as_deref()
     }
 
     /// The exact Plücker vector (Π, real units, see [`real_units`]) of the
@@ -944,6 +946,73 @@ fn base_step(g: &Geom, portal: usize, into: usize, n: V3, grid: i64) -> Step {
 /// drop a portal on the closed back side of an earlier plane under it, and
 /// the clip row of a touching portal is zero on every line that passes.
 pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Step> {
+    match clip(geom, prev, next) {
+        Clip::Hidden => None,
+        Clip::Whole => Some(next.clone()),
+        Clip::Part(s) => Some(s),
+    }
+}
+
+/// What [`clip_step`] makes of a step.
+pub(crate) enum Clip {
+    /// No line crosses the two portals in order.
+    Hidden,
+    /// The step as it is.
+    Whole,
+    /// The clipped step.
+    Part(Step),
+}
+
+/// Pairs a [`ClipCache`] holds at most; past it, clips are computed again.
+const CLIP_CACHE_ITEMS: usize = 1 << 22;
+
+/// The clipped steps of pairs of directed portals met one after the other
+/// (the step of one clipped by the plane of the other, [`clip`]), shared by
+/// every walk and sampled line of a run: a clip depends on the pair only,
+/// so it is computed once. Steps kept whole are the model's own.
+pub(crate) struct ClipCache {
+    /// Per previous directed portal: the next directed portal's step
+    /// clipped (`None`: no line crosses the two in order).
+    per: Vec<Mutex<FxHashMap<u32, Option<Arc<Step>>>>>,
+    /// Pairs held, for the cap.
+    items: AtomicUsize,
+}
+
+impl ClipCache {
+    /// An empty cache for the directed portals of `geom`.
+    pub fn new(geom: &Geometry) -> ClipCache {
+        ClipCache {
+            per: (0..geom.steps.len()).map(|_| Mutex::default()).collect(),
+            items: AtomicUsize::new(0),
+        }
+    }
+
+    /// The step of directed portal `dn` clipped by the plane of `prev`, a
+    /// step (clipped or not) of directed portal `prev_d`: [`clip_step`].
+    /// `None` also when `dn` has no step.
+    pub fn get(&self, geom: &Geometry, prev_d: usize, prev: &Step, dn: usize) -> Option<Arc<Step>> {
+        let next = geom.steps[dn].as_ref()?;
+        let slot = &self.per[prev_d];
+        if let Some(v) = slot.lock().expect("clip cache").get(&(dn as u32)) {
+            return v.clone();
+        }
+        let v = match clip(geom, prev, next) {
+            Clip::Hidden => None,
+            Clip::Whole => Some(next.clone()),
+            Clip::Part(s) => Some(Arc::new(s)),
+        };
+        if self.items.load(Ordering::Relaxed) < CLIP_CACHE_ITEMS {
+            let mut map = slot.lock().expect("clip cache");
+            if map.insert(dn as u32, v.clone()).is_none() {
+                self.items.fetch_add(1, Ordering::Relaxed);
+            }
+        }
+        v
+    }
+}
+
+/// [`clip_step`], telling apart the steps kept whole.
+pub(crate) fn clip(geom: &Geometry, prev: &Step, next: &Step) -> Clip {
     let g = &geom.portals[next.portal];
     let s: Vec<Sign> = match &prev.plane {
         Some(pl) if g.exact_f64 => g.approx.iter().map(|&w| pl.side(w)).collect(),
@@ -956,14 +1025,15 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
     };
     let touching = !s.contains(&Sign::Positive);
     if touching && !s.contains(&Sign::Zero) {
-        return None;
+        return Clip::Hidden;
     }
     if !s.contains(&Sign::Negative) {
-        if touching {
-            // In `prev`'s plane.
-            return dot3(&prev.n, &next.n).is_positive().then(|| next.clone());
-        }
-        return Some(next.clone());
+        // In `prev`'s plane when touching.
+        return if !touching || dot3(&prev.n, &next.n).is_positive() {
+            Clip::Whole
+        } else {
+            Clip::Hidden
+        };
     }
     let m = g.verts.len();
     let mut out = next.clone();
@@ -1027,7 +1097,7 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
         }
     }
     out.verts = verts;
-    Some(out)
+    Clip::Part(out)
 }
 
 /// Whether the line with exact Plücker vector `pi` (real units) crosses

@@ -24,14 +24,13 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use std::rc::Rc;
+use std::sync::Arc;
 
 use num_bigint::BigInt;
-use rustc_hash::FxHashMap;
 
 use super::exact_pvs::directed;
 use super::pvs::Lines;
-use super::sight::{self, passes_in, Geometry, LineF, Step};
+use super::sight::{self, passes_in, ClipCache, Geometry, LineF, Step};
 use super::Model;
 use crate::generate::SplitMix64;
 
@@ -58,20 +57,16 @@ const MISSES: usize = 32;
 /// See [`MISSES`].
 const MISSES_PER_HIT: usize = 32;
 
-/// Follows sampled lines through a model's cells (one per walk: it caches
-/// clipped portals).
+/// Follows sampled lines through a model's cells (one per walk; the
+/// clipped portals come from the run's [`ClipCache`]).
 pub(crate) struct Tracer<'a> {
     model: &'a Model,
     geom: &'a Geometry,
     lines: Lines,
+    /// The run's clipped steps.
+    clips: &'a ClipCache,
     /// Per cell, a point to order targets by ([`cell_centres`]).
     centres: &'a [[f64; 3]],
-    /// The clipped portal of each pair (previous directed portal, directed
-    /// portal) met so far: the clip depends only on the previous portal's
-    /// plane (`None`: no line crosses the two in order).
-    clips: FxHashMap<(u32, u32), Option<Rc<Step>>>,
-    /// The last first portal followed from, shared.
-    first: Option<(usize, Rc<Step>)>,
     portals: Vec<usize>,
     cells: Vec<usize>,
 }
@@ -117,11 +112,12 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 impl<'a> Tracer<'a> {
-    /// A tracer for walks on `model` under convention `lines`; `centres`
-    /// are the cells' [`cell_centres`].
+    /// A tracer for walks on `model` under convention `lines`, clipping
+    /// with `clips`; `centres` are the cells' [`cell_centres`].
     pub(crate) fn new(
         model: &'a Model,
         geom: &'a Geometry,
+        clips: &'a ClipCache,
         lines: Lines,
         centres: &'a [[f64; 3]],
     ) -> Tracer<'a> {
@@ -129,9 +125,8 @@ impl<'a> Tracer<'a> {
             model,
             geom,
             lines,
+            clips,
             centres,
-            clips: FxHashMap::default(),
-            first: None,
             portals: Vec::new(),
             cells: Vec::new(),
         }
@@ -226,14 +221,7 @@ impl<'a> Tracer<'a> {
         self.cells.clear();
         self.cells.extend([behind, first.into]);
         let mut prev_d = d;
-        let mut prev: Rc<Step> = match &self.first {
-            Some((k, s)) if *k == d => s.clone(),
-            _ => {
-                let s = Rc::new(first.clone());
-                self.first = Some((d, s.clone()));
-                s
-            }
-        };
+        let mut prev: Arc<Step> = first.clone();
         let mut sought = 0;
         loop {
             let cur = *self.cells.last().expect("a cell");
@@ -250,12 +238,7 @@ impl<'a> Tracer<'a> {
                 if sight::passes_filtered(&lf, base) == Some(false) {
                     continue;
                 }
-                let clipped = self
-                    .clips
-                    .entry((prev_d as u32, dn as u32))
-                    .or_insert_with(|| sight::clip_step(geom, &prev, base).map(Rc::new))
-                    .clone();
-                let Some(step) = clipped else {
+                let Some(step) = self.clips.get(geom, prev_d, &prev, dn) else {
                     continue;
                 };
                 if passes(&step, &mut pi) {
@@ -373,7 +356,8 @@ mod tests {
             } else {
                 Lines::Open
             };
-            let mut tracer = Tracer::new(m, &geom, lines, &centres);
+            let clips = ClipCache::new(&geom);
+            let mut tracer = Tracer::new(m, &geom, &clips, lines, &centres);
             // Portals two cells on, to aim at.
             let mut aims = Vec::new();
             for &(_, c) in m.neighbors(first.into) {
