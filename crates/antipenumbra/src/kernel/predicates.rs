@@ -30,12 +30,51 @@ pub fn orient3d(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Sign {
     if let Some(s) = orient3d_integers(a, b, c, d) {
         return s;
     }
+    if coplanar_by_coordinates([a, b, c, d]) {
+        return Sign::Zero;
+    }
     let c3 = |p: [f64; 3]| robust::Coord3D {
         x: p[0],
         y: p[1],
         z: p[2],
     };
     Sign::of(robust::orient3d(c3(a), c3(b), c3(c), c3(d)))
+}
+
+/// Whether equal coordinates alone show the four points coplanar: all four
+/// share one coordinate (a plane `x_k = const`), or two of the six pairs of
+/// points each differ in the same single coordinate, or some pair is equal
+/// (two parallel lines, or three collinear points, or at most three
+/// distinct points). Equal `f64` coordinates are equal numbers, so this is
+/// exact; finite coordinates only. These are the zeros that axis-aligned
+/// walls and vertical edges give all the time on non-integer coordinates
+/// (on `start.prt`, 96% of the zeros left to the adaptive predicate, whose
+/// exact stage is its slowest).
+fn coplanar_by_coordinates(p: [[f64; 3]; 4]) -> bool {
+    if !p.iter().flatten().all(|x| x.is_finite()) {
+        return false;
+    }
+    if (0..3).any(|k| p[0][k] == p[1][k] && p[1][k] == p[2][k] && p[2][k] == p[3][k]) {
+        return true;
+    }
+    // Per pair: the one coordinate it differs in, 3 when equal, 4 when
+    // it differs in more.
+    let mut seen = [false; 4];
+    for (i, j) in [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)] {
+        let mut axis = 3;
+        for k in 0..3 {
+            if p[i][k] != p[j][k] {
+                axis = if axis == 3 { k } else { 4 };
+            }
+        }
+        match axis {
+            3 => return true,
+            4 => {}
+            k if seen[k] => return true,
+            k => seen[k] = true,
+        }
+    }
+    false
 }
 
 /// Below this magnitude an integer `f64` coordinate takes the `i128` path
@@ -215,6 +254,46 @@ mod tests {
         assert_eq!(plane.filtered([0.0, 0.0, f64::INFINITY]), None);
         let big = Orient3dPlane::new(o, [1e300, 0.0, 0.0], [0.0, 1e300, 0.0]);
         assert_eq!(big.filtered([0.0, 0.0, 1e300]), None);
+    }
+
+    /// The coordinate test finds only true zeros, and finds the structured
+    /// ones: points drawn from a few non-integer values per axis (so that
+    /// coordinates repeat), checked against the adaptive predicate.
+    #[test]
+    fn coordinate_zeros_are_true_zeros() {
+        let mut rng = SplitMix64::new(29);
+        let vals = [-3.7, -0.1, 0.3, 1.9, 2.25, 1e-7, 5e3 + 0.5];
+        let (mut found, mut zeros) = (0, 0);
+        for _ in 0..200_000 {
+            let mut p = || -> [f64; 3] {
+                std::array::from_fn(|_| vals[(rng.next_u64() % vals.len() as u64) as usize])
+            };
+            let pts = [p(), p(), p(), p()];
+            let exact = adaptive(pts[0], pts[1], pts[2], pts[3]);
+            zeros += usize::from(exact == Sign::Zero);
+            if coplanar_by_coordinates(pts) {
+                found += 1;
+                assert_eq!(exact, Sign::Zero, "{pts:?}");
+            }
+            assert_eq!(orient3d(pts[0], pts[1], pts[2], pts[3]), exact);
+        }
+        assert!(found * 10 > zeros * 9, "{found} of {zeros} zeros found");
+        let o = [0.5, 0.5, 0.5];
+        let nan = [f64::NAN, 0.5, 0.5];
+        // An equal pair would do, but a NaN coordinate declines.
+        assert!(!coplanar_by_coordinates([o, o, nan, [1.5, 0.5, 0.5]]));
+        assert!(!coplanar_by_coordinates([
+            nan,
+            nan,
+            [1.5, 2.5, 0.5],
+            [0.5, 1.5, 3.5]
+        ]));
+        assert!(!coplanar_by_coordinates([
+            [f64::INFINITY, 0.5, 0.5],
+            [f64::INFINITY, 0.5, 0.5],
+            [1.5, 2.5, 0.5],
+            [0.5, 1.5, 3.5]
+        ]));
     }
 
     /// The `i128` path agrees with Shewchuk's adaptive predicate on small
