@@ -949,7 +949,7 @@ pub(crate) fn clip_step(geom: &Geometry, prev: &Step, next: &Step) -> Option<Ste
     match clip(geom, prev, next) {
         Clip::Hidden => None,
         Clip::Whole => Some(next.clone()),
-        Clip::Part(s) => Some(s),
+        Clip::Part(s) => Some(*s),
     }
 }
 
@@ -960,7 +960,7 @@ pub(crate) enum Clip {
     /// The step as it is.
     Whole,
     /// The clipped step.
-    Part(Step),
+    Part(Box<Step>),
 }
 
 /// Pairs a [`ClipCache`] holds at most; past it, clips are computed again.
@@ -999,7 +999,7 @@ impl ClipCache {
         let v = match clip(geom, prev, next) {
             Clip::Hidden => None,
             Clip::Whole => Some(next.clone()),
-            Clip::Part(s) => Some(Arc::new(s)),
+            Clip::Part(s) => Some(Arc::new(*s)),
         };
         if self.items.load(Ordering::Relaxed) < CLIP_CACHE_ITEMS {
             let mut map = slot.lock().expect("clip cache");
@@ -1097,7 +1097,7 @@ pub(crate) fn clip(geom: &Geometry, prev: &Step, next: &Step) -> Clip {
         }
     }
     out.verts = verts;
-    Clip::Part(out)
+    Clip::Part(Box::new(out))
 }
 
 /// Whether the line with exact Plücker vector `pi` (real units) crosses

@@ -62,8 +62,8 @@ fn coplanar_by_coordinates(p: [[f64; 3]; 4]) -> bool {
     let mut seen = [false; 4];
     for (i, j) in [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)] {
         let mut axis = 3;
-        for k in 0..3 {
-            if p[i][k] != p[j][k] {
+        for (k, (x, y)) in p[i].iter().zip(&p[j]).enumerate() {
+            if x != y {
                 axis = if axis == 3 { k } else { 4 };
             }
         }
