@@ -2810,6 +2810,61 @@ mod tests {
         }
     }
 
+    /// The run's clip cache gives what clipping afresh gives, whether the
+    /// previous step was itself clipped or not, and whichever previous
+    /// step of a directed portal filled the entry: on every chain of up to
+    /// four portals of pieces of both portal files (rows exactly equal).
+    #[test]
+    fn clip_cache_matches_clipping_afresh() {
+        let same = |a: &Step, b: &Step| {
+            a.portal == b.portal
+                && a.into == b.into
+                && a.verts == b.verts
+                && a.edge_of == b.edge_of
+                && a.rows.len() == b.rows.len()
+                && a.rows.iter().zip(&b.rows).all(|(x, y)| x.exact == y.exact)
+        };
+        let (mut checked, mut clipped_prev, mut clipped_next) = (0usize, 0usize, 0usize);
+        for (name, start) in [("lqdm13_a3.prt", 300), ("start.prt", 150)] {
+            let m = sub_model(&shipped_prt(name), start, 24);
+            let geom = Geometry::new(&m);
+            let cache = ClipCache::new(&geom);
+            each_chain(&m, &geom, 4, &mut |steps| {
+                let Some(prev) = steps.last() else {
+                    return;
+                };
+                let prev_d = directed(&m, prev.portal, prev.into);
+                clipped_prev +=
+                    usize::from(prev.rows.len() != geom.steps[prev_d].as_ref().unwrap().rows.len());
+                for &(p, o) in m.neighbors(prev.into) {
+                    let Some(base) = geom.step(&m, p, o) else {
+                        continue;
+                    };
+                    let dn = directed(&m, p, o);
+                    let fresh = sight::clip_step(&geom, prev, base);
+                    let cached = cache.get(&geom, prev_d, prev, dn);
+                    match (&fresh, &cached) {
+                        (None, None) => {}
+                        (Some(a), Some(b)) => {
+                            assert!(same(a, b), "{name}: portals {} then {p}", prev.portal);
+                            clipped_next += usize::from(a.rows.len() != base.rows.len());
+                        }
+                        _ => panic!(
+                            "{name}: portals {} then {p}: {fresh:?} against {cached:?}",
+                            prev.portal
+                        ),
+                    }
+                    checked += 1;
+                }
+            });
+        }
+        eprintln!("clip cache: {checked} pairs, {clipped_prev} clipped previous steps, {clipped_next} clipped");
+        assert!(
+            checked > 1_000 && clipped_prev > 0 && clipped_next > 0,
+            "{checked} {clipped_prev} {clipped_next}"
+        );
+    }
+
     /// Independent check of [`Cone::decide`]'s visible side: on every
     /// short chain of some models, every line through two vertices of the
     /// chain's portals (clipped or not) that passes the chain exactly
